@@ -1,0 +1,55 @@
+#pragma once
+// Candidate contacts in contiguous arrays, rebuilt only when some particle has moved more than half
+// the skin since the last build: particle pairs closer than r_a + r_b + skin and particle–wall pairs
+// closer than r + skin.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "silodem/core/vec3.hpp"
+#include "silodem/geometry/cell_grid.hpp"
+#include "silodem/geometry/wall.hpp"
+#include "silodem/particles/store.hpp"
+
+namespace silodem::contact {
+
+struct PairList {
+  // Each pair once, lower id first: a pair's force is a pure function of the two states, evaluated in
+  // one order whatever rank or slot the particles are in.
+  std::vector<std::uint32_t> a, b;
+  std::vector<Vec3> spring;           // tangential history, only for laws with history
+  std::vector<Vec3> force;            // on a, this step (b gets the opposite)
+  std::vector<Vec3> torqueA, torqueB; // only for laws that rotate
+  // Per particle, its pairs in partner-id order (the canonical summation order): pair << 1 | (is b).
+  std::vector<std::uint32_t> start, entries;
+  std::size_t size() const { return a.size(); }
+};
+
+struct WallList {
+  // Per particle, candidate walls in wall-index order.
+  std::vector<std::uint32_t> start;
+  std::vector<std::uint32_t> wall;
+  std::vector<Vec3> spring;           // only for laws with history
+};
+
+// Builds the pair candidates of the first `count` particles; `grid` must have been binned with them.
+void buildPairList(const particles::ParticleStore& store, const geometry::CellGrid& grid, double skin,
+                   PairList& pairs);
+
+// Builds the wall candidates of every particle against the active walls.
+void buildWallList(const particles::ParticleStore& store, const geometry::CellGrid& grid,
+                   const std::vector<geometry::Wall>& walls, double skin, WallList& list);
+
+// Moves tangential springs from the previous lists onto the new ones, matched by ids: the spring
+// belongs to the contact, not to the slots the particles happen to be in.
+struct SavedSprings {
+  struct PairSpring { ParticleId a, b; Vec3 spring; };
+  struct WallSpring { ParticleId particle; std::uint32_t wall; Vec3 spring; };
+  std::vector<PairSpring> pairs;
+  std::vector<WallSpring> walls;
+};
+SavedSprings saveSprings(const particles::ParticleStore& store, const PairList& pairs, const WallList& walls);
+void restoreSprings(const particles::ParticleStore& store, const SavedSprings& saved, PairList& pairs,
+                    WallList& walls);
+
+}  // namespace silodem::contact

@@ -1,0 +1,179 @@
+#pragma once
+// Force kernels, instantiated per contact law. They take the particle store and contact lists and know
+// nothing of ranks or files.
+#include <cstdint>
+#include <vector>
+
+#include "silodem/contact/contact_lists.hpp"
+#include "silodem/contact/laws.hpp"
+#include "silodem/geometry/wall.hpp"
+#include "silodem/particles/store.hpp"
+
+namespace silodem::contact {
+
+// Parameters by material pair; rows: first material, columns: second.
+struct ParamTable {
+  int columns = 0;
+  std::vector<PairParams> entries;
+  const PairParams& of(std::int32_t first, std::int32_t second) const {
+    return entries[static_cast<std::size_t>(first) * columns + second];
+  }
+};
+
+// What a force pass saw: contact count and the deepest overlap relative to the smaller radius, with
+// where it was, so that trouble can be reported by particle.
+struct ForceReport {
+  std::int64_t contacts = 0;
+  double deepestRatio = 0.0;
+  std::uint32_t deepestParticle = 0;
+  std::int64_t deepestPartner = -1;  // particle slot, or -(wall + 2) for a wall
+};
+
+// Pass 1: each candidate pair's force on its lower-id particle (and torques), spring advanced by
+// springDt (0 re-evaluates forces without advancing the history, e.g. after a stage action).
+template <class Law>
+void computePairForces(const particles::ParticleStore& s, PairList& pairs, const ParamTable& table,
+                       double springDt, ForceReport& report) {
+  using Normal = typename Law::Normal;
+  using Tangential = typename Law::Tangential;
+  const std::size_t count = pairs.size();
+  for (std::size_t p = 0; p < count; ++p) {
+    const std::uint32_t i = pairs.a[p], j = pairs.b[p];
+    const Vec3 d = s.position[j] - s.position[i];
+    const double ri = s.radius[i], rj = s.radius[j];
+    const double sumR = ri + rj;
+    const double dist2 = d.squaredNorm();
+    if (dist2 >= sumR * sumR) {
+      pairs.force[p].setZero();
+      if constexpr (Law::needsRotation) {
+        pairs.torqueA[p].setZero();
+        pairs.torqueB[p].setZero();
+      }
+      if constexpr (Law::hasHistory) pairs.spring[p].setZero();  // the contact ended: drop its spring
+      continue;
+    }
+    const double dist = std::sqrt(dist2);
+    const Vec3 n = d / dist;  // from i to j
+    const double overlap = sumR - dist;
+    const PairParams& params = table.of(s.material[i], s.material[j]);
+    Vec3 relative = s.velocity[j] - s.velocity[i];
+    // Lever arms to the contact point, la + lb = dist, so angular momentum is conserved exactly.
+    const double la = ri - 0.5 * overlap, lb = rj - 0.5 * overlap;
+    if constexpr (Law::needsRotation)
+      relative -= s.angularVelocity[j].cross(lb * n) + s.angularVelocity[i].cross(la * n);
+    const double normalSpeed = relative.dot(n);
+    const double normalForce = Normal::force(params, overlap, -normalSpeed, ri * rj / sumR);
+    Vec3 f = -normalForce * n;
+    if constexpr (Law::hasHistory) {
+      const Vec3 slip = relative - normalSpeed * n;
+      const Vec3 ft = Tangential::force(params, n, slip, normalForce, springDt, pairs.spring[p]);
+      f += ft;
+      const Vec3 arm = n.cross(ft);
+      pairs.torqueA[p] = la * arm;
+      pairs.torqueB[p] = lb * arm;
+    }
+    pairs.force[p] = f;
+    ++report.contacts;
+    const double ratio = overlap / std::min(ri, rj);
+    if (ratio > report.deepestRatio) {
+      report.deepestRatio = ratio;
+      report.deepestParticle = i;
+      report.deepestPartner = j;
+    }
+  }
+}
+
+// Pass 2, per particle: the sum of its pair forces in partner-id order, then its wall contacts in wall
+// order (the canonical order: the same bits whatever the traversal). A sphere touching an edge or
+// vertex that several walls share gets one contact: a contact is dropped when its point lies on another
+// touching wall that is nearer (or as near and earlier in the list).
+template <class Law>
+void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& walls,
+                  const std::vector<geometry::Wall>& geometry, const ParamTable& wallTable, double springDt,
+                  std::vector<Vec3>& wallForce, ForceReport& report) {
+  using Normal = typename Law::Normal;
+  using Tangential = typename Law::Tangential;
+  constexpr int maxWallContacts = 32;
+  struct Touch {
+    std::uint32_t slot;
+    geometry::ClosestPoint closest;
+    double distance;
+  };
+  Touch touches[maxWallContacts];
+  for (auto& w : wallForce) w.setZero();
+  const std::size_t count = s.size();
+  for (std::size_t i = 0; i < count; ++i) {
+    Vec3 f = Vec3::Zero();
+    Vec3 torque = Vec3::Zero();
+    for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1]; ++k) {
+      const std::uint32_t e = pairs.entries[k];
+      const std::uint32_t p = e >> 1;
+      if (e & 1u) {
+        f -= pairs.force[p];
+        if constexpr (Law::needsRotation) torque += pairs.torqueB[p];
+      } else {
+        f += pairs.force[p];
+        if constexpr (Law::needsRotation) torque += pairs.torqueA[p];
+      }
+    }
+    const std::uint32_t wallBegin = walls.start[i], wallEnd = walls.start[i + 1];
+    if (wallBegin != wallEnd) {
+      const Vec3& x = s.position[i];
+      const double r = s.radius[i];
+      int touching = 0;
+      for (std::uint32_t k = wallBegin; k < wallEnd && touching < maxWallContacts; ++k) {
+        const auto closest = geometry[walls.wall[k]].closestPoint(x);
+        const double d2 = (closest.point - x).squaredNorm();
+        if (closest.signedHeight > 0.0 && d2 < r * r)
+          touches[touching++] = {k, closest, std::sqrt(d2)};
+        else if constexpr (Law::hasHistory)
+          walls.spring[k].setZero();
+      }
+      const double tolerance = 1e-9 * r;
+      for (int t = 0; t < touching; ++t) {
+        const Touch& c = touches[t];
+        bool duplicate = false;
+        if (touching > 1)
+          for (int u = 0; u < touching && !duplicate; ++u) {
+            if (u == t) continue;
+            const Touch& o = touches[u];
+            const bool nearer = o.distance < c.distance - tolerance ||
+                                (o.distance <= c.distance + tolerance && u < t);
+            duplicate = nearer && geometry[walls.wall[o.slot]].contains(c.closest.point, tolerance);
+          }
+        if (duplicate) {
+          if constexpr (Law::hasHistory) walls.spring[c.slot].setZero();
+          continue;
+        }
+        const std::uint32_t w = walls.wall[c.slot];
+        const Vec3 n = (c.closest.point - x) / c.distance;  // from the centre towards the wall
+        const double overlap = r - c.distance;
+        const PairParams& params = wallTable.of(s.material[i], geometry[w].material());
+        Vec3 relative = -s.velocity[i];  // the wall's contact point relative to the particle's
+        if constexpr (Law::needsRotation) relative -= s.angularVelocity[i].cross(c.distance * n);
+        const double normalSpeed = relative.dot(n);
+        const double normalForce = Normal::force(params, overlap, -normalSpeed, r);
+        Vec3 fw = -normalForce * n;
+        if constexpr (Law::hasHistory) {
+          const Vec3 slip = relative - normalSpeed * n;
+          const Vec3 ft = Tangential::force(params, n, slip, normalForce, springDt, walls.spring[c.slot]);
+          fw += ft;
+          torque += c.distance * n.cross(ft);
+        }
+        f += fw;
+        wallForce[w] -= fw;
+        ++report.contacts;
+        const double ratio = overlap / r;
+        if (ratio > report.deepestRatio) {
+          report.deepestRatio = ratio;
+          report.deepestParticle = static_cast<std::uint32_t>(i);
+          report.deepestPartner = -static_cast<std::int64_t>(w) - 2;
+        }
+      }
+    }
+    s.force[i] = f;
+    if constexpr (Law::needsRotation) s.torque[i] = torque;
+  }
+}
+
+}  // namespace silodem::contact

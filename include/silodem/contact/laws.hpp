@@ -1,0 +1,103 @@
+#pragma once
+// Contact laws as compositions of small parts, chosen once per scene (see compositions.hpp).
+// Each part states at compile time what it needs; the kernels use `if constexpr` on those traits, so a
+// scene pays for no effect it does not call for.
+#include <algorithm>
+#include <cmath>
+#include <concepts>
+
+#include "silodem/core/vec3.hpp"
+
+namespace silodem::contact {
+
+// Parameters of one pair of materials, resolved at set-up.
+struct PairParams {
+  double stiffness = 0.0;            // hertz, hkk: 4/3 E* [Pa] (kn = stiffness √R*); linear: kn [N/m]
+  double normalDamping = 0.0;        // hkk: γn [kg m^-1/2 s^-1]; linear: γn [kg/s]
+  double tangentialStiffness = 0.0;  // kt [N/m]
+  double tangentialDamping = 0.0;    // γt [kg/s]
+  double friction = 0.0;             // μ
+};
+
+// Normal parts: the magnitude of the repulsive normal force, never attractive.
+// overlapRate = dξ/dt > 0 while approaching.
+template <class T>
+concept NormalPart = requires(const PairParams& p, double overlap, double overlapRate, double reducedRadius) {
+  { T::force(p, overlap, overlapRate, reducedRadius) } -> std::same_as<double>;
+};
+
+// Hertz–Kuwabara–Kono: F = kn ξ^{3/2} + γn ξ^{1/2} ξ̇ (Kuwabara & Kono 1987; Brilliantov et al. 1996).
+struct HkkNormal {
+  static constexpr const char* name = "hkk";
+  static double force(const PairParams& p, double overlap, double overlapRate, double reducedRadius) {
+    const double root = std::sqrt(overlap);
+    return std::max(0.0, root * (p.stiffness * std::sqrt(reducedRadius) * overlap + p.normalDamping * overlapRate));
+  }
+};
+
+// Hertz (1882): F = 4/3 E* √R* ξ^{3/2}, elastic.
+struct HertzNormal {
+  static constexpr const char* name = "hertz";
+  static double force(const PairParams& p, double overlap, double, double reducedRadius) {
+    return p.stiffness * std::sqrt(reducedRadius * overlap) * overlap;
+  }
+};
+
+// Linear spring–dashpot (Cundall & Strack 1979): F = kn ξ + γn ξ̇, clipped at 0.
+struct LinearNormal {
+  static constexpr const char* name = "linear";
+  static double force(const PairParams& p, double overlap, double overlapRate, double) {
+    return std::max(0.0, p.stiffness * overlap + p.normalDamping * overlapRate);
+  }
+};
+
+// Tangential parts. `slip` is the tangential velocity of the partner relative to this body at the
+// contact point; the returned force acts on this body.
+template <class T>
+concept TangentialPart = requires {
+  { T::hasHistory } -> std::convertible_to<bool>;
+  { T::needsRotation } -> std::convertible_to<bool>;
+};
+
+struct NoTangential {
+  static constexpr const char* name = "none";
+  static constexpr bool hasHistory = false;
+  static constexpr bool needsRotation = false;
+};
+
+// Cundall & Strack (1979) spring with viscous damping and a Coulomb cap. The spring ζ holds the
+// tangential displacement since first touch; each step it is first turned into the current tangent
+// plane (keeping its length, as in LIGGGHTS' tangential history model), then advanced by slip·dt.
+// When |kt ζ + γt vt| exceeds μ Fn the force is scaled to μ Fn and ζ cut back to match.
+struct CundallTangential {
+  static constexpr const char* name = "cundall";
+  static constexpr bool hasHistory = true;
+  static constexpr bool needsRotation = true;
+
+  static Vec3 force(const PairParams& p, const Vec3& normal, const Vec3& slip, double normalForce,
+                    double springDt, Vec3& spring) {
+    const double length2 = spring.squaredNorm();
+    Vec3 turned = spring - spring.dot(normal) * normal;
+    const double turned2 = turned.squaredNorm();
+    if (turned2 > 0.0) turned *= std::sqrt(length2 / turned2);
+    spring = turned + slip * springDt;
+    Vec3 f = p.tangentialStiffness * spring + p.tangentialDamping * slip;
+    const double limit = p.friction * normalForce;
+    const double f2 = f.squaredNorm();
+    if (f2 > limit * limit) {
+      f *= limit / std::sqrt(f2);
+      spring = (f - p.tangentialDamping * slip) / p.tangentialStiffness;
+    }
+    return f;
+  }
+};
+
+template <NormalPart N, TangentialPart T>
+struct Law {
+  using Normal = N;
+  using Tangential = T;
+  static constexpr bool hasHistory = T::hasHistory;
+  static constexpr bool needsRotation = T::needsRotation;
+};
+
+}  // namespace silodem::contact

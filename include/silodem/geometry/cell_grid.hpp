@@ -1,0 +1,68 @@
+#pragma once
+// Link cells: a uniform grid with cell edge >= the neighbour cut-off, so that every pair closer than
+// the cut-off sits in the same or adjacent cells (Allen & Tildesley, Computer Simulation of Liquids,
+// 5.3). A margin layer of cells around the domain holds particles that have just left it.
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "silodem/core/vec3.hpp"
+
+namespace silodem::geometry {
+
+class CellGrid {
+ public:
+  CellGrid() = default;
+  CellGrid(const Vec3& domainMin, const Vec3& domainMax, double minimumEdge);
+
+  const std::array<int, 3>& dims() const { return dims_; }
+  const Vec3& edge() const { return edge_; }
+  const Vec3& origin() const { return origin_; }
+  std::size_t cellCount() const { return static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2]; }
+  double smallestEdge() const { return edge_.minCoeff(); }
+
+  // Points outside the grid are clamped into its border cells: clamping keeps neighbours adjacent.
+  std::array<int, 3> cellCoordinates(const Vec3& p) const {
+    std::array<int, 3> c;
+    for (int k = 0; k < 3; ++k) {
+      const int i = static_cast<int>((p[k] - origin_[k]) * inverseEdge_[k]);
+      c[k] = i < 0 ? 0 : (i >= dims_[k] ? dims_[k] - 1 : i);
+    }
+    return c;
+  }
+  std::uint32_t cellIndex(const std::array<int, 3>& c) const {
+    return static_cast<std::uint32_t>((c[2] * dims_[1] + c[1]) * dims_[0] + c[0]);
+  }
+  std::uint32_t cellOf(const Vec3& p) const { return cellIndex(cellCoordinates(p)); }
+
+  // Sorts the positions by cell (by index within a cell): afterwards order() lists particle indices
+  // cell by cell, occupied() the non-empty cells, and range(c) cell c's part of order(). The work is
+  // O(N) (O(N log N) on grids much larger than N), never O(cells), so sparse domains stay cheap.
+  void bin(std::span<const Vec3> positions);
+  const std::vector<std::uint32_t>& order() const { return order_; }
+  struct Occupied {
+    std::uint32_t cell, begin, end;
+  };
+  const std::vector<Occupied>& occupied() const { return occupied_; }
+  struct Range {
+    std::uint32_t begin = 0, end = 0;
+  };
+  Range range(std::uint32_t cell) const {
+    const std::uint32_t k = slotOfCell_[cell];
+    return k == empty ? Range{} : Range{occupied_[k].begin, occupied_[k].end};
+  }
+
+ private:
+  std::array<int, 3> dims_{1, 1, 1};
+  Vec3 origin_ = Vec3::Zero();
+  Vec3 edge_ = Vec3::Ones();
+  Vec3 inverseEdge_ = Vec3::Ones();
+  static constexpr std::uint32_t empty = ~std::uint32_t{0};
+  std::vector<std::uint32_t> order_;
+  std::vector<Occupied> occupied_;
+  std::vector<std::uint32_t> slotOfCell_;  // index into occupied_, or empty
+  std::vector<std::uint64_t> keys_;        // cell << 32 | particle, scratch
+};
+
+}  // namespace silodem::geometry

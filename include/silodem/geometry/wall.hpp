@@ -1,0 +1,47 @@
+#pragma once
+// Walls: fixed convex planar polygons of 3 or 4 vertices, active on the side their right-hand-rule
+// normal points to.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "silodem/core/vec3.hpp"
+
+namespace silodem::geometry {
+
+enum class Feature : std::uint8_t { Face, Edge, Vertex };
+
+struct ClosestPoint {
+  Vec3 point;
+  Feature feature;
+  double signedHeight;  // of the query point above the wall's plane (> 0 on the active side)
+};
+
+class Wall {
+ public:
+  Wall(std::vector<Vec3> vertices, std::int32_t material, bool active);
+
+  const std::vector<Vec3>& vertices() const { return vertices_; }
+  const Vec3& normal() const { return normal_; }
+  std::int32_t material() const { return material_; }
+  bool active() const { return active_; }
+  void setActive(bool active) { active_ = active; }
+  Vec3 boundsMin() const;
+  Vec3 boundsMax() const;
+
+  // Closest point of the polygon to p (Ericson, Real-Time Collision Detection, 5.1: project onto the
+  // plane; outside an edge's half-plane, clamp onto the nearest edge segment).
+  ClosestPoint closestPoint(const Vec3& p) const;
+  // True when q lies on the polygon (within tol of its plane and inside all edges).
+  bool contains(const Vec3& q, double tol) const;
+
+ private:
+  std::vector<Vec3> vertices_;
+  std::vector<Vec3> edgeInward_;  // in-plane unit normals of the edges, pointing inside
+  Vec3 normal_;
+  std::int32_t material_;
+  bool active_;
+};
+
+}  // namespace silodem::geometry

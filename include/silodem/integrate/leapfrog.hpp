@@ -1,0 +1,57 @@
+#pragma once
+// Leapfrog (central differences) in its kick–drift–kick form (Verlet 1967; Allen & Tildesley 3.2):
+//   v(n+½) = v(n) + a(n) dt/2,  x(n+1) = x(n) + v(n+½) dt,  forces at x(n+1),  v(n+1) = v(n+½) + a(n+1) dt/2.
+// Velocity-dependent forces (damping, tangential slip) at step n+1 see v(n+½) and ω(n+½), the
+// central-difference velocity over the step that produced x(n+1). Stored velocities are v(n): a
+// snapshot's velocity is at the snapshot's time.
+#include <cmath>
+#include <cstdint>
+
+#include "silodem/core/vec3.hpp"
+#include "silodem/particles/store.hpp"
+
+namespace silodem::integrate {
+
+struct DriftReport {
+  double largestStep2 = 0.0;          // m², largest squared displacement this step
+  std::uint32_t largestStepParticle = 0;
+  double largestSinceRebuild2 = 0.0;  // m², for the neighbour-list skin criterion
+  bool anyOutside = false;            // some centre left the domain box
+};
+
+template <bool rotates>
+DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double dt, const Vec3& domainMin,
+                      const Vec3& domainMax) {
+  DriftReport report;
+  const double half = 0.5 * dt;
+  const std::size_t count = s.size();
+  for (std::size_t i = 0; i < count; ++i) {
+    s.velocity[i] += half * (s.force[i] * s.inverseMass[i] + gravity);
+    if constexpr (rotates) s.angularVelocity[i] += half * s.inverseInertia[i] * s.torque[i];
+    const Vec3 step = dt * s.velocity[i];
+    s.position[i] += step;
+    const double step2 = step.squaredNorm();
+    // Written so that a NaN also counts as the largest step.
+    if (!(step2 <= report.largestStep2)) {
+      report.largestStep2 = step2;
+      report.largestStepParticle = static_cast<std::uint32_t>(i);
+    }
+    const double moved2 = (s.position[i] - s.positionAtRebuild[i]).squaredNorm();
+    report.largestSinceRebuild2 = std::max(report.largestSinceRebuild2, moved2);
+    report.anyOutside |= !((s.position[i].array() >= domainMin.array()).all() &&
+                           (s.position[i].array() <= domainMax.array()).all());
+  }
+  return report;
+}
+
+template <bool rotates>
+void kick(particles::ParticleStore& s, const Vec3& gravity, double dt) {
+  const double half = 0.5 * dt;
+  const std::size_t count = s.size();
+  for (std::size_t i = 0; i < count; ++i) {
+    s.velocity[i] += half * (s.force[i] * s.inverseMass[i] + gravity);
+    if constexpr (rotates) s.angularVelocity[i] += half * s.inverseInertia[i] * s.torque[i];
+  }
+}
+
+}  // namespace silodem::integrate

@@ -1,0 +1,35 @@
+#pragma once
+// The one door to MPI for the rest of silodem: rank, size and the few reductions a run needs.
+#include <cstdint>
+#include <span>
+
+namespace silodem::parallel {
+
+// Initialises MPI for the life of the program (MPI_Init / MPI_Finalize).
+class Environment {
+ public:
+  Environment(int* argc, char*** argv);
+  ~Environment();
+  Environment(const Environment&) = delete;
+  Environment& operator=(const Environment&) = delete;
+};
+
+class Context {
+ public:
+  Context();  // MPI_COMM_WORLD
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  bool isRoot() const { return rank_ == 0; }
+
+  std::int64_t sum(std::int64_t value) const;
+  double max(double value) const;
+  // Sums each element across ranks in rank order, so the result does not depend on timing.
+  void sumInPlace(std::span<double> values) const;
+  void barrier() const;
+
+ private:
+  int rank_ = 0;
+  int size_ = 1;
+};
+
+}  // namespace silodem::parallel

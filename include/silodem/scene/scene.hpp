@@ -1,0 +1,134 @@
+#pragma once
+// A scene as plain data: what the TOML file says, validated, with names resolved to indices.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "silodem/core/error.hpp"
+#include "silodem/core/vec3.hpp"
+
+namespace silodem::scene {
+
+struct Box {
+  Vec3 min = Vec3::Zero();
+  Vec3 max = Vec3::Zero();
+  bool contains(const Vec3& p) const { return (p.array() >= min.array()).all() && (p.array() <= max.array()).all(); }
+};
+
+struct Simulation {
+  double dt = 0.0;                  // s
+  Vec3 gravity = Vec3::Zero();      // m/s²
+  Box domain;                       // m; particles leaving it are removed
+  std::uint64_t seed = 1;
+  double skin = -1.0;               // m, extra neighbour-list distance; < 0: 0.1 × largest diameter
+  SourceLocation where;
+};
+
+struct Output {
+  std::string file;                 // empty: no output file
+  double snapshotEvery = 0.0;       // s of simulated time; 0: only at start and end
+  double seriesEvery = 0.0;         // s of simulated time; 0: only at start and end
+  SourceLocation where;
+};
+
+struct Material {
+  std::string name;
+  double density = 0.0;             // kg/m³
+  double youngsModulus = 0.0;       // Pa
+  double poissonRatio = 0.0;
+  SourceLocation where;
+};
+
+enum class NormalLaw { Hkk, Hertz, Linear };
+enum class TangentialLaw { None, Cundall };
+
+struct Contact {
+  int materialA = 0, materialB = 0;  // indices into Scene::materials
+  NormalLaw normal = NormalLaw::Hkk;
+  double normalDamping = 0.0;        // hkk: γn [kg m^-1/2 s^-1]; linear: γn [kg/s]
+  double normalStiffness = 0.0;      // linear only [N/m]
+  TangentialLaw tangential = TangentialLaw::None;
+  double tangentialStiffness = 0.0;  // kt [N/m]
+  double tangentialDamping = 0.0;    // γt [kg/s]
+  double friction = 0.0;             // Coulomb μ
+  SourceLocation where;
+};
+
+struct Wall {
+  std::string name;
+  int material = 0;
+  std::vector<Vec3> vertices;        // 3 or 4, planar, convex; active side by the right-hand rule
+  bool active = true;
+  SourceLocation where;
+};
+
+struct ParticleInit {
+  Vec3 position = Vec3::Zero();
+  Vec3 velocity = Vec3::Zero();
+  Vec3 angularVelocity = Vec3::Zero();
+  double radius = 0.0;
+  int material = 0;
+  SourceLocation where;              // the particle's table in the scene file
+};
+
+// Sites at min + (i + ½) spacing inside the box.
+struct LatticeFill {
+  Box box;
+  double spacing = 0.0;
+  double radius = 0.0;
+  int material = 0;
+  Vec3 velocity = Vec3::Zero();
+  double velocitySpread = 0.0;       // m/s, uniform in ±spread per component
+  double jitter = 0.0;               // m, uniform offset in ±jitter per component
+  SourceLocation where;              // the create table in the scene file
+};
+
+// Non-overlapping random positions (centres inside the box), radius uniform in [radiusMin, radiusMax].
+struct RandomFill {
+  Box box;
+  std::int64_t count = 0;
+  double radiusMin = 0.0, radiusMax = 0.0;
+  int material = 0;
+  Vec3 velocity = Vec3::Zero();
+  SourceLocation where;              // the create table in the scene file
+};
+
+struct CreateAction {
+  std::variant<std::vector<ParticleInit>, LatticeFill, RandomFill> what;
+};
+struct RemoveAction {
+  Box region;
+};
+struct SwitchWallsAction {
+  std::vector<int> walls;            // indices into Scene::walls
+  bool activate = true;
+};
+struct RunAction {
+  double duration = 0.0;             // s
+};
+
+struct Stage {
+  std::variant<CreateAction, RemoveAction, SwitchWallsAction, RunAction> action;
+  SourceLocation where;
+};
+
+struct Scene {
+  std::string path;
+  Simulation simulation;
+  Output output;
+  std::vector<Material> materials;
+  std::vector<Contact> contacts;
+  std::vector<Wall> walls;
+  std::vector<Stage> stages;
+
+  // The contact law for a pair of materials, or nullptr when the scene defines none.
+  const Contact* contactBetween(int a, int b) const {
+    for (const auto& c : contacts)
+      if ((c.materialA == a && c.materialB == b) || (c.materialA == b && c.materialB == a)) return &c;
+    return nullptr;
+  }
+};
+
+}  // namespace silodem::scene

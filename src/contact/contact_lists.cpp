@@ -1,0 +1,170 @@
+#include "silodem/contact/contact_lists.hpp"
+
+#include <algorithm>
+#include <tuple>
+
+namespace silodem::contact {
+
+namespace {
+
+void addPair(const particles::ParticleStore& s, std::uint32_t i, std::uint32_t j, double skin, PairList& pairs) {
+  const double reach = s.radius[i] + s.radius[j] + skin;
+  if ((s.position[i] - s.position[j]).squaredNorm() >= reach * reach) return;
+  if (s.id[i] < s.id[j]) {
+    pairs.a.push_back(i);
+    pairs.b.push_back(j);
+  } else {
+    pairs.a.push_back(j);
+    pairs.b.push_back(i);
+  }
+}
+
+}  // namespace
+
+void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& grid, double skin, PairList& pairs) {
+  pairs.a.clear();
+  pairs.b.clear();
+  const auto& dims = grid.dims();
+  const auto& order = grid.order();
+  // Half stencil: the cell itself and 13 of its 26 neighbours, so each pair is seen once.
+  static constexpr int stencil[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0},  {-1, -1, 1},
+                                         {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1},  {1, 0, 1},
+                                         {-1, 1, 1}, {0, 1, 1},  {1, 1, 1}};
+  for (const auto& cell : grid.occupied()) {
+    const int x = static_cast<int>(cell.cell % dims[0]);
+    const int y = static_cast<int>(cell.cell / dims[0] % dims[1]);
+    const int z = static_cast<int>(cell.cell / dims[0] / dims[1]);
+    for (std::uint32_t p = cell.begin; p < cell.end; ++p) {
+      const std::uint32_t i = order[p];
+      for (std::uint32_t q = p + 1; q < cell.end; ++q) addPair(s, i, order[q], skin, pairs);
+    }
+    for (const auto& d : stencil) {
+      const int nx = x + d[0], ny = y + d[1], nz = z + d[2];
+      if (nx < 0 || ny < 0 || nz < 0 || nx >= dims[0] || ny >= dims[1] || nz >= dims[2]) continue;
+      const auto other = grid.range(grid.cellIndex({nx, ny, nz}));
+      for (std::uint32_t p = cell.begin; p < cell.end; ++p)
+        for (std::uint32_t q = other.begin; q < other.end; ++q) addPair(s, order[p], order[q], skin, pairs);
+    }
+  }
+
+  // Per-particle entries sorted by partner id.
+  const std::size_t n = s.size();
+  pairs.start.assign(n + 1, 0);
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    ++pairs.start[pairs.a[p] + 1];
+    ++pairs.start[pairs.b[p] + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) pairs.start[i + 1] += pairs.start[i];
+  pairs.entries.resize(pairs.start[n]);
+  std::vector<std::uint32_t> fill(pairs.start.begin(), pairs.start.end() - 1);
+  for (std::uint32_t p = 0; p < pairs.size(); ++p) {
+    pairs.entries[fill[pairs.a[p]]++] = p << 1;
+    pairs.entries[fill[pairs.b[p]]++] = (p << 1) | 1u;
+  }
+  auto partner = [&](std::uint32_t entry) {
+    const std::uint32_t p = entry >> 1;
+    return s.id[(entry & 1u) ? pairs.a[p] : pairs.b[p]];
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    std::sort(pairs.entries.begin() + pairs.start[i], pairs.entries.begin() + pairs.start[i + 1],
+              [&](std::uint32_t l, std::uint32_t r) { return partner(l) < partner(r); });
+
+  pairs.force.assign(pairs.size(), Vec3::Zero());
+  if (s.rotates) {
+    pairs.torqueA.assign(pairs.size(), Vec3::Zero());
+    pairs.torqueB.assign(pairs.size(), Vec3::Zero());
+  }
+}
+
+void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& grid,
+                   const std::vector<geometry::Wall>& walls, double skin, WallList& list) {
+  const std::size_t n = s.size();
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> found;  // (particle, wall)
+  double maxRadius = 0.0;
+  for (double r : s.radius) maxRadius = std::max(maxRadius, r);
+  const auto& order = grid.order();
+  auto consider = [&](std::uint32_t begin, std::uint32_t end, std::uint32_t w) {
+    for (std::uint32_t p = begin; p < end; ++p) {
+      const std::uint32_t i = order[p];
+      const auto closest = walls[w].closestPoint(s.position[i]);
+      const double limit = s.radius[i] + skin;
+      // A centre slightly behind the plane may come back within the skin; farther is inactive.
+      if (closest.signedHeight > -skin && (closest.point - s.position[i]).squaredNorm() < limit * limit)
+        found.emplace_back(i, w);
+    }
+  };
+  for (std::uint32_t w = 0; w < walls.size(); ++w) {
+    const auto& wall = walls[w];
+    if (!wall.active()) continue;
+    const Vec3 reach = Vec3::Constant(maxRadius + skin);
+    const auto lo = grid.cellCoordinates(wall.boundsMin() - reach);
+    const auto hi = grid.cellCoordinates(wall.boundsMax() + reach);
+    const std::size_t boxCells = static_cast<std::size_t>(hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1);
+    if (boxCells <= grid.occupied().size()) {
+      for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y)
+          for (int x = lo[0]; x <= hi[0]; ++x) {
+            const auto r = grid.range(grid.cellIndex({x, y, z}));
+            consider(r.begin, r.end, w);
+          }
+    } else {  // a wall spanning more cells than are occupied: visit the occupied ones inside its box
+      const auto& dims = grid.dims();
+      for (const auto& cell : grid.occupied()) {
+        const int x = static_cast<int>(cell.cell % dims[0]);
+        const int y = static_cast<int>(cell.cell / dims[0] % dims[1]);
+        const int z = static_cast<int>(cell.cell / dims[0] / dims[1]);
+        if (x >= lo[0] && x <= hi[0] && y >= lo[1] && y <= hi[1] && z >= lo[2] && z <= hi[2])
+          consider(cell.begin, cell.end, w);
+      }
+    }
+  }
+  std::sort(found.begin(), found.end());
+  list.start.assign(n + 1, 0);
+  list.wall.resize(found.size());
+  for (std::size_t k = 0; k < found.size(); ++k) {
+    ++list.start[found[k].first + 1];
+    list.wall[k] = found[k].second;
+  }
+  for (std::size_t i = 0; i < n; ++i) list.start[i + 1] += list.start[i];
+}
+
+SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pairs, const WallList& walls) {
+  SavedSprings saved;
+  for (std::size_t p = 0; p < pairs.spring.size(); ++p)
+    if (!pairs.spring[p].isZero(0.0)) saved.pairs.push_back({s.id[pairs.a[p]], s.id[pairs.b[p]], pairs.spring[p]});
+  for (std::size_t i = 0; i + 1 < walls.start.size(); ++i)
+    for (std::uint32_t k = walls.start[i]; k < walls.start[i + 1]; ++k)
+      if (k < walls.spring.size() && !walls.spring[k].isZero(0.0))
+        saved.walls.push_back({s.id[i], walls.wall[k], walls.spring[k]});
+  auto pairKey = [](const SavedSprings::PairSpring& x) { return std::tie(x.a, x.b); };
+  auto wallKey = [](const SavedSprings::WallSpring& x) { return std::tie(x.particle, x.wall); };
+  std::sort(saved.pairs.begin(), saved.pairs.end(), [&](auto& l, auto& r) { return pairKey(l) < pairKey(r); });
+  std::sort(saved.walls.begin(), saved.walls.end(), [&](auto& l, auto& r) { return wallKey(l) < wallKey(r); });
+  return saved;
+}
+
+void restoreSprings(const particles::ParticleStore& s, const SavedSprings& saved, PairList& pairs, WallList& walls) {
+  pairs.spring.assign(pairs.size(), Vec3::Zero());
+  walls.spring.assign(walls.wall.size(), Vec3::Zero());
+  if (!saved.pairs.empty())
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+      const ParticleId ia = s.id[pairs.a[p]], ib = s.id[pairs.b[p]];
+      auto it = std::lower_bound(saved.pairs.begin(), saved.pairs.end(), std::make_pair(ia, ib),
+                                 [](const SavedSprings::PairSpring& x, const std::pair<ParticleId, ParticleId>& key) {
+                                   return std::tie(x.a, x.b) < std::tie(key.first, key.second);
+                                 });
+      if (it != saved.pairs.end() && it->a == ia && it->b == ib) pairs.spring[p] = it->spring;
+    }
+  if (!saved.walls.empty())
+    for (std::size_t i = 0; i + 1 < walls.start.size(); ++i)
+      for (std::uint32_t k = walls.start[i]; k < walls.start[i + 1]; ++k) {
+        const auto key = std::make_pair(s.id[i], walls.wall[k]);
+        auto it = std::lower_bound(saved.walls.begin(), saved.walls.end(), key,
+                                   [](const SavedSprings::WallSpring& x, const std::pair<ParticleId, std::uint32_t>& k2) {
+                                     return std::tie(x.particle, x.wall) < std::tie(k2.first, k2.second);
+                                   });
+        if (it != saved.walls.end() && it->particle == key.first && it->wall == key.second) walls.spring[k] = it->spring;
+      }
+}
+
+}  // namespace silodem::contact

@@ -1,0 +1,68 @@
+#include "silodem/geometry/wall.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace silodem::geometry {
+
+Wall::Wall(std::vector<Vec3> vertices, std::int32_t material, bool active)
+    : vertices_(std::move(vertices)), material_(material), active_(active) {
+  // Newell's method: robust for any planar polygon, orientation by the right-hand rule.
+  Vec3 n = Vec3::Zero();
+  const std::size_t count = vertices_.size();
+  for (std::size_t k = 0; k < count; ++k) n += vertices_[k].cross(vertices_[(k + 1) % count]);
+  normal_ = n.normalized();
+  for (std::size_t k = 0; k < count; ++k) {
+    const Vec3 edge = vertices_[(k + 1) % count] - vertices_[k];
+    edgeInward_.push_back(normal_.cross(edge).normalized());
+  }
+}
+
+Vec3 Wall::boundsMin() const {
+  Vec3 lo = vertices_[0];
+  for (const auto& v : vertices_) lo = lo.cwiseMin(v);
+  return lo;
+}
+
+Vec3 Wall::boundsMax() const {
+  Vec3 hi = vertices_[0];
+  for (const auto& v : vertices_) hi = hi.cwiseMax(v);
+  return hi;
+}
+
+ClosestPoint Wall::closestPoint(const Vec3& p) const {
+  const double height = (p - vertices_[0]).dot(normal_);
+  const Vec3 projected = p - height * normal_;
+  const std::size_t count = vertices_.size();
+  bool inside = true;
+  for (std::size_t k = 0; k < count; ++k)
+    if ((projected - vertices_[k]).dot(edgeInward_[k]) < 0.0) inside = false;
+  if (inside) return {projected, Feature::Face, height};
+
+  double best = std::numeric_limits<double>::infinity();
+  ClosestPoint result{projected, Feature::Edge, height};
+  for (std::size_t k = 0; k < count; ++k) {
+    const Vec3& a = vertices_[k];
+    const Vec3 edge = vertices_[(k + 1) % count] - a;
+    const double s = std::clamp((p - a).dot(edge) / edge.squaredNorm(), 0.0, 1.0);
+    const Vec3 q = a + s * edge;
+    const double d2 = (p - q).squaredNorm();
+    if (d2 < best) {
+      best = d2;
+      result.point = q;
+      result.feature = (s == 0.0 || s == 1.0) ? Feature::Vertex : Feature::Edge;
+    }
+  }
+  return result;
+}
+
+bool Wall::contains(const Vec3& q, double tol) const {
+  if (std::abs((q - vertices_[0]).dot(normal_)) > tol) return false;
+  for (std::size_t k = 0; k < vertices_.size(); ++k)
+    if ((q - vertices_[k]).dot(edgeInward_[k]) < -tol) return false;
+  return true;
+}
+
+}  // namespace silodem::geometry

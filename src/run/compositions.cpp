@@ -1,0 +1,78 @@
+#include "silodem/run/compositions.hpp"
+
+#include <stdexcept>
+
+#include "silodem/contact/kernels.hpp"
+#include "silodem/integrate/leapfrog.hpp"
+
+namespace silodem::run {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::time_point from, Clock::time_point to) { return std::chrono::duration<double>(to - from).count(); }
+
+template <class Law>
+class LawStepper final : public Stepper {
+ public:
+  const char* name() const override { return name_; }
+
+  void computeForces(World& w, double springDt) const override {
+    if (w.needsRebuild) w.rebuild();
+    contact::ForceReport report;
+    contact::computePairForces<Law>(w.store, w.pairs, w.pairParams, springDt, report);
+    contact::gatherForces<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.wallParams, springDt, w.wallForce, report);
+    w.contactCount = report.contacts;
+    w.forcesStale = false;
+    if (report.deepestRatio > 1.0) w.failDeepOverlap(report);
+  }
+
+  void advance(World& w, std::int64_t steps) const override {
+    if (w.forcesStale || w.needsRebuild) computeForces(w, 0.0);
+    const double halfSkin2 = 0.25 * w.skin * w.skin;
+    for (std::int64_t n = 0; n < steps; ++n) {
+      const auto t0 = Clock::now();
+      const auto drift = integrate::kickDrift<Law::needsRotation>(w.store, w.gravity, w.dt, w.domainMin, w.domainMax);
+      ++w.step;
+      const double cell = w.grid.smallestEdge();
+      if (!(drift.largestStep2 <= cell * cell)) w.failFastParticle(drift.largestStepParticle, std::sqrt(drift.largestStep2));
+      const auto t1 = Clock::now();
+      if (drift.anyOutside || drift.largestSinceRebuild2 > halfSkin2) w.rebuild();
+      const auto t2 = Clock::now();
+      computeForces(w, w.dt);
+      const auto t3 = Clock::now();
+      integrate::kick<Law::needsRotation>(w.store, w.gravity, w.dt);
+      const auto t4 = Clock::now();
+      w.times.integrate += seconds(t0, t1) + seconds(t3, t4);
+      w.times.force += seconds(t2, t3);
+    }
+  }
+
+ private:
+  static inline const std::string nameString_ = std::string(Law::Normal::name) + "+" + Law::Tangential::name;
+  const char* name_ = nameString_.c_str();
+};
+
+}  // namespace
+
+std::unique_ptr<Stepper> makeStepper(scene::NormalLaw normal, scene::TangentialLaw tangential) {
+  using namespace contact;
+  using N = scene::NormalLaw;
+  using T = scene::TangentialLaw;
+  const bool friction = tangential == T::Cundall;
+  switch (normal) {
+    case N::Hkk:
+      return friction ? std::unique_ptr<Stepper>(new LawStepper<Law<HkkNormal, CundallTangential>>)
+                      : std::unique_ptr<Stepper>(new LawStepper<Law<HkkNormal, NoTangential>>);
+    case N::Hertz:
+      return friction ? std::unique_ptr<Stepper>(new LawStepper<Law<HertzNormal, CundallTangential>>)
+                      : std::unique_ptr<Stepper>(new LawStepper<Law<HertzNormal, NoTangential>>);
+    case N::Linear:
+      return friction ? std::unique_ptr<Stepper>(new LawStepper<Law<LinearNormal, CundallTangential>>)
+                      : std::unique_ptr<Stepper>(new LawStepper<Law<LinearNormal, NoTangential>>);
+  }
+  throw std::logic_error("unknown contact law composition");
+}
+
+}  // namespace silodem::run

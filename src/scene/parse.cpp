@@ -1,0 +1,592 @@
+#include "silodem/scene/parse.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include <Eigen/Geometry>  // cross()
+
+#include "silodem/scene/timestep.hpp"
+#include "toml_reader.hpp"
+
+namespace silodem::scene {
+namespace {
+
+using detail::formatNumber;
+using detail::formatNumberDown;
+using detail::formatVec;
+using detail::lineOf;
+using detail::quotedList;
+using detail::Source;
+using detail::TableReader;
+
+const char* const kAxis[] = {"x", "y", "z"};
+
+bool before(const SourceLocation& a, const SourceLocation& b) {
+  return a.line < b.line || (a.line == b.line && a.column < b.column);
+}
+
+const char* normalName(NormalLaw law) {
+  switch (law) {
+    case NormalLaw::Hkk: return "hkk";
+    case NormalLaw::Hertz: return "hertz";
+    case NormalLaw::Linear: return "linear";
+  }
+  return "?";
+}
+
+// A string value that must be one of `allowed`; suggests the nearest on a typo.
+std::string choiceOf(const TableReader& t, std::string_view key, const std::vector<std::string_view>& allowed,
+                     std::string_view fallback) {
+  const std::string value = fallback.empty() ? t.string(key) : t.string(key, fallback);
+  if (std::find(allowed.begin(), allowed.end(), value) != allowed.end()) return value;
+  std::string message = t.label(key) + " must be ";
+  for (std::size_t i = 0; i < allowed.size(); ++i)
+    message += (i == 0 ? "\"" : i + 1 == allowed.size() ? " or \"" : ", \"") + std::string(allowed[i]) + "\"";
+  message += ", got \"" + value + "\"";
+  const std::string suggestion = detail::closestMatch(value, allowed);
+  if (!suggestion.empty()) message += "; did you mean \"" + suggestion + "\"?";
+  t.fail(key, message);
+}
+
+class SceneParser {
+ public:
+  SceneParser(const toml::table& root, const std::string& path) : src_(path), root_(src_, root, "the scene file") {
+    scene_.path = path;
+  }
+
+  Scene parse() {
+    root_.allowOnly({"simulation", "output", "material", "contact", "wall", "stage"});
+    if (!root_.has("simulation")) src_.fail(rootWhere(), "the scene has no [simulation] table (it sets dt and domain)");
+    parseSimulation(root_.subTable("simulation", "[simulation]", ""));
+    if (root_.has("output")) parseOutput(root_.subTable("output", "[output]", ""));
+    for (const auto* t : tableArray("material")) parseMaterial(TableReader(src_, *t, "[[material]]"));
+    for (const auto* t : tableArray("contact")) parseContact(TableReader(src_, *t, "[[contact]]"));
+    for (const auto* t : tableArray("wall")) parseWall(TableReader(src_, *t, "[[wall]]"));
+    for (const auto* t : tableArray("stage")) parseStage(TableReader(src_, *t, "[[stage]]"));
+    checkContactCoverage();
+    // Last, so that every other problem is reported first with its own location.
+    checkTimeStep();
+    return std::move(scene_);
+  }
+
+ private:
+  SourceLocation rootWhere() const {
+    SourceLocation w = root_.where();
+    if (w.line == 0) w.line = w.column = 1;
+    return w;
+  }
+
+  // [[name]] (or name = [ {...}, ... ]): an array whose elements are all tables.
+  std::vector<const toml::table*> tableArray(std::string_view key) const {
+    std::vector<const toml::table*> out;
+    const auto* n = root_.find(key);
+    if (!n) return out;
+    const auto* arr = n->as_array();
+    if (!arr)
+      src_.fail(src_.at(*n), std::string(key) + " must be an array of tables ([[" + std::string(key) + "]]), got " +
+                                 detail::typeName(*n));
+    for (const auto& e : *arr) {
+      const auto* t = e.as_table();
+      if (!t)
+        src_.fail(src_.at(e), "each " + std::string(key) + " must be a table ([[" + std::string(key) + "]]), got " +
+                                  detail::typeName(e));
+      out.push_back(t);
+    }
+    return out;
+  }
+
+  // --- boxes -------------------------------------------------------------------------------------
+
+  Box readBox(const TableReader& t) const {
+    Box b;
+    b.min = t.vec3("min", "m");
+    b.max = t.vec3("max", "m");
+    for (int i = 0; i < 3; ++i)
+      if (!(b.min[i] < b.max[i]))
+        t.fail("max", t.label("max") + " must be greater than " + t.label("min") + " in x, y and z; got " +
+                          t.label("min") + "." + kAxis[i] + " = " + formatNumber(b.min[i], 6) + " >= " + t.label("max") +
+                          "." + kAxis[i] + " = " + formatNumber(b.max[i], 6));
+    return b;
+  }
+
+  std::string domainText() const {
+    return formatVec(scene_.simulation.domain.min) + " to " + formatVec(scene_.simulation.domain.max);
+  }
+
+  void requireInsideDomain(const Box& b, const SourceLocation& where, const std::string& what) const {
+    const Box& d = scene_.simulation.domain;
+    for (int i = 0; i < 3; ++i) {
+      if (b.min[i] < d.min[i])
+        src_.fail(where, what + " is not inside the domain: min." + kAxis[i] + " = " + formatNumber(b.min[i], 6) +
+                             " m < domain min." + kAxis[i] + " = " + formatNumber(d.min[i], 6) + " m (domain " +
+                             domainText() + ")");
+      if (b.max[i] > d.max[i])
+        src_.fail(where, what + " is not inside the domain: max." + kAxis[i] + " = " + formatNumber(b.max[i], 6) +
+                             " m > domain max." + kAxis[i] + " = " + formatNumber(d.max[i], 6) + " m (domain " +
+                             domainText() + ")");
+    }
+  }
+
+  // --- sections ----------------------------------------------------------------------------------
+
+  void parseSimulation(const TableReader& t) {
+    t.allowOnly({"dt", "gravity", "domain", "seed", "skin"});
+    Simulation& s = scene_.simulation;
+    s.where = t.where();
+    s.dt = t.number("dt", "s");
+    dtWhere_ = t.whereValue("dt");
+    if (!(s.dt > 0)) t.fail("dt", "dt must be > 0 s, got " + formatNumber(s.dt, 6));
+    s.gravity = t.vec3("gravity", "m/s²", Vec3::Zero());
+    const TableReader domain = t.subTable("domain", "domain", "domain.");
+    domain.allowOnly({"min", "max"});
+    s.domain = readBox(domain);
+    const std::int64_t seed = t.integer("seed", 1);
+    if (seed < 0) t.fail("seed", "seed must be >= 0, got " + std::to_string(seed));
+    s.seed = static_cast<std::uint64_t>(seed);
+    if (t.has("skin")) {
+      s.skin = t.number("skin", "m");
+      if (s.skin < 0)
+        t.fail("skin", "skin must be >= 0 m (omit it for the default, 0.1 × the largest diameter), got " +
+                           formatNumber(s.skin, 6));
+    }
+  }
+
+  void parseOutput(const TableReader& t) {
+    t.allowOnly({"file", "snapshot_every", "series_every"});
+    Output& o = scene_.output;
+    o.where = t.where();
+    o.file = t.string("file");
+    if (o.file.empty()) t.fail("file", "file must not be empty (leave out [output] to write no file)");
+    o.snapshotEvery = t.nonNegative("snapshot_every", "s", 0.0);
+    o.seriesEvery = t.nonNegative("series_every", "s", 0.0);
+  }
+
+  void parseMaterial(const TableReader& t) {
+    t.allowOnly({"name", "density", "youngs_modulus", "poisson_ratio"});
+    Material m;
+    m.where = t.where();
+    m.name = t.string("name");
+    if (m.name.empty()) t.fail("name", "material name must not be empty");
+    for (const auto& other : scene_.materials)
+      if (other.name == m.name)
+        t.fail("name", "duplicate material name \"" + m.name + "\" (first defined at " + lineOf(other.where) + ")");
+    m.density = t.positive("density", "kg/m³");
+    m.youngsModulus = t.positive("youngs_modulus", "Pa");
+    m.poissonRatio = t.number("poisson_ratio", "");
+    if (!(m.poissonRatio > -1.0 && m.poissonRatio < 0.5))
+      t.fail("poisson_ratio", "poisson_ratio must be in the open interval (-1, 0.5), got " +
+                                  formatNumber(m.poissonRatio, 6));
+    scene_.materials.push_back(std::move(m));
+    particleUse_.emplace_back();
+  }
+
+  std::vector<std::string> materialNames() const {
+    std::vector<std::string> names;
+    for (const auto& m : scene_.materials) names.push_back(m.name);
+    return names;
+  }
+
+  int materialIndex(const toml::node& node, const std::string& label) const {
+    const std::string name = detail::stringOf(src_, node, label);
+    for (std::size_t i = 0; i < scene_.materials.size(); ++i)
+      if (scene_.materials[i].name == name) return static_cast<int>(i);
+    std::vector<std::string_view> known;
+    for (const auto& m : scene_.materials) known.push_back(m.name);
+    std::string message = "unknown material \"" + name + "\"";
+    const std::string suggestion = detail::closestMatch(name, known);
+    if (!suggestion.empty()) message += "; did you mean \"" + suggestion + "\"?";
+    message += " (materials defined: " + quotedList(materialNames(), "none; add a [[material]]") + ")";
+    src_.fail(src_.at(node), message);
+  }
+
+  int materialOf(const TableReader& t, std::string_view key) const {
+    return materialIndex(t.require(key, "a material name"), t.label(key));
+  }
+
+  void parseContact(const TableReader& t) {
+    t.allowOnly({"between", "normal", "normal_damping", "normal_stiffness", "tangential", "tangential_stiffness",
+                 "tangential_damping", "friction"});
+    Contact c;
+    c.where = t.where();
+    const toml::array& between = t.array("between", "an array of 2 material names");
+    if (between.size() != 2)
+      t.fail("between", "between must name exactly 2 materials, e.g. [\"glass\", \"steel\"], got " +
+                            std::to_string(between.size()));
+    c.materialA = materialIndex(between[0], "between[0]");
+    c.materialB = materialIndex(between[1], "between[1]");
+    if (const Contact* earlier = scene_.contactBetween(c.materialA, c.materialB))
+      t.fail("between", "duplicate [[contact]] for \"" + scene_.materials[c.materialA].name + "\" and \"" +
+                            scene_.materials[c.materialB].name + "\" (first defined at " + lineOf(earlier->where) +
+                            ")");
+
+    const std::string normal = choiceOf(t, "normal", {"hkk", "hertz", "linear"}, "");
+    c.normal = normal == "hkk" ? NormalLaw::Hkk : normal == "hertz" ? NormalLaw::Hertz : NormalLaw::Linear;
+    c.normalDamping = t.nonNegative("normal_damping", c.normal == NormalLaw::Linear ? "kg/s" : "kg m^-1/2 s^-1", 0.0);
+    if (c.normal == NormalLaw::Linear) {
+      c.normalStiffness = t.positive("normal_stiffness", "N/m");
+    } else if (t.has("normal_stiffness")) {
+      src_.fail(t.whereKey("normal_stiffness"),
+                "normal_stiffness is only used by normal = \"linear\"; \"" + normal +
+                    "\" takes kn = 4/3 E* sqrt(R*) from the materials, so remove normal_stiffness");
+    }
+    // The engine compiles one normal-law family per scene, so linear cannot sit beside hertz/hkk.
+    for (std::size_t i = 0; i < scene_.contacts.size(); ++i) {
+      const Contact& other = scene_.contacts[i];
+      if ((other.normal == NormalLaw::Linear) != (c.normal == NormalLaw::Linear))
+        t.fail("normal", "normal = \"" + normal + "\" cannot be mixed with normal = \"" + normalName(other.normal) +
+                             "\" (the [[contact]] at " + lineOf(other.where) +
+                             "): the engine compiles one normal law family per scene, so use either \"linear\" "
+                             "or \"hertz\"/\"hkk\" for all contacts");
+    }
+
+    const std::string tangential = choiceOf(t, "tangential", {"none", "cundall"}, "none");
+    if (tangential == "cundall") {
+      c.tangential = TangentialLaw::Cundall;
+      c.tangentialStiffness = t.positive("tangential_stiffness", "N/m");
+      c.tangentialDamping = t.nonNegative("tangential_damping", "kg/s", 0.0);
+      if (!t.has("friction")) t.missing("friction", "Coulomb coefficient, needed with tangential = \"cundall\"");
+      c.friction = t.nonNegative("friction", "", 0.0);
+    } else {
+      c.tangential = TangentialLaw::None;
+      for (const char* key : {"tangential_stiffness", "tangential_damping", "friction"})
+        if (t.has(key))
+          src_.fail(t.whereKey(key), std::string(key) + " needs tangential = \"cundall\"; this contact has "
+                                                        "tangential = \"none\" (the default), which has no "
+                                                        "tangential force");
+    }
+    scene_.contacts.push_back(std::move(c));
+  }
+
+  void parseWall(const TableReader& t) {
+    t.allowOnly({"name", "material", "vertices", "active"});
+    Wall w;
+    w.where = t.where();
+    w.name = t.string("name");
+    if (w.name.empty()) t.fail("name", "wall name must not be empty");
+    for (const auto& other : scene_.walls)
+      if (other.name == w.name)
+        t.fail("name", "duplicate wall name \"" + w.name + "\" (first defined at " + lineOf(other.where) + ")");
+    w.material = materialOf(t, "material");
+    const toml::array& vertices = t.array("vertices", "an array of 3 or 4 vertices [[x, y, z], ...]");
+    if (vertices.size() != 3 && vertices.size() != 4)
+      t.fail("vertices", "a wall needs 3 or 4 vertices (a triangle or a convex quadrilateral), got " +
+                             std::to_string(vertices.size()));
+    for (std::size_t i = 0; i < vertices.size(); ++i)
+      w.vertices.push_back(detail::vec3Of(src_, vertices[i], "vertices[" + std::to_string(i) + "]", "m"));
+    checkWallGeometry(w.vertices, t.whereValue("vertices"));
+    w.active = t.boolean("active", true);
+    scene_.walls.push_back(std::move(w));
+  }
+
+  // Vertices count from 1 in messages, as a reader counts them.
+  void checkWallGeometry(const std::vector<Vec3>& v, const SourceLocation& where) const {
+    const std::size_t n = v.size();
+    double size = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) size = std::max(size, (v[i] - v[j]).norm());
+    if (!(size > 0)) src_.fail(where, "degenerate wall: all vertices coincide (zero area)");
+    const double lengthTol = 1e-9 * size;
+    const double areaTol = 1e-12 * size * size;
+    for (std::size_t i = 0; i < n; ++i)
+      if ((v[(i + 1) % n] - v[i]).norm() <= lengthTol)
+        src_.fail(where, "degenerate wall: vertices " + std::to_string(i + 1) + " and " +
+                             std::to_string((i + 1) % n + 1) + " coincide");
+    const Vec3 normal = (v[1] - v[0]).cross(v[2] - v[0]);
+    if (normal.norm() <= areaTol) {
+      if (n == 3) src_.fail(where, "degenerate wall: the 3 vertices are collinear (zero area)");
+      src_.fail(where, "degenerate wall: vertices 1, 2 and 3 are collinear, so they do not define the wall's "
+                       "plane (give a triangle as 3 vertices)");
+    }
+    if (n == 3) return;
+    const Vec3 unit = normal.normalized();
+    const double offPlane = std::abs((v[3] - v[0]).dot(unit));
+    if (offPlane > lengthTol)
+      src_.fail(where, "non-planar wall: vertex 4 is " + formatNumber(offPlane) +
+                           " m off the plane of vertices 1-3 (tolerance 1e-9 × size = " + formatNumber(lengthTol) +
+                           " m)");
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 turn = (v[(i + 1) % n] - v[i]).cross(v[(i + 2) % n] - v[(i + 1) % n]);
+      if (!(turn.dot(unit) > areaTol))
+        src_.fail(where, "non-convex wall: the corner at vertex " + std::to_string((i + 1) % n + 1) +
+                             " turns the wrong way; list the 4 vertices in order around a convex quadrilateral");
+    }
+  }
+
+  // --- stages ------------------------------------------------------------------------------------
+
+  void parseStage(const TableReader& t) {
+    static const std::vector<std::string_view> actions = {"create", "remove", "activate", "deactivate", "run"};
+    if (t.has("source"))
+      src_.fail(t.whereKey("source"), "stage action 'source' is not supported yet (allowed: create, remove, "
+                                      "activate, deactivate, run)");
+    t.allowOnly({"create", "remove", "activate", "deactivate", "run"});
+    std::vector<std::string_view> present;
+    for (auto a : actions)
+      if (t.has(a)) present.push_back(a);
+    std::sort(present.begin(), present.end(),
+              [&](std::string_view a, std::string_view b) { return before(t.whereKey(a), t.whereKey(b)); });
+    if (present.empty())
+      src_.fail(t.where(), "[[stage]] has no action; give exactly one of create, remove, activate, deactivate, run");
+    if (present.size() > 1)
+      src_.fail(t.whereKey(present[1]), "[[stage]] has two actions, '" + std::string(present[0]) + "' and '" +
+                                            std::string(present[1]) +
+                                            "'; give each action its own [[stage]] (they run in order)");
+    const std::string_view action = present[0];
+    Stage stage;
+    stage.where = t.whereValue(action);
+    if (action == "create") {
+      stage.action = parseCreate(t.subTable("create", "create", ""), stage.where);
+    } else if (action == "remove") {
+      const TableReader r = t.subTable("remove", "remove", "");
+      r.allowOnly({"region"});
+      const TableReader region = r.subTable("region", "remove.region", "region.");
+      region.allowOnly({"min", "max"});
+      stage.action = RemoveAction{readBox(region)};
+    } else if (action == "activate" || action == "deactivate") {
+      stage.action = parseSwitch(t, action);
+    } else {
+      const double duration = t.number("run", "s");
+      if (!(duration > 0)) t.fail("run", "run must be > 0 s (the simulated time to advance), got " +
+                                             formatNumber(duration, 6));
+      stage.action = RunAction{duration};
+    }
+    scene_.stages.push_back(std::move(stage));
+  }
+
+  SwitchWallsAction parseSwitch(const TableReader& t, std::string_view action) const {
+    SwitchWallsAction s;
+    s.activate = action == "activate";
+    const toml::array& names = t.array(action, "an array of wall names");
+    if (names.empty()) t.fail(action, std::string(action) + " must name at least one wall");
+    std::vector<std::string> known;
+    std::vector<std::string_view> knownViews;
+    for (const auto& w : scene_.walls) {
+      known.push_back(w.name);
+      knownViews.push_back(w.name);
+    }
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      const std::string name =
+          detail::stringOf(src_, names[i], std::string(action) + "[" + std::to_string(i) + "]");
+      const auto it = std::find(known.begin(), known.end(), name);
+      if (it == known.end()) {
+        std::string message = "unknown wall \"" + name + "\"";
+        const std::string suggestion = detail::closestMatch(name, knownViews);
+        if (!suggestion.empty()) message += "; did you mean \"" + suggestion + "\"?";
+        message += " (walls defined: " + quotedList(known, "none") + ")";
+        src_.fail(src_.at(names[i]), message);
+      }
+      s.walls.push_back(static_cast<int>(it - known.begin()));
+    }
+    return s;
+  }
+
+  void noteParticleMaterial(int material, const SourceLocation& where, double count) {
+    ParticleUse& use = particleUse_[material];
+    if (use.count == 0) use.first = where;
+    use.count += count;
+  }
+
+  CreateAction parseCreate(const TableReader& c, const SourceLocation& stageWhere) {
+    c.allowOnly({"particles", "lattice", "random", "radius", "material", "velocity", "velocity_spread", "jitter"});
+    std::vector<std::string_view> forms;
+    for (std::string_view f : {"particles", "lattice", "random"})
+      if (c.has(f)) forms.push_back(f);
+    std::sort(forms.begin(), forms.end(),
+              [&](std::string_view a, std::string_view b) { return before(c.whereKey(a), c.whereKey(b)); });
+    if (forms.empty()) src_.fail(c.where(), "create needs one of particles, lattice or random");
+    if (forms.size() > 1)
+      src_.fail(c.whereKey(forms[1]), "create has both " + std::string(forms[0]) + " and " + std::string(forms[1]) +
+                                          "; use one [[stage]] for each");
+    CreateAction out;
+    if (forms[0] == "particles") {
+      const TableReader form(src_, c.table(), "create (particles form)");
+      form.allowOnly({"particles"});
+      out.what = parseParticleList(c, stageWhere);
+    } else if (forms[0] == "lattice") {
+      const TableReader form(src_, c.table(), "create (lattice form)");
+      form.allowOnly({"lattice", "radius", "material", "velocity", "velocity_spread", "jitter"});
+      out.what = parseLattice(form, stageWhere);
+    } else {
+      const TableReader form(src_, c.table(), "create (random form)");
+      form.allowOnly({"random", "radius", "material", "velocity"});
+      out.what = parseRandom(form, stageWhere);
+    }
+    return out;
+  }
+
+  std::vector<ParticleInit> parseParticleList(const TableReader& c, const SourceLocation& stageWhere) {
+    const toml::array& list = c.array("particles", "an array of particle tables [{ position, radius, material }, ...]");
+    if (list.empty()) c.fail("particles", "particles must list at least one particle");
+    std::vector<ParticleInit> particles;
+    particles.reserve(list.size());
+    const Box& domain = scene_.simulation.domain;
+    for (const auto& e : list) {
+      const auto* table = e.as_table();
+      if (!table)
+        src_.fail(src_.at(e), "each particle must be a table { position, radius, material, ... }, got " +
+                                  detail::typeName(e));
+      const TableReader t(src_, *table, "particle");
+      t.allowOnly({"position", "velocity", "angular_velocity", "radius", "material"});
+      ParticleInit p;
+      p.where = t.where();
+      p.position = t.vec3("position", "m");
+      if (!domain.contains(p.position))
+        t.fail("position", "particle centre " + formatVec(p.position) + " m is outside the domain " + domainText());
+      p.velocity = t.vec3("velocity", "m/s", Vec3::Zero());
+      p.angularVelocity = t.vec3("angular_velocity", "rad/s", Vec3::Zero());
+      p.radius = t.positive("radius", "m");
+      p.material = materialOf(t, "material");
+      noteParticleMaterial(p.material, stageWhere, 1);
+      particles.push_back(std::move(p));
+    }
+    return particles;
+  }
+
+  LatticeFill parseLattice(const TableReader& c, const SourceLocation& stageWhere) {
+    LatticeFill f;
+    f.where = c.where();
+    const TableReader box = c.subTable("lattice", "lattice", "lattice.");
+    box.allowOnly({"min", "max", "spacing"});
+    f.box = readBox(box);
+    requireInsideDomain(f.box, c.whereValue("lattice"), "the lattice box");
+    f.spacing = box.positive("spacing", "m");
+    for (int i = 0; i < 3; ++i)
+      if ((f.box.max[i] - f.box.min[i]) / f.spacing < 0.5)
+        box.fail("spacing", "the lattice has no sites: the box is " + formatNumber(f.box.max[i] - f.box.min[i]) +
+                                " m wide along " + kAxis[i] + ", less than half the spacing " +
+                                formatNumber(f.spacing) + " m (sites are at min + (i + 1/2) spacing)");
+    f.radius = c.positive("radius", "m");
+    f.material = materialOf(c, "material");
+    f.velocity = c.vec3("velocity", "m/s", Vec3::Zero());
+    f.velocitySpread = c.nonNegative("velocity_spread", "m/s", 0.0);
+    f.jitter = c.nonNegative("jitter", "m", 0.0);
+    // Neighbouring sites can close in by 2 × jitter; they must still not overlap.
+    if (2 * (f.radius + f.jitter) > f.spacing)
+      c.fail(c.has("jitter") ? "jitter" : "radius",
+             "lattice particles would overlap: 2 × (radius + jitter) = " + formatNumber(2 * (f.radius + f.jitter)) +
+                 " m exceeds lattice.spacing = " + formatNumber(f.spacing) + " m");
+    double sites = 1;
+    for (int i = 0; i < 3; ++i) sites *= std::floor((f.box.max[i] - f.box.min[i]) / f.spacing + 0.5);
+    noteParticleMaterial(f.material, stageWhere, sites);
+    return f;
+  }
+
+  RandomFill parseRandom(const TableReader& c, const SourceLocation& stageWhere) {
+    RandomFill f;
+    f.where = c.where();
+    const TableReader box = c.subTable("random", "random", "random.");
+    box.allowOnly({"min", "max", "count"});
+    f.box = readBox(box);
+    requireInsideDomain(f.box, c.whereValue("random"), "the random box");
+    f.count = box.integer("count");
+    if (f.count <= 0) box.fail("count", "random.count must be > 0, got " + std::to_string(f.count));
+    const toml::node& radius = c.require("radius", "a number in m, or { min, max }");
+    if (const auto* range = radius.as_table()) {
+      const TableReader r(src_, *range, "radius", "radius.");
+      r.allowOnly({"min", "max"});
+      f.radiusMin = r.positive("min", "m");
+      f.radiusMax = r.positive("max", "m");
+      if (f.radiusMin > f.radiusMax)
+        r.fail("min", "radius.min = " + formatNumber(f.radiusMin, 6) + " m is larger than radius.max = " +
+                          formatNumber(f.radiusMax, 6) + " m");
+    } else {
+      if (!radius.is_number())
+        src_.fail(src_.at(radius), "radius must be a number (m) or a range { min, max }, got " +
+                                       detail::typeName(radius));
+      f.radiusMin = f.radiusMax = c.positive("radius", "m");
+    }
+    f.material = materialOf(c, "material");
+    f.velocity = c.vec3("velocity", "m/s", Vec3::Zero());
+    noteParticleMaterial(f.material, stageWhere, static_cast<double>(f.count));
+    return f;
+  }
+
+  // --- whole-scene checks ------------------------------------------------------------------------
+
+  // Every pair of materials whose particles can touch needs a [[contact]]: two particle materials, a
+  // material with itself when it has two or more particles, a particle material with a wall's.
+  void checkContactCoverage() const {
+    const auto& mats = scene_.materials;
+    // Particle pairs, reported at the create stage that first makes the pair possible.
+    for (std::size_t a = 0; a < mats.size(); ++a) {
+      if (particleUse_[a].count == 0) continue;
+      for (std::size_t b = 0; b <= a; ++b) {
+        if (particleUse_[b].count == 0 || (a == b && particleUse_[a].count < 2)) continue;
+        if (scene_.contactBetween(static_cast<int>(a), static_cast<int>(b))) continue;
+        const bool aLater = !before(particleUse_[a].first, particleUse_[b].first);
+        const std::size_t later = aLater ? a : b, earlier = aLater ? b : a;
+        std::string message = "no [[contact]] between \"" + mats[later].name + "\" and \"" + mats[earlier].name +
+                              "\": \"" + mats[later].name + "\" particles created here can touch ";
+        message += a == b ? "each other" : "\"" + mats[earlier].name + "\" particles (created at " +
+                                               lineOf(particleUse_[earlier].first) + ")";
+        message += "; add a [[contact]] with between = [\"" + mats[later].name + "\", \"" + mats[earlier].name + "\"]";
+        src_.fail(particleUse_[later].first, message);
+      }
+    }
+    for (std::size_t a = 0; a < mats.size(); ++a) {
+      if (particleUse_[a].count == 0) continue;
+      for (const auto& w : scene_.walls) {
+        if (scene_.contactBetween(static_cast<int>(a), w.material)) continue;
+        const std::string& wm = mats[w.material].name;
+        src_.fail(particleUse_[a].first, "no [[contact]] between \"" + mats[a].name + "\" and \"" + wm + "\": \"" +
+                                             mats[a].name + "\" particles created here can touch wall \"" + w.name +
+                                             "\" (material \"" + wm + "\", " + lineOf(w.where) +
+                                             "); add a [[contact]] with between = [\"" + mats[a].name + "\", \"" +
+                                             wm + "\"]");
+      }
+    }
+  }
+
+  void checkTimeStep() const {
+    const TimeStepEstimate est = estimateTimeStep(scene_);
+    const double dt = scene_.simulation.dt;
+    if (!(dt > est.stabilityLimit)) return;
+    // Rounded down: a dt that passes the printed bound passes the check.
+    const std::string limit = formatNumberDown(est.stabilityLimit);
+    std::string message = "dt = " + formatNumber(dt, 6) + " s is above the stability limit " + limit + " s (" +
+                          est.limitingContact + "); use dt <= " + limit + " s";
+    if (std::isfinite(est.contactTime))
+      message += " (common practice: dt <= t_c/50 = " + formatNumberDown(est.contactTime / 50) + " s)";
+    src_.fail(dtWhere_, message);
+  }
+
+  Source src_;
+  TableReader root_;
+  Scene scene_;
+  SourceLocation dtWhere_;
+  // Per material: how many particles of it the stages create, and where the first are created.
+  struct ParticleUse {
+    double count = 0;
+    SourceLocation first;
+  };
+  std::vector<ParticleUse> particleUse_;
+};
+
+}  // namespace
+
+Scene parseSceneText(const std::string& text, const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse(text, std::string_view(path));
+  } catch (const toml::parse_error& e) {
+    SourceLocation where{path, static_cast<int>(e.source().begin.line), static_cast<int>(e.source().begin.column)};
+    throw InputError(where, "TOML syntax error: " + std::string(e.description()));
+  }
+  return SceneParser(root, path).parse();
+}
+
+Scene parseSceneFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(SourceLocation{path, 0, 0}, std::string("cannot open the scene file: ") + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(SourceLocation{path, 0, 0}, "cannot read the scene file");
+  return parseSceneText(text.str(), path);
+}
+
+}  // namespace silodem::scene

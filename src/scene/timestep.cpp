@@ -1,0 +1,159 @@
+#include "silodem/scene/timestep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "format.hpp"
+
+namespace silodem::scene {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Below this the Hertz time grows without bound (t_c ~ v^-1/5); resting packings still collide this fast.
+constexpr double kSpeedFloor = 0.01;  // m/s
+
+struct Sphere {
+  double mass = 0.0;    // kg
+  double radius = 0.0;  // m
+};
+
+double effectiveModulus(const Material& a, const Material& b) {
+  return 1.0 / ((1 - a.poissonRatio * a.poissonRatio) / a.youngsModulus +
+                (1 - b.poissonRatio * b.poissonRatio) / b.youngsModulus);
+}
+
+// Hertz impact duration of two elastic spheres, Johnson (1985) Contact Mechanics §11.4:
+// t_c = 2.868 (m*² / (R* E*² v))^(1/5), constant as in /work/shared/reference/validation.md "Hertz, elastic".
+double hertzContactTime(double mStar, double rStar, double eStar, double v) {
+  return 2.868 * std::pow(mStar * mStar / (rStar * eStar * eStar * v), 0.2);
+}
+
+// Rayleigh step: the time a Rayleigh surface wave needs to cross a sphere,
+// t_R = π R sqrt(ρ/G) / (0.1631 ν + 0.8766), G = E / (2(1+ν)) (validation.md "Time step").
+double rayleighStep(const Material& m, double radius) {
+  const double shear = m.youngsModulus / (2 * (1 + m.poissonRatio));
+  return std::numbers::pi * radius * std::sqrt(m.density / shear) / (0.1631 * m.poissonRatio + 0.8766);
+}
+
+}  // namespace
+
+TimeStepEstimate estimateTimeStep(const Scene& scene) {
+  TimeStepEstimate est;
+  const std::size_t nm = scene.materials.size();
+  std::vector<double> smallestRadius(nm, kInf);
+  auto noteRadius = [&](int material, double r) {
+    if (material >= 0 && static_cast<std::size_t>(material) < nm)
+      smallestRadius[material] = std::min(smallestRadius[material], r);
+  };
+
+  // Characteristic speed: the fastest created particle, a free fall across the domain, or the floor.
+  double speed = kSpeedFloor;
+  const Vec3& g = scene.simulation.gravity;
+  if (g.norm() > 0) {
+    const double height = std::abs(g.dot(scene.simulation.domain.max - scene.simulation.domain.min)) / g.norm();
+    speed = std::max(speed, std::sqrt(2 * g.norm() * height));
+  }
+  for (const auto& stage : scene.stages) {
+    const auto* create = std::get_if<CreateAction>(&stage.action);
+    if (!create) continue;
+    if (const auto* list = std::get_if<std::vector<ParticleInit>>(&create->what)) {
+      for (const auto& p : *list) {
+        speed = std::max(speed, p.velocity.norm());
+        noteRadius(p.material, p.radius);
+      }
+    } else if (const auto* lattice = std::get_if<LatticeFill>(&create->what)) {
+      // Each component gets up to ±spread, so the speed is at most |v| + sqrt(3) spread.
+      speed = std::max(speed, lattice->velocity.norm() + std::sqrt(3.0) * lattice->velocitySpread);
+      noteRadius(lattice->material, lattice->radius);
+    } else if (const auto* random = std::get_if<RandomFill>(&create->what)) {
+      speed = std::max(speed, random->velocity.norm());
+      noteRadius(random->material, random->radiusMin);
+    }
+  }
+  est.characteristicSpeed = speed;
+
+  std::vector<bool> wallMaterial(nm, false);
+  for (const auto& w : scene.walls)
+    if (w.material >= 0 && static_cast<std::size_t>(w.material) < nm) wallMaterial[w.material] = true;
+
+  auto sphereOf = [&](int material) {
+    const double r = smallestRadius[material];
+    return Sphere{scene.materials[material].density * 4.0 / 3.0 * std::numbers::pi * r * r * r, r};
+  };
+
+  est.contactTime = kInf;
+  est.stabilityLimit = kInf;
+  est.rayleighStep = kInf;
+  est.limitingContact = "no particle contacts";
+  const std::string speedText = " at " + detail::formatNumber(speed) + " m/s";
+
+  // One contact that can occur: reduced mass and radius of the pair, E* of the two materials.
+  auto consider = [&](const Contact& c, double mStar, double rStar, const std::string& what) {
+    const double eStar = effectiveModulus(scene.materials[c.materialA], scene.materials[c.materialB]);
+    double tc = 0.0, limit = 0.0;
+    std::string reason;
+    if (c.normal == NormalLaw::Linear) {
+      // Damped spring: ω = sqrt(ω0² - (γ/2m*)²), t_c = π/ω. Leapfrog on a harmonic oscillator is
+      // stable for ω0 dt < 2, i.e. dt < (2/π) t_c = 0.637 t_c undamped (validation.md "Time step").
+      const double omega0 = std::sqrt(c.normalStiffness / mStar);
+      const double beta = c.normalDamping / (2 * mStar);
+      const double omega2 = omega0 * omega0 - beta * beta;
+      tc = omega2 > 0 ? std::numbers::pi / std::sqrt(omega2) : std::numbers::pi / omega0;
+      limit = 2 / omega0;
+      reason = "2/ω0 of the linear spring of " + what + ", kn = " + detail::formatNumber(c.normalStiffness) + " N/m";
+    } else {
+      // Leapfrog on a Hertz contact turns unstable near dt = t_c/2 (validation.md "Time step").
+      tc = hertzContactTime(mStar, rStar, eStar, speed);
+      limit = tc / 2;
+      reason = "half the Hertz contact time of " + what + speedText;
+    }
+    est.contactTime = std::min(est.contactTime, tc);
+    if (limit < est.stabilityLimit) {
+      est.stabilityLimit = limit;
+      est.limitingContact = reason;
+    }
+    if (c.tangential == TangentialLaw::Cundall && c.tangentialStiffness > 0) {
+      // The tangential spring acts on the tangential mass 2/7 m* (validation.md "Tangential time scale").
+      const double tangentialLimit = 2 * std::sqrt(2.0 / 7.0 * mStar / c.tangentialStiffness);
+      if (tangentialLimit < est.stabilityLimit) {
+        est.stabilityLimit = tangentialLimit;
+        est.limitingContact = "2/ω of the tangential spring (mass 2/7 m*) of " + what +
+                              ", kt = " + detail::formatNumber(c.tangentialStiffness) + " N/m";
+      }
+    }
+  };
+
+  for (const auto& c : scene.contacts) {
+    if (c.materialA < 0 || c.materialB < 0 || static_cast<std::size_t>(c.materialA) >= nm ||
+        static_cast<std::size_t>(c.materialB) >= nm)
+      continue;
+    const bool particleA = std::isfinite(smallestRadius[c.materialA]);
+    const bool particleB = std::isfinite(smallestRadius[c.materialB]);
+    const std::string& nameA = scene.materials[c.materialA].name;
+    const std::string& nameB = scene.materials[c.materialB].name;
+    if (particleA && particleB) {
+      // The smallest spheres of each material against each other; R* = r1 r2/(r1+r2), m* likewise.
+      const Sphere a = sphereOf(c.materialA), b = sphereOf(c.materialB);
+      consider(c, a.mass * b.mass / (a.mass + b.mass), a.radius * b.radius / (a.radius + b.radius),
+               nameA + "–" + nameB);
+    }
+    // A wall is immovable: m* = m, R* = r.
+    if (particleA && wallMaterial[c.materialB]) {
+      const Sphere a = sphereOf(c.materialA);
+      consider(c, a.mass, a.radius, nameA + " on a " + nameB + " wall");
+    }
+    if (particleB && wallMaterial[c.materialA] && c.materialA != c.materialB) {
+      const Sphere b = sphereOf(c.materialB);
+      consider(c, b.mass, b.radius, nameB + " on a " + nameA + " wall");
+    }
+  }
+
+  for (std::size_t m = 0; m < nm; ++m)
+    if (std::isfinite(smallestRadius[m]))
+      est.rayleighStep = std::min(est.rayleighStep, rayleighStep(scene.materials[m], smallestRadius[m]));
+  return est;
+}
+
+}  // namespace silodem::scene

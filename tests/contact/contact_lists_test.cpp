@@ -1,0 +1,163 @@
+// Link-cell contact search against brute force, wall features, and what a frictionless scene stores.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+
+#include "silodem/core/random.hpp"
+#include "silodem/run/simulation.hpp"
+#include "support/scenes.hpp"
+
+namespace silodem {
+namespace {
+
+using scene::NormalLaw;
+
+// Random polydisperse packings (radii 1:5 and 1:1.2, some overlapping): the touching pairs the kernel
+// counts and the candidate list must equal a brute-force O(N²) search, pair for pair.
+TEST(ContactSearch, MatchesBruteForceOnPolydispersePackings) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    for (double smallest : {0.2e-3, 0.83e-3}) {
+      auto s = testing::emptyScene(1e-6, Vec3(0, 0, 0), Vec3(0.03, 0.02, 0.025));
+      const int m = testing::addMaterial(s, "m", 2500, 1e7, 0.3);
+      testing::addContact(s, m, m, NormalLaw::Hertz);
+      std::vector<scene::ParticleInit> ps;
+      for (std::uint64_t k = 0; k < 1500; ++k) {
+        auto u = [&](std::uint64_t d) { return randomUniform(seed, RandomPurpose::RandomFill, k, d); };
+        const Vec3 x(0.03 * u(0), 0.02 * u(1), 0.025 * u(2));
+        ps.push_back(testing::particle(x, Vec3::Zero(), smallest + (1e-3 - smallest) * u(3), m));
+      }
+      testing::addParticles(s, ps);
+      parallel::Context context;
+      run::Simulation sim(s, context);
+      sim.executeStage(0);
+      sim.world().rebuild();
+      const auto& w = sim.world();
+      const auto& st = w.store;
+      std::set<std::pair<ParticleId, ParticleId>> touching, candidates;
+      for (std::size_t i = 0; i < st.size(); ++i)
+        for (std::size_t j = i + 1; j < st.size(); ++j) {
+          const double d = (st.position[i] - st.position[j]).norm();
+          const auto key = std::minmax(st.id[i], st.id[j]);
+          if (d < st.radius[i] + st.radius[j]) touching.insert(key);
+          if (d < st.radius[i] + st.radius[j] + w.skin) candidates.insert(key);
+        }
+      std::set<std::pair<ParticleId, ParticleId>> found;
+      for (std::size_t p = 0; p < w.pairs.size(); ++p) {
+        const auto key = std::make_pair(st.id[w.pairs.a[p]], st.id[w.pairs.b[p]]);
+        EXPECT_LT(key.first, key.second) << "pairs are stored lower id first";
+        found.insert(key);
+      }
+      EXPECT_EQ(found, candidates);
+      EXPECT_EQ(found.size(), w.pairs.size()) << "no pair twice";
+      ASSERT_GT(touching.size(), 100u);
+      // The force pass counts exactly the touching pairs (called directly: random packings overlap
+      // deeper than the run's safety check allows).
+      contact::ForceReport report;
+      contact::computePairForces<contact::Law<contact::HertzNormal, contact::NoTangential>>(
+          sim.world().store, sim.world().pairs, sim.world().pairParams, 0.0, report);
+      EXPECT_EQ(static_cast<std::size_t>(report.contacts), touching.size());
+    }
+  }
+}
+
+// The per-particle partner lists are in partner-id order: the canonical summation order.
+TEST(ContactSearch, PartnersAreSortedById) {
+  auto s = testing::emptyScene(1e-6, Vec3(0, 0, 0), Vec3(0.02, 0.02, 0.02));
+  const int m = testing::addMaterial(s, "m", 2500, 1e7, 0.3);
+  testing::addContact(s, m, m, NormalLaw::Hertz);
+  std::vector<scene::ParticleInit> ps;
+  for (std::uint64_t k = 0; k < 800; ++k) {
+    auto u = [&](std::uint64_t d) { return randomUniform(7, RandomPurpose::RandomFill, k, d); };
+    ps.push_back(testing::particle(Vec3(0.02 * u(0), 0.02 * u(1), 0.02 * u(2)), Vec3::Zero(), 1e-3, m));
+  }
+  testing::addParticles(s, ps);
+  parallel::Context context;
+  run::Simulation sim(s, context);
+  sim.executeStage(0);
+  sim.world().rebuild();
+  const auto& w = sim.world();
+  for (std::size_t i = 0; i < w.store.size(); ++i) {
+    ParticleId previous = 0;
+    for (std::uint32_t k = w.pairs.start[i]; k < w.pairs.start[i + 1]; ++k) {
+      const std::uint32_t e = w.pairs.entries[k], p = e >> 1;
+      const ParticleId partner = w.store.id[(e & 1u) ? w.pairs.a[p] : w.pairs.b[p]];
+      EXPECT_TRUE(k == w.pairs.start[i] || partner > previous);
+      previous = partner;
+    }
+  }
+}
+
+// A frictionless scene stores no tangential history and no rotation state, even with contacts.
+TEST(OnlyWhatTheSceneCallsFor, FrictionlessSceneAllocatesNoHistoryOrRotation) {
+  auto s = testing::emptyScene(1e-5, Vec3(-0.05, -0.05, -0.01), Vec3(0.05, 0.05, 0.1), Vec3(0, 0, -9.81));
+  const int m = testing::addMaterial(s, "m", 2500, 1e7, 0.3);
+  testing::addContact(s, m, m, NormalLaw::Hkk, 0.1);
+  testing::addWall(s, "floor", m, {{-0.05, -0.05, 0}, {0.05, -0.05, 0}, {0.05, 0.05, 0}, {-0.05, 0.05, 0}});
+  std::vector<scene::ParticleInit> ps;
+  for (int k = 0; k < 200; ++k)
+    ps.push_back(testing::particle(Vec3(-0.04 + 0.0039 * (k % 20), -0.02 + 0.0039 * (k / 20 % 10), 0.00195),
+                                   Vec3::Zero(), 0.002, m, Vec3(1, 2, 3)));
+  testing::addParticles(s, ps);
+  parallel::Context context;
+  run::Simulation sim(s, context);
+  sim.executeStage(0);
+  sim.advanceSteps(10);
+  const auto& w = sim.world();
+  ASSERT_GT(w.contactCount, 300) << "the test needs pair and wall contacts";
+  EXPECT_EQ(w.pairs.spring.capacity(), 0u);
+  EXPECT_EQ(w.wallContacts.spring.capacity(), 0u);
+  EXPECT_EQ(w.pairs.torqueA.capacity(), 0u);
+  EXPECT_EQ(w.store.angularVelocity.capacity(), 0u);
+  EXPECT_EQ(w.store.torque.capacity(), 0u);
+  EXPECT_STREQ(sim.lawName(), "hkk+none");
+}
+
+// A sphere pressed onto the shared vertex of a pyramid's apex region gets one contact; one pressed
+// on a concave corner (floor and side wall) gets two.
+TEST(WallContacts, SharedFeaturesGiveOneContactCornersTwo) {
+  auto s = testing::emptyScene(1e-6, Vec3(-1, -1, -1), Vec3(1, 1, 1));
+  const int m = testing::addMaterial(s, "m", 2500, 1e7, 0.3);
+  testing::addContact(s, m, m, NormalLaw::Hertz);
+  // A convex ridge: two quads meeting at x = 0 like a roof, plus a floor and a side wall elsewhere.
+  testing::addWall(s, "roofA", m, {{-0.2, -0.2, 0.3}, {0, -0.2, 0.4}, {0, 0.2, 0.4}, {-0.2, 0.2, 0.3}});
+  testing::addWall(s, "roofB", m, {{0, -0.2, 0.4}, {0.2, -0.2, 0.3}, {0.2, 0.2, 0.3}, {0, 0.2, 0.4}});
+  testing::addWall(s, "floor", m, {{0.5, -0.2, 0}, {0.9, -0.2, 0}, {0.9, 0.2, 0}, {0.5, 0.2, 0}});
+  testing::addWall(s, "side", m, {{0.5, -0.2, 0}, {0.5, 0.2, 0}, {0.5, 0.2, 0.4}, {0.5, -0.2, 0.4}});
+  const double r = 0.01;
+  testing::addParticles(s, {testing::particle(Vec3(0, 0, 0.4 + 0.99 * r), Vec3::Zero(), r, m),        // on the ridge
+                            testing::particle(Vec3(0.5 + 0.99 * r, 0, 0.99 * r), Vec3::Zero(), r, m)}); // in the corner
+  parallel::Context context;
+  run::Simulation sim(s, context);
+  sim.executeStage(0);
+  sim.advanceSteps(0);
+  EXPECT_EQ(sim.world().contactCount, 3);
+  const auto& wf = sim.world().wallForce;
+  EXPECT_GT(wf[0].norm() + wf[1].norm(), 0.0);
+  EXPECT_TRUE(wf[0].isZero(0.0) || wf[1].isZero(0.0)) << "the ridge contact must count once";
+  EXPECT_GT(wf[2].norm(), 0.0);
+  EXPECT_GT(wf[3].norm(), 0.0);
+}
+
+// Right-hand rule: the active side is where the normal of the vertex order points; a sphere behind a
+// wall does not touch it.
+TEST(WallContacts, OneSided) {
+  auto s = testing::emptyScene(1e-6, Vec3(-1, -1, -1), Vec3(1, 1, 1));
+  const int m = testing::addMaterial(s, "m", 2500, 1e7, 0.3);
+  testing::addContact(s, m, m, NormalLaw::Hertz);
+  testing::addWall(s, "floor", m, {{-0.2, -0.2, 0}, {0.2, -0.2, 0}, {0.2, 0.2, 0}, {-0.2, 0.2, 0}});
+  testing::addParticles(s, {testing::particle(Vec3(0, 0, 0.009), Vec3::Zero(), 0.01, m),
+                            testing::particle(Vec3(0.1, 0, -0.009), Vec3::Zero(), 0.01, m)});
+  parallel::Context context;
+  run::Simulation sim(s, context);
+  sim.executeStage(0);
+  sim.advanceSteps(0);
+  const auto& st = sim.world().store;
+  const std::size_t front = st.id[0] == 0 ? 0 : 1, behind = 1 - front;  // slots change at rebuild
+  EXPECT_EQ(sim.world().contactCount, 1);
+  EXPECT_GT(st.force[front].z(), 0.0);
+  EXPECT_TRUE(st.force[behind].isZero(0.0));
+}
+
+}  // namespace
+}  // namespace silodem

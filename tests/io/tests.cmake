@@ -1,0 +1,11 @@
+# OutputFile: written collectively, read back with the HDF5 C API. The same executable runs on 1 rank
+# (label unit) and under mpiexec on 2 and 3 ranks (label mpi); every test is written for any rank count.
+silodem_test(io_output_test LABEL unit SOURCES ${CMAKE_CURRENT_LIST_DIR}/output_test.cpp DEPS silodem_io MPI)
+# The tests read the files back themselves; silodem_io keeps HDF5 private.
+target_include_directories(io_output_test PRIVATE ${HDF5_C_INCLUDE_DIRS})
+target_compile_definitions(io_output_test PRIVATE ${HDF5_C_DEFINITIONS})
+target_link_libraries(io_output_test PRIVATE ${HDF5_C_LIBRARIES})
+foreach(ranks 2 3)
+  silodem_mpi_test(io_output_mpi_${ranks} RANKS ${ranks} COMMAND $<TARGET_FILE:io_output_test>)
+  set_tests_properties(io_output_mpi_${ranks} PROPERTIES TIMEOUT 300)
+endforeach()

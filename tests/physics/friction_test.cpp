@@ -1,0 +1,95 @@
+// Frictional motion against closed forms (../shared/reference/validation.md): sliding to rolling on a
+// plane (MFIX verification DEM04) and a sphere on an incline.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "silodem/run/simulation.hpp"
+#include "support/scenes.hpp"
+
+namespace silodem {
+namespace {
+
+using scene::NormalLaw;
+
+constexpr double g = 9.81;
+constexpr double radius = 0.01, density = 2500;
+const double mass = density * 4.0 / 3.0 * M_PI * radius * radius * radius;
+
+// kt for a stick period of 1 ms; γt at a tenth of critical, to calm the spring's oscillation in rolling.
+constexpr double kt = 2.0 / 7.0 * 0.0104720 * M_PI * M_PI / (1e-3 * 1e-3);
+const double gammaT = 0.1 * 2 * std::sqrt(kt * 2.0 / 7.0 * mass);
+
+// Hertz overlap that carries load f on a plane: f = kn ξ^{3/2}.
+double staticOverlap(double E, double nu, double load) {
+  const double kn = 4.0 / 3.0 * E / (1 - nu * nu) * std::sqrt(radius);
+  return std::pow(load / kn, 2.0 / 3.0);
+}
+
+scene::Scene onPlane(double mu, double tiltDegrees, const Vec3& v0, double dt) {
+  const double theta = tiltDegrees * M_PI / 180;
+  auto s = testing::emptyScene(dt, Vec3(-3, -1, -3), Vec3(3, 1, 3), Vec3(0, 0, -g));
+  const double E = 1e8, nu = 0.2;
+  const int m = testing::addMaterial(s, "ball", density, E, nu);
+  const int rigid = testing::addMaterial(s, "rigid", 7800, 1e20, 0.3);
+  auto& c = testing::addContact(s, m, rigid, NormalLaw::Hkk, 0.5);  // some normal damping, e stays near 1
+  testing::addFriction(c, kt, gammaT, mu);
+  // A plane through the origin rotated by θ about y: downhill is +x' (x' = (cos θ, 0, -sin θ)).
+  const Vec3 along(std::cos(theta), 0, -std::sin(theta)), across(0, 1, 0), normal(std::sin(theta), 0, std::cos(theta));
+  const double L = 2.5;
+  testing::addWall(s, "plane", rigid,
+                   {-L * along - across, L * along - across, L * along + across, -L * along + across});
+  const double overlap = staticOverlap(E, nu, mass * g * std::cos(theta));
+  testing::addParticles(s, {testing::particle((radius - overlap) * normal - 2.0 * along, v0, radius, m)});
+  return s;
+}
+
+// A sphere launched at u0 without spin slides with deceleration μg until t_s = 2 u0/(7 μ g), then rolls at
+// 5/7 u0 with no creep. Tolerances: t_s within 1 %, rolling speed within 1 %, creep below 1e-4 u0 over 0.2 s.
+TEST(SlidingToRolling, SlipEndsAtTsThenRollsAtFiveSevenths) {
+  const double u0 = 1.0, mu = 0.3, dt = 1e-5;
+  parallel::Context context;
+  run::Simulation sim(onPlane(mu, 0.0, Vec3(u0, 0, 0), dt), context);
+  sim.executeStage(0);
+  auto& st = sim.world().store;
+  const double ts = 2 * u0 / (7 * mu * g);
+  double slipEnd = -1;
+  for (int n = 0; n < 30000; ++n) {
+    sim.advanceSteps(1);
+    const double slip = st.velocity[0].x() - st.angularVelocity[0].y() * radius;  // contact point speed
+    if (slipEnd < 0 && slip < 1e-3 * u0) slipEnd = sim.world().time();
+  }
+  EXPECT_NEAR(slipEnd / ts, 1.0, 0.01);
+  const double rolling = st.velocity[0].x();
+  EXPECT_NEAR(rolling / (5.0 / 7.0 * u0), 1.0, 0.01);
+  sim.advanceSteps(20000);
+  EXPECT_LT(std::abs(st.velocity[0].x() - rolling), 1e-4 * u0) << "the rolling sphere must not creep";
+}
+
+struct InclineCase {
+  double mu;
+  double acceleration;       // m/s²
+  double angularTimesRadius; // m/s², α R
+};
+
+// θ = 30°: μ = 0.2 rolls (tan θ ≤ 3.5 μ) at a = 5/7 g sin θ = 3.504; μ = 0.1 slides at
+// a = g (sin θ − μ cos θ) = 4.055 with α R = 2.5 μ g cos θ = 2.124. Within 1 %.
+TEST(Incline, RollsBelowAndSlidesAboveTheFrictionLimit) {
+  for (const InclineCase c : {InclineCase{0.2, 3.504, 3.504}, InclineCase{0.1, 4.055, 2.124}}) {
+    SCOPED_TRACE(c.mu);
+    parallel::Context context;
+    run::Simulation sim(onPlane(c.mu, 30.0, Vec3::Zero(), 1e-5), context);
+    sim.executeStage(0);
+    auto& st = sim.world().store;
+    const Vec3 along(std::cos(M_PI / 6), 0, -std::sin(M_PI / 6));
+    sim.advanceSteps(5000);
+    const double v1 = st.velocity[0].dot(along), w1 = st.angularVelocity[0].y() * radius;
+    sim.advanceSteps(20000);
+    const double v2 = st.velocity[0].dot(along), w2 = st.angularVelocity[0].y() * radius;
+    EXPECT_NEAR((v2 - v1) / 0.2 / c.acceleration, 1.0, 0.01);
+    EXPECT_NEAR((w2 - w1) / 0.2 / c.angularTimesRadius, 1.0, 0.01);
+  }
+}
+
+}  // namespace
+}  // namespace silodem

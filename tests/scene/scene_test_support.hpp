@@ -1,0 +1,39 @@
+#pragma once
+// Helpers for the scene tests: parse TOML text as "scene.toml" and check where and why it fails.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "silodem/scene/parse.hpp"
+
+namespace silodem::scene::testing {
+
+// A valid head (lines 1-11: domain ±1 m, material "glass", a hertz glass-glass contact); text appended
+// to it starts at line 12.
+inline const std::string kHead = R"([simulation]
+dt = 1e-6
+domain = { min = [-1, -1, -1], max = [1, 1, 1] }
+[[material]]
+name = "glass"
+density = 2800
+youngs_modulus = 4.8e10
+poisson_ratio = 0.2
+[[contact]]
+between = ["glass", "glass"]
+normal = "hertz"
+)";
+
+// Succeeds when parsing fails with what() = "scene.toml:LINE:COL: ..." containing `fragment`.
+inline ::testing::AssertionResult failsAt(const std::string& text, int line, int column, const std::string& fragment) {
+  const std::string prefix = "scene.toml:" + std::to_string(line) + ":" + std::to_string(column) + ": ";
+  try {
+    (void)parseSceneText(text, "scene.toml");
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    if (what.rfind(prefix, 0) == 0 && what.find(fragment) != std::string::npos) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << "\n  got:      " << what << "\n  expected: " << prefix << "... " << fragment;
+  }
+  return ::testing::AssertionFailure() << "parsed without error; expected " << prefix << "... " << fragment;
+}
+
+}  // namespace silodem::scene::testing
