@@ -69,11 +69,10 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
     std::sort(pairs.entries.begin() + pairs.start[i], pairs.entries.begin() + pairs.start[i + 1],
               [&](std::uint32_t l, std::uint32_t r) { return partner(l) < partner(r); });
 
-  pairs.force.assign(pairs.size(), Vec3::Zero());
-  if (s.rotates) {
-    pairs.torqueA.assign(pairs.size(), Vec3::Zero());
-    pairs.torqueB.assign(pairs.size(), Vec3::Zero());
-  }
+  if (s.rotates)
+    pairs.action.assign(pairs.size(), {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+  else
+    pairs.force.assign(pairs.size(), Vec3::Zero());
 }
 
 void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& grid,

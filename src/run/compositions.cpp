@@ -18,12 +18,17 @@ class LawStepper final : public Stepper {
  public:
   const char* name() const override { return name_; }
 
+  void attach(World& w) const override {
+    w.preparePairs = [](World& world) { contact::computePairStiffness<Law>(world.store, world.pairs, world.pairParams); };
+  }
+
   void computeForces(World& w, double springDt) const override {
     if (w.needsRebuild) w.rebuild();
     contact::ForceReport report;
     contact::computePairForces<Law>(w.store, w.pairs, w.pairParams, springDt, report);
     contact::gatherForces<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.wallParams, springDt, w.wallForce, report);
-    w.contactCount = report.contacts;
+    w.contactCount = report.pairContacts + report.wallContacts;
+    w.pairContactCount = report.pairContacts;
     w.forcesStale = false;
     if (report.deepestRatio > 1.0) w.failDeepOverlap(report);
   }

@@ -78,6 +78,7 @@ Simulation::Simulation(const scene::Scene& scene, const parallel::Context& conte
   w.domainMin = sim.domain.min;
   w.domainMax = sim.domain.max;
   stepper_ = makeStepper(sceneNormalLaw(scene_), sceneTangentialLaw(scene_));
+  stepper_->attach(w);
   const bool friction = sceneTangentialLaw(scene_) == scene::TangentialLaw::Cundall;
   w.store.rotates = friction;
   w.hasHistory = friction;
@@ -312,7 +313,8 @@ void Simulation::runFor(double duration, std::size_t stageIndex) {
     const double force = after.force - before.force, integrate = after.integrate - before.integrate,
                  neighbour = after.neighbour - before.neighbour;
     const std::int64_t particles = globalParticleCount();
-    const std::int64_t contacts = context_.sum(world_.contactCount);
+    // Contacts per particle as a coordination number: a pair contact counts for both its particles.
+    const std::int64_t contacts = context_.sum(world_.contactCount + world_.pairContactCount);
     if (context_.isRoot())
       std::printf(
           "timing stage=%zu steps=%lld particles=%lld seconds=%.4f us_per_particle_step=%.5f contacts_per_particle=%.3f "

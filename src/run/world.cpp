@@ -53,6 +53,7 @@ void World::rebuild() {
   contact::buildPairList(store, grid, skin, pairs);
   contact::buildWallList(store, grid, walls, skin, wallContacts);
   if (hasHistory) contact::restoreSprings(store, saved, pairs, wallContacts);
+  if (preparePairs) preparePairs(*this);
   ++rebuildCount;
   needsRebuild = false;
   times.neighbour += std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();

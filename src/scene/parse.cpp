@@ -1,15 +1,16 @@
 #include "silodem/scene/parse.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <Eigen/Geometry>  // cross()
 
+#include "silodem/scene/lattice.hpp"
 #include "silodem/scene/timestep.hpp"
 #include "toml_reader.hpp"
 
@@ -39,10 +40,11 @@ const char* normalName(NormalLaw law) {
   return "?";
 }
 
-// A string value that must be one of `allowed`; suggests the nearest on a typo.
+// A string value that must be one of `allowed` (required when there is no fallback); suggests the
+// nearest on a typo.
 std::string choiceOf(const TableReader& t, std::string_view key, const std::vector<std::string_view>& allowed,
-                     std::string_view fallback) {
-  const std::string value = fallback.empty() ? t.string(key) : t.string(key, fallback);
+                     std::optional<std::string_view> fallback = std::nullopt) {
+  const std::string value = fallback ? t.string(key, *fallback) : t.string(key);
   if (std::find(allowed.begin(), allowed.end(), value) != allowed.end()) return value;
   std::string message = t.label(key) + " must be ";
   for (std::size_t i = 0; i < allowed.size(); ++i)
@@ -224,7 +226,7 @@ class SceneParser {
                             scene_.materials[c.materialB].name + "\" (first defined at " + lineOf(earlier->where) +
                             ")");
 
-    const std::string normal = choiceOf(t, "normal", {"hkk", "hertz", "linear"}, "");
+    const std::string normal = choiceOf(t, "normal", {"hkk", "hertz", "linear"});
     c.normal = normal == "hkk" ? NormalLaw::Hkk : normal == "hertz" ? NormalLaw::Hertz : NormalLaw::Linear;
     c.normalDamping = t.nonNegative("normal_damping", c.normal == NormalLaw::Linear ? "kg/s" : "kg m^-1/2 s^-1", 0.0);
     if (c.normal == NormalLaw::Linear) {
@@ -455,11 +457,13 @@ class SceneParser {
     f.box = readBox(box);
     requireInsideDomain(f.box, c.whereValue("lattice"), "the lattice box");
     f.spacing = box.positive("spacing", "m");
+    // Sites as the engine places them (lattice.hpp): one per whole spacing along each axis.
+    const auto sites = latticeCounts(f);
     for (int i = 0; i < 3; ++i)
-      if ((f.box.max[i] - f.box.min[i]) / f.spacing < 0.5)
+      if (sites[i] == 0)
         box.fail("spacing", "the lattice has no sites: the box is " + formatNumber(f.box.max[i] - f.box.min[i]) +
-                                " m wide along " + kAxis[i] + ", less than half the spacing " +
-                                formatNumber(f.spacing) + " m (sites are at min + (i + 1/2) spacing)");
+                                " m wide along " + kAxis[i] + ", less than one spacing " + formatNumber(f.spacing) +
+                                " m (sites are at min + (i + 1/2) spacing, one per whole spacing)");
     f.radius = c.positive("radius", "m");
     f.material = materialOf(c, "material");
     f.velocity = c.vec3("velocity", "m/s", Vec3::Zero());
@@ -470,9 +474,8 @@ class SceneParser {
       c.fail(c.has("jitter") ? "jitter" : "radius",
              "lattice particles would overlap: 2 × (radius + jitter) = " + formatNumber(2 * (f.radius + f.jitter)) +
                  " m exceeds lattice.spacing = " + formatNumber(f.spacing) + " m");
-    double sites = 1;
-    for (int i = 0; i < 3; ++i) sites *= std::floor((f.box.max[i] - f.box.min[i]) / f.spacing + 0.5);
-    noteParticleMaterial(f.material, stageWhere, sites);
+    noteParticleMaterial(f.material, stageWhere,
+                         static_cast<double>(sites[0]) * static_cast<double>(sites[1]) * static_cast<double>(sites[2]));
     return f;
   }
 

@@ -54,9 +54,11 @@ TEST(ContactSearch, MatchesBruteForceOnPolydispersePackings) {
       // The force pass counts exactly the touching pairs (called directly: random packings overlap
       // deeper than the run's safety check allows).
       contact::ForceReport report;
+      contact::computePairStiffness<contact::Law<contact::HertzNormal, contact::NoTangential>>(
+          sim.world().store, sim.world().pairs, sim.world().pairParams);
       contact::computePairForces<contact::Law<contact::HertzNormal, contact::NoTangential>>(
           sim.world().store, sim.world().pairs, sim.world().pairParams, 0.0, report);
-      EXPECT_EQ(static_cast<std::size_t>(report.contacts), touching.size());
+      EXPECT_EQ(static_cast<std::size_t>(report.pairContacts), touching.size());
     }
   }
 }
@@ -107,7 +109,7 @@ TEST(OnlyWhatTheSceneCallsFor, FrictionlessSceneAllocatesNoHistoryOrRotation) {
   ASSERT_GT(w.contactCount, 300) << "the test needs pair and wall contacts";
   EXPECT_EQ(w.pairs.spring.capacity(), 0u);
   EXPECT_EQ(w.wallContacts.spring.capacity(), 0u);
-  EXPECT_EQ(w.pairs.torqueA.capacity(), 0u);
+  EXPECT_EQ(w.pairs.action.capacity(), 0u);
   EXPECT_EQ(w.store.angularVelocity.capacity(), 0u);
   EXPECT_EQ(w.store.torque.capacity(), 0u);
   EXPECT_STREQ(sim.lawName(), "hkk+none");

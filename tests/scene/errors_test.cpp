@@ -285,7 +285,7 @@ TEST(SceneErrors, LatticeThatCannotBeBuilt) {
   EXPECT_TRUE(failsAt(stage("create = { lattice = { min = [0, 0, 0], max = [1, 1, 1], spacing = 0.02 }, radius = 0.011, "
                             "material = \"glass\" }"),
                       13, 85, "lattice particles would overlap: 2 × (radius + jitter) = 0.022 m exceeds"));
-  EXPECT_TRUE(failsAt(stage("create = { lattice = { min = [0, 0, 0], max = [1, 1, 0.01], spacing = 0.1 }, radius = 0.01, "
+  EXPECT_TRUE(failsAt(stage("create = { lattice = { min = [0, 0, 0], max = [1, 1, 0.07], spacing = 0.1 }, radius = 0.01, "
                             "material = \"glass\" }"),
                       13, 71, "the lattice has no sites"));
 }

@@ -17,9 +17,15 @@ struct PairList {
   // Each pair once, lower id first: a pair's force is a pure function of the two states, evaluated in
   // one order whatever rank or slot the particles are in.
   std::vector<std::uint32_t> a, b;
+  std::vector<double> stiffness;      // kn of the pair (its radii do not change)
   std::vector<Vec3> spring;           // tangential history, only for laws with history
-  std::vector<Vec3> force;            // on a, this step (b gets the opposite)
-  std::vector<Vec3> torqueA, torqueB; // only for laws that rotate
+  std::vector<Vec3> force;            // on a, this step (b gets the opposite); laws without torque
+  // Laws with torque keep force and both torques side by side: the per-particle sum reads them
+  // together, so one cache line instead of three.
+  struct Action {
+    Vec3 force, torqueA, torqueB;
+  };
+  std::vector<Action> action;
   // Per particle, its pairs in partner-id order (the canonical summation order): pair << 1 | (is b).
   std::vector<std::uint32_t> start, entries;
   std::size_t size() const { return a.size(); }

@@ -23,11 +23,23 @@ struct ParamTable {
 // What a force pass saw: contact count and the deepest overlap relative to the smaller radius, with
 // where it was, so that trouble can be reported by particle.
 struct ForceReport {
-  std::int64_t contacts = 0;
+  std::int64_t pairContacts = 0;
+  std::int64_t wallContacts = 0;
   double deepestRatio = 0.0;
   std::uint32_t deepestParticle = 0;
   std::int64_t deepestPartner = -1;  // particle slot, or -(wall + 2) for a wall
 };
+
+// kn of every candidate pair, when the list is built.
+template <class Law>
+void computePairStiffness(const particles::ParticleStore& s, PairList& pairs, const ParamTable& table) {
+  pairs.stiffness.resize(pairs.size());
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const std::uint32_t i = pairs.a[p], j = pairs.b[p];
+    const double ri = s.radius[i], rj = s.radius[j];
+    pairs.stiffness[p] = Law::Normal::pairStiffness(table.of(s.material[i], s.material[j]), ri * rj / (ri + rj));
+  }
+}
 
 // Pass 1: each candidate pair's force on its lower-id particle (and torques), spring advanced by
 // springDt (0 re-evaluates forces without advancing the history, e.g. after a stage action).
@@ -37,6 +49,7 @@ void computePairForces(const particles::ParticleStore& s, PairList& pairs, const
   using Normal = typename Law::Normal;
   using Tangential = typename Law::Tangential;
   const std::size_t count = pairs.size();
+  std::int64_t contacts = 0;
   for (std::size_t p = 0; p < count; ++p) {
     const std::uint32_t i = pairs.a[p], j = pairs.b[p];
     const Vec3 d = s.position[j] - s.position[i];
@@ -44,16 +57,16 @@ void computePairForces(const particles::ParticleStore& s, PairList& pairs, const
     const double sumR = ri + rj;
     const double dist2 = d.squaredNorm();
     if (dist2 >= sumR * sumR) {
-      pairs.force[p].setZero();
       if constexpr (Law::needsRotation) {
-        pairs.torqueA[p].setZero();
-        pairs.torqueB[p].setZero();
+        pairs.action[p] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+      } else {
+        pairs.force[p].setZero();
       }
       if constexpr (Law::hasHistory) pairs.spring[p].setZero();  // the contact ended: drop its spring
       continue;
     }
     const double dist = std::sqrt(dist2);
-    const Vec3 n = d / dist;  // from i to j
+    const Vec3 n = d * (1.0 / dist);  // from i to j
     const double overlap = sumR - dist;
     const PairParams& params = table.of(s.material[i], s.material[j]);
     Vec3 relative = s.velocity[j] - s.velocity[i];
@@ -62,25 +75,26 @@ void computePairForces(const particles::ParticleStore& s, PairList& pairs, const
     if constexpr (Law::needsRotation)
       relative -= s.angularVelocity[j].cross(lb * n) + s.angularVelocity[i].cross(la * n);
     const double normalSpeed = relative.dot(n);
-    const double normalForce = Normal::force(params, overlap, -normalSpeed, ri * rj / sumR);
-    Vec3 f = -normalForce * n;
+    const double normalForce = Normal::force(params, pairs.stiffness[p], overlap, -normalSpeed);
     if constexpr (Law::hasHistory) {
       const Vec3 slip = relative - normalSpeed * n;
       const Vec3 ft = Tangential::force(params, n, slip, normalForce, springDt, pairs.spring[p]);
-      f += ft;
       const Vec3 arm = n.cross(ft);
-      pairs.torqueA[p] = la * arm;
-      pairs.torqueB[p] = lb * arm;
+      pairs.action[p] = {ft - normalForce * n, la * arm, lb * arm};
+    } else {
+      pairs.force[p] = -normalForce * n;
     }
-    pairs.force[p] = f;
-    ++report.contacts;
-    const double ratio = overlap / std::min(ri, rj);
-    if (ratio > report.deepestRatio) {
-      report.deepestRatio = ratio;
-      report.deepestParticle = i;
-      report.deepestPartner = j;
+    ++contacts;
+    if (overlap > std::min(ri, rj)) [[unlikely]] {
+      const double ratio = overlap / std::min(ri, rj);
+      if (ratio > report.deepestRatio) {
+        report.deepestRatio = ratio;
+        report.deepestParticle = i;
+        report.deepestPartner = j;
+      }
     }
   }
+  report.pairContacts += contacts;
 }
 
 // Pass 2, per particle: the sum of its pair forces in partner-id order, then its wall contacts in wall
@@ -108,12 +122,20 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
     for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1]; ++k) {
       const std::uint32_t e = pairs.entries[k];
       const std::uint32_t p = e >> 1;
-      if (e & 1u) {
-        f -= pairs.force[p];
-        if constexpr (Law::needsRotation) torque += pairs.torqueB[p];
+      if constexpr (Law::needsRotation) {
+        const auto& action = pairs.action[p];
+        if (e & 1u) {
+          f -= action.force;
+          torque += action.torqueB;
+        } else {
+          f += action.force;
+          torque += action.torqueA;
+        }
       } else {
-        f += pairs.force[p];
-        if constexpr (Law::needsRotation) torque += pairs.torqueA[p];
+        if (e & 1u)
+          f -= pairs.force[p];
+        else
+          f += pairs.force[p];
       }
     }
     const std::uint32_t wallBegin = walls.start[i], wallEnd = walls.start[i + 1];
@@ -152,7 +174,7 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
         Vec3 relative = -s.velocity[i];  // the wall's contact point relative to the particle's
         if constexpr (Law::needsRotation) relative -= s.angularVelocity[i].cross(c.distance * n);
         const double normalSpeed = relative.dot(n);
-        const double normalForce = Normal::force(params, overlap, -normalSpeed, r);
+        const double normalForce = Normal::force(params, Normal::pairStiffness(params, r), overlap, -normalSpeed);
         Vec3 fw = -normalForce * n;
         if constexpr (Law::hasHistory) {
           const Vec3 slip = relative - normalSpeed * n;
@@ -162,12 +184,14 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
         }
         f += fw;
         wallForce[w] -= fw;
-        ++report.contacts;
-        const double ratio = overlap / r;
-        if (ratio > report.deepestRatio) {
-          report.deepestRatio = ratio;
-          report.deepestParticle = static_cast<std::uint32_t>(i);
-          report.deepestPartner = -static_cast<std::int64_t>(w) - 2;
+        ++report.wallContacts;
+        if (overlap > r) [[unlikely]] {
+          const double ratio = overlap / r;
+          if (ratio > report.deepestRatio) {
+            report.deepestRatio = ratio;
+            report.deepestParticle = static_cast<std::uint32_t>(i);
+            report.deepestPartner = -static_cast<std::int64_t>(w) - 2;
+          }
         }
       }
     }

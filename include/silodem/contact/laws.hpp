@@ -19,35 +19,38 @@ struct PairParams {
   double friction = 0.0;             // μ
 };
 
-// Normal parts: the magnitude of the repulsive normal force, never attractive.
+// Normal parts: the magnitude of the repulsive normal force, never attractive. `stiffness` is the pair's
+// kn from pairStiffness (fixed for a pair's life, so computed when the contact list is built);
 // overlapRate = dξ/dt > 0 while approaching.
 template <class T>
-concept NormalPart = requires(const PairParams& p, double overlap, double overlapRate, double reducedRadius) {
-  { T::force(p, overlap, overlapRate, reducedRadius) } -> std::same_as<double>;
+concept NormalPart = requires(const PairParams& p, double kn, double overlap, double overlapRate, double reducedRadius) {
+  { T::pairStiffness(p, reducedRadius) } -> std::same_as<double>;
+  { T::force(p, kn, overlap, overlapRate) } -> std::same_as<double>;
 };
 
-// Hertz–Kuwabara–Kono: F = kn ξ^{3/2} + γn ξ^{1/2} ξ̇ (Kuwabara & Kono 1987; Brilliantov et al. 1996).
+// Hertz–Kuwabara–Kono: F = kn ξ^{3/2} + γn ξ^{1/2} ξ̇ (Kuwabara & Kono 1987; Brilliantov et al. 1996),
+// kn = 4/3 E* √R* (Hertz 1882; Johnson, Contact Mechanics, 1985, eq. 4.23).
 struct HkkNormal {
   static constexpr const char* name = "hkk";
-  static double force(const PairParams& p, double overlap, double overlapRate, double reducedRadius) {
-    const double root = std::sqrt(overlap);
-    return std::max(0.0, root * (p.stiffness * std::sqrt(reducedRadius) * overlap + p.normalDamping * overlapRate));
+  static double pairStiffness(const PairParams& p, double reducedRadius) { return p.stiffness * std::sqrt(reducedRadius); }
+  static double force(const PairParams& p, double kn, double overlap, double overlapRate) {
+    return std::max(0.0, std::sqrt(overlap) * (kn * overlap + p.normalDamping * overlapRate));
   }
 };
 
-// Hertz (1882): F = 4/3 E* √R* ξ^{3/2}, elastic.
+// Hertz (1882): F = kn ξ^{3/2}, elastic.
 struct HertzNormal {
   static constexpr const char* name = "hertz";
-  static double force(const PairParams& p, double overlap, double, double reducedRadius) {
-    return p.stiffness * std::sqrt(reducedRadius * overlap) * overlap;
-  }
+  static double pairStiffness(const PairParams& p, double reducedRadius) { return p.stiffness * std::sqrt(reducedRadius); }
+  static double force(const PairParams&, double kn, double overlap, double) { return kn * std::sqrt(overlap) * overlap; }
 };
 
 // Linear spring–dashpot (Cundall & Strack 1979): F = kn ξ + γn ξ̇, clipped at 0.
 struct LinearNormal {
   static constexpr const char* name = "linear";
-  static double force(const PairParams& p, double overlap, double overlapRate, double) {
-    return std::max(0.0, p.stiffness * overlap + p.normalDamping * overlapRate);
+  static double pairStiffness(const PairParams& p, double) { return p.stiffness; }
+  static double force(const PairParams& p, double kn, double overlap, double overlapRate) {
+    return std::max(0.0, kn * overlap + p.normalDamping * overlapRate);
   }
 };
 
@@ -76,10 +79,15 @@ struct CundallTangential {
 
   static Vec3 force(const PairParams& p, const Vec3& normal, const Vec3& slip, double normalForce,
                     double springDt, Vec3& spring) {
+    // Turning by a small angle per step: the length is restored by the series 1/√(1-x) ≈ 1 + x/2
+    // (error x², below round-off for x < 1e-8); larger turns take the exact square root.
+    const double along = spring.dot(normal);
     const double length2 = spring.squaredNorm();
-    Vec3 turned = spring - spring.dot(normal) * normal;
-    const double turned2 = turned.squaredNorm();
-    if (turned2 > 0.0) turned *= std::sqrt(length2 / turned2);
+    Vec3 turned = spring - along * normal;
+    if (along != 0.0) {
+      const double x = along * along / length2;
+      turned *= x < 1e-8 ? 1.0 + 0.5 * x : std::sqrt(length2 / turned.squaredNorm());
+    }
     spring = turned + slip * springDt;
     Vec3 f = p.tangentialStiffness * spring + p.tangentialDamping * slip;
     const double limit = p.friction * normalForce;

@@ -35,7 +35,10 @@ struct World {
   bool hasHistory = false;
 
   std::vector<Vec3> wallForce;     // N, on each wall by the particles, at the last force evaluation
-  std::int64_t contactCount = 0;
+  std::int64_t contactCount = 0;   // pair + wall contacts at the last force evaluation
+  std::int64_t pairContactCount = 0;
+  // Set by the Stepper: fills the pairs' law-specific constants after a rebuild.
+  void (*preparePairs)(World&) = nullptr;
   std::int64_t step = 0;
   std::int64_t removedCount = 0;
   std::int64_t rebuildCount = 0;
@@ -83,6 +86,7 @@ class Stepper {
  public:
   virtual ~Stepper() = default;
   virtual const char* name() const = 0;
+  virtual void attach(World& world) const = 0;  // once, before the first rebuild
   virtual void computeForces(World& world, double springDt) const = 0;
   virtual void advance(World& world, std::int64_t steps) const = 0;
 };
