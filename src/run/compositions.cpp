@@ -38,12 +38,13 @@ class LawStepper final : public Stepper {
     const double halfSkin2 = 0.25 * w.skin * w.skin;
     for (std::int64_t n = 0; n < steps; ++n) {
       const auto t0 = Clock::now();
-      const auto drift = integrate::kickDrift<Law::needsRotation>(w.store, w.gravity, w.dt, w.domainMin, w.domainMax);
+      const auto drift = integrate::kickDrift<Law::needsRotation>(w.store, w.gravity, w.dt);
       ++w.step;
       const double cell = w.grid.smallestEdge();
       if (!(drift.largestStep2 <= cell * cell)) w.failFastParticle(drift.largestStepParticle, std::sqrt(drift.largestStep2));
       const auto t1 = Clock::now();
-      if (drift.anyOutside || drift.largestSinceRebuild2 > halfSkin2) w.rebuild();
+      // Particles that left the domain go at the next rebuild: outside it they touch nothing.
+      if (drift.largestSinceRebuild2 > halfSkin2) w.rebuild();
       const auto t2 = Clock::now();
       computeForces(w, w.dt);
       const auto t3 = Clock::now();

@@ -293,6 +293,7 @@ void Simulation::runFor(double duration, std::size_t stageIndex) {
   const std::int64_t steps = std::max<std::int64_t>(1, std::llround(duration / world_.dt));
   const std::int64_t target = world_.step + steps;
   const PhaseTimes before = world_.times;
+  const std::int64_t rebuildsBefore = world_.rebuildCount;
   const auto begin = Clock::now();
   double particleSteps = 0.0;
   while (world_.step < target) {
@@ -318,10 +319,11 @@ void Simulation::runFor(double duration, std::size_t stageIndex) {
     if (context_.isRoot())
       std::printf(
           "timing stage=%zu steps=%lld particles=%lld seconds=%.4f us_per_particle_step=%.5f contacts_per_particle=%.3f "
-          "force_us=%.5f integrate_us=%.5f neighbour_us=%.5f other_us=%.5f\n",
+          "force_us=%.5f integrate_us=%.5f neighbour_us=%.5f other_us=%.5f rebuilds=%lld\n",
           stageIndex, static_cast<long long>(steps), static_cast<long long>(particles), total, total * perStep,
           particles > 0 ? static_cast<double>(contacts) / particles : 0.0, force * perStep, integrate * perStep,
-          neighbour * perStep, std::max(0.0, wall - force - integrate - neighbour) * perStep);
+          neighbour * perStep, std::max(0.0, wall - force - integrate - neighbour) * perStep,
+          static_cast<long long>(world_.rebuildCount - rebuildsBefore));
   }
 }
 

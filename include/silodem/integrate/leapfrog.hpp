@@ -16,12 +16,10 @@ struct DriftReport {
   double largestStep2 = 0.0;          // m², largest squared displacement this step
   std::uint32_t largestStepParticle = 0;
   double largestSinceRebuild2 = 0.0;  // m², for the neighbour-list skin criterion
-  bool anyOutside = false;            // some centre left the domain box
 };
 
 template <bool rotates>
-DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double dt, const Vec3& domainMin,
-                      const Vec3& domainMax) {
+DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double dt) {
   DriftReport report;
   const double half = 0.5 * dt;
   const std::size_t count = s.size();
@@ -38,8 +36,6 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
     }
     const double moved2 = (s.position[i] - s.positionAtRebuild[i]).squaredNorm();
     report.largestSinceRebuild2 = std::max(report.largestSinceRebuild2, moved2);
-    report.anyOutside |= !((s.position[i].array() >= domainMin.array()).all() &&
-                           (s.position[i].array() <= domainMax.array()).all());
   }
   return report;
 }

@@ -1,0 +1,3 @@
+silodem_test(test_run LABEL physics MPI
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/silo_fill_test.cpp
+  DEPS silodem_run)
