@@ -1,0 +1,186 @@
+// The command line as a user meets it: exit codes, messages, and what happens to the output file when
+// the input is bad or a run goes wrong.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exitCode;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Result silodem(const std::string& args, const fs::path& dir) {
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const std::string command = "cd '" + dir.string() + "' && '" SILODEM_BINARY "' " + args + " > '" + out.string() +
+                              "' 2> '" + err.string() + "'";
+  const int status = std::system(command.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("silodem-cli-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  void write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
+  fs::path dir_;
+};
+
+const std::string header = R"([simulation]
+dt = 1.0e-5
+gravity = [0.0, 0.0, -9.81]
+domain = { min = [-0.1, -0.1, -0.1], max = [0.1, 0.1, 0.1] }
+
+[output]
+file = "out/run.h5"
+series_every = 1.0e-4
+
+[[material]]
+name = "glass"
+density = 2500.0
+youngs_modulus = 1.0e7
+poisson_ratio = 0.25
+
+[[contact]]
+between = ["glass", "glass"]
+normal = "hertz"
+)";
+
+const std::string goodStages = R"(
+[[stage]]
+create = { particles = [ { position = [0.0, 0.0, 0.0], radius = 0.005, material = "glass" },
+                         { position = [0.02, 0.0, 0.0], radius = 0.005, material = "glass" } ] }
+
+[[stage]]
+run = 1.0e-3
+)";
+
+TEST_F(Cli, GoodSceneRunsWritesItsFileAndChecks) {
+  write("scene.toml", header + goodStages);
+  const auto run = silodem("run scene.toml", dir_);
+  EXPECT_EQ(run.exitCode, 0) << run.err;
+  EXPECT_TRUE(fs::exists(dir_ / "out/run.h5")) << "output goes where the scene says, relative to the current directory";
+  EXPECT_NE(run.out.find("step"), std::string::npos) << "progress lines";
+  const auto quiet = silodem("run scene.toml --quiet", dir_);
+  EXPECT_EQ(quiet.exitCode, 0);
+  EXPECT_EQ(quiet.out, "") << "--quiet silences progress";
+  const auto check = silodem("check scene.toml", dir_);
+  EXPECT_EQ(check.exitCode, 0) << check.err;
+  EXPECT_NE(check.out.find("particles        2"), std::string::npos) << check.out;
+  EXPECT_NE(check.out.find("contact time"), std::string::npos);
+  EXPECT_NE(check.out.find("Rayleigh step"), std::string::npos);
+  EXPECT_NE(check.out.find("memory"), std::string::npos);
+}
+
+// Bad input: FILE:LINE:COL: message on stderr, exit code 2, and the output file is neither created nor
+// overwritten.
+TEST_F(Cli, BadInputExitsTwoAndTouchesNoOutput) {
+  write("scene.toml", header + "\n[[stage]]\nrun = -1.0\n");
+  auto r = silodem("run scene.toml", dir_);
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_EQ(r.err.rfind("scene.toml:", 0), 0u) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out/run.h5")) << "no file may be created";
+
+  fs::create_directories(dir_ / "out");
+  write("out/run.h5", "previous results");
+  write("scene.toml", header + goodStages + "\n[[stage]]\nrun = 0.001\nfoo = 1\n");
+  r = silodem("run scene.toml", dir_);
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("scene.toml:"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(dir_ / "out/run.h5"), "previous results") << "an existing output must not be overwritten";
+
+  write("scene.toml", header + "this is not toml = = \n");
+  r = silodem("check scene.toml", dir_);
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("scene.toml:19:"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(silodem("", dir_).exitCode, 2);
+  EXPECT_EQ(silodem("fly scene.toml", dir_).exitCode, 2);
+  write("scene.toml", header + goodStages);
+  const auto r = silodem("run scene.toml --fast", dir_);
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("--fast"), std::string::npos);
+  const auto missing = silodem("run nowhere.toml", dir_);
+  EXPECT_EQ(missing.exitCode, 2);
+  EXPECT_NE(missing.err.find("nowhere.toml"), std::string::npos) << missing.err;
+}
+
+// Numerical trouble stops the run with a message naming the particle, where and when, and the likely
+// cause; the file written up to then stays readable.
+TEST_F(Cli, TroubleStopsTheRunAndKeepsTheFileReadable) {
+  write("scene.toml", header + R"(
+[[stage]]
+create = { particles = [ { position = [0.0, 0.0, 0.0], radius = 0.005, material = "glass" } ] }
+
+[[stage]]
+run = 1.0e-3
+
+[[stage]]
+create = { particles = [ { position = [0.05, 0.0, 0.0], velocity = [-2000.0, 0.0, 0.0], radius = 0.005, material = "glass" } ] }
+
+[[stage]]
+run = 1.0e-3
+)");
+  const auto r = silodem("run scene.toml --quiet", dir_);
+  EXPECT_EQ(r.exitCode, 3) << r.err;
+  EXPECT_NE(r.err.find("particle 1 at ("), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("t = 0.00101 s"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("more than a link cell"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("reduce dt"), std::string::npos) << r.err;
+
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t file = H5Fopen((dir_ / "out/run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(file, 0) << "the output must stay a valid HDF5 file";
+  const hid_t time = H5Dopen2(file, "/series/time", H5P_DEFAULT);
+  ASSERT_GE(time, 0);
+  const hid_t space = H5Dget_space(time);
+  hsize_t rows = 0;
+  H5Sget_simple_extent_dims(space, &rows, nullptr);
+  EXPECT_GE(rows, 10u) << "the series written before the failure is kept";
+  EXPECT_GT(H5Lexists(file, "/snapshots/000000", H5P_DEFAULT), 0);
+  H5Sclose(space);
+  H5Dclose(time);
+  H5Fclose(file);
+}
+
+TEST_F(Cli, DeepOverlapStopsTheRun) {
+  write("scene.toml", header + R"(
+[[stage]]
+create = { particles = [ { position = [0.0, 0.0, 0.0], velocity = [50.0, 0.0, 0.0], radius = 0.005, material = "glass" },
+                         { position = [0.0105, 0.0, 0.0], velocity = [-50.0, 0.0, 0.0], radius = 0.005, material = "glass" } ] }
+
+[[stage]]
+run = 1.0e-2
+)");
+  // 100 m/s against E = 10 MPa: Hertz would need an overlap of 2.8 radii to stop the spheres.
+  const auto r = silodem("run scene.toml --quiet", dir_);
+  EXPECT_EQ(r.exitCode, 3) << r.err;
+  EXPECT_NE(r.err.find("overlaps particle"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("of its radius"), std::string::npos) << r.err;
+}
+
+}  // namespace

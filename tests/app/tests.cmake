@@ -1,0 +1,5 @@
+# The silodem program itself, run as a user would (label input: exit codes, messages, untouched output).
+silodem_test(test_cli LABEL input SOURCES ${CMAKE_CURRENT_LIST_DIR}/cli_test.cpp DEPS ${HDF5_C_LIBRARIES} MPI::MPI_C)
+target_include_directories(test_cli PRIVATE ${HDF5_C_INCLUDE_DIRS})
+target_compile_definitions(test_cli PRIVATE SILODEM_BINARY="$<TARGET_FILE:silodem>" ${HDF5_C_DEFINITIONS})
+add_dependencies(test_cli silodem)
