@@ -163,3 +163,39 @@ TEST(WallContacts, OneSided) {
 
 }  // namespace
 }  // namespace silodem
+
+namespace silodem {
+namespace {
+
+// Switching a wall off ends its contacts (and drops their springs); a particle leaving the domain is
+// removed and counted.
+TEST(Timeline, SwitchingAWallOffEndsItsContactsAndLeaversAreCounted) {
+  auto s = testing::emptyScene(1e-5, Vec3(-0.1, -0.1, -0.05), Vec3(0.1, 0.1, 0.1), Vec3(0, 0, -9.81));
+  const int m = testing::addMaterial(s, "m", 2500, 1e7, 0.3);
+  auto& c = testing::addContact(s, m, m, scene::NormalLaw::Hkk, 0.5);
+  testing::addFriction(c, 500, 0.0, 0.5);
+  testing::addWall(s, "floor", m, {{-0.1, -0.1, 0}, {0.1, -0.1, 0}, {0.1, 0.1, 0}, {-0.1, 0.1, 0}});
+  testing::addParticles(s, {testing::particle(Vec3(0, 0, 0.00499), Vec3(0.1, 0, 0), 0.005, m)});
+  scene::Stage off;
+  off.action = scene::SwitchWallsAction{{0}, false};
+  s.stages.push_back(off);
+  parallel::Context context;
+  run::Simulation sim(s, context);
+  sim.executeStage(0);
+  sim.advanceSteps(1000);
+  auto& w = sim.world();
+  ASSERT_EQ(w.contactCount, 1);
+  ASSERT_FALSE(w.wallContacts.spring[0].isZero(0.0)) << "the sliding sphere has a stretched spring";
+  sim.executeStage(1);
+  sim.advanceSteps(1);
+  EXPECT_EQ(w.contactCount, 0);
+  EXPECT_TRUE(w.wallForce[0].isZero(0.0));
+  EXPECT_TRUE(w.wallContacts.spring.empty()) << "no spring survives the wall";
+  // Falling from z = 0 to below -0.05 takes about 0.1 s.
+  sim.advanceSteps(15000);
+  EXPECT_EQ(w.store.size(), 0u);
+  EXPECT_EQ(w.removedCount, 1);
+}
+
+}  // namespace
+}  // namespace silodem
