@@ -8,7 +8,8 @@ target_link_libraries(silodem_test_mpi_main PUBLIC silodem_parallel GTest::gtest
 function(silodem_test name)
   cmake_parse_arguments(T "MPI" "LABEL" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_compile_options(${name} PRIVATE ${SILODEM_WARNINGS} ${SILODEM_ARCH})
+  # GCC 12 reports false "maybe uninitialized" on copies of std::variant scene stages built in tests.
+  target_compile_options(${name} PRIVATE ${SILODEM_WARNINGS} ${SILODEM_ARCH} -Wno-maybe-uninitialized)
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE SILODEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   if(T_MPI)

@@ -2,6 +2,7 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <vector>
 
 namespace silodem::parallel {
@@ -35,16 +36,18 @@ double Context::max(double value) const {
   return result;
 }
 
-void Context::sumInPlace(std::span<double> values) const {
-  if (size_ == 1 || values.empty()) return;
-  // Gather every rank's values and add them in rank order: MPI_Allreduce may reorder the sum.
-  const int n = static_cast<int>(values.size());
-  std::vector<double> all(static_cast<std::size_t>(n) * size_);
-  MPI_Allgather(values.data(), n, MPI_DOUBLE, all.data(), n, MPI_DOUBLE, MPI_COMM_WORLD);
-  for (int i = 0; i < n; ++i) {
-    double total = 0.0;
-    for (int r = 0; r < size_; ++r) total += all[static_cast<std::size_t>(r) * n + i];
-    values[i] = total;
+void Context::sumExact(std::span<ExactSum> sums) const {
+  if (sums.empty()) return;
+  for (auto& s : sums) s.normalise();
+  if (size_ > 1) {
+    std::vector<std::int64_t> limbs(sums.size() * ExactSum::limbs);
+    for (std::size_t k = 0; k < sums.size(); ++k)
+      std::copy(sums[k].raw().begin(), sums[k].raw().end(), limbs.begin() + k * ExactSum::limbs);
+    MPI_Allreduce(MPI_IN_PLACE, limbs.data(), static_cast<int>(limbs.size()), MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
+    for (std::size_t k = 0; k < sums.size(); ++k) {
+      std::copy(limbs.begin() + k * ExactSum::limbs, limbs.begin() + (k + 1) * ExactSum::limbs, sums[k].raw().begin());
+      sums[k].normalise();
+    }
   }
 }
 

@@ -26,7 +26,9 @@ class LawStepper final : public Stepper {
     if (w.needsRebuild) w.rebuild();
     contact::ForceReport report;
     contact::computePairForces<Law>(w.store, w.pairs, w.pairParams, springDt, report);
-    contact::gatherForces<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.wallParams, springDt, w.wallForce, report);
+    contact::gatherForces<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.wallParams, springDt, w.wallForceSums, report);
+    for (std::size_t k = 0; k < w.walls.size(); ++k)
+      for (int axis = 0; axis < 3; ++axis) w.wallForce[k][axis] = w.wallForceSums[k][axis].value();
     w.contactCount = report.pairContacts + report.wallContacts;
     w.pairContactCount = report.pairContacts;
     w.forcesStale = false;

@@ -89,6 +89,7 @@ Simulation::Simulation(const scene::Scene& scene, const parallel::Context& conte
     w.wallNames.push_back(wall.name);
   }
   w.wallForce.assign(w.walls.size(), Vec3::Zero());
+  w.wallForceSums.resize(w.walls.size());
   seriesInterval_ = stepsFor(scene_.output.seriesEvery, w.dt);
   snapshotInterval_ = stepsFor(scene_.output.snapshotEvery, w.dt);
   for (const auto& stage : scene_.stages)
@@ -114,9 +115,9 @@ Simulation::~Simulation() = default;
 const char* Simulation::lawName() const { return stepper_->name(); }
 
 double Simulation::globalKineticEnergy() const {
-  double e = world_.kineticEnergy();
-  context_.sumInPlace({&e, 1});
-  return e;
+  ExactSum e = world_.kineticEnergySum();
+  context_.sumExact({&e, 1});
+  return e.value();
 }
 
 std::int64_t Simulation::globalParticleCount() const {
@@ -239,12 +240,11 @@ void Simulation::sampleIfDue(bool atEnd) {
     row.particleCount = globalParticleCount();
     row.contactCount = context_.sum(world_.contactCount);
     row.kineticEnergy = globalKineticEnergy();
-    std::vector<double> forces(3 * world_.wallForce.size());
-    for (std::size_t k = 0; k < world_.wallForce.size(); ++k)
-      for (int c = 0; c < 3; ++c) forces[3 * k + c] = world_.wallForce[k][c];
-    context_.sumInPlace(forces);
-    for (std::size_t k = 0; k < world_.wallForce.size(); ++k)
-      row.wallForce.emplace_back(forces[3 * k], forces[3 * k + 1], forces[3 * k + 2]);
+    std::vector<ExactSum> forces;
+    for (const auto& wall : world_.wallForceSums) forces.insert(forces.end(), wall.begin(), wall.end());
+    context_.sumExact(forces);
+    for (std::size_t k = 0; k < world_.walls.size(); ++k)
+      row.wallForce.emplace_back(forces[3 * k].value(), forces[3 * k + 1].value(), forces[3 * k + 2].value());
     row.removedCount = context_.sum(world_.removedCount);
     output_->appendSeries(row);
     lastSeriesStep_ = step;

@@ -59,11 +59,11 @@ void World::rebuild() {
   times.neighbour += std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
 }
 
-double World::kineticEnergy() const {
-  double energy = 0.0;
+ExactSum World::kineticEnergySum() const {
+  ExactSum energy;
   for (std::size_t i = 0; i < store.size(); ++i) {
-    energy += 0.5 * store.velocity[i].squaredNorm() / store.inverseMass[i];
-    if (store.rotates) energy += 0.5 * store.angularVelocity[i].squaredNorm() / store.inverseInertia[i];
+    energy.add(0.5 * store.velocity[i].squaredNorm() / store.inverseMass[i]);
+    if (store.rotates) energy.add(0.5 * store.angularVelocity[i].squaredNorm() / store.inverseInertia[i]);
   }
   return energy;
 }

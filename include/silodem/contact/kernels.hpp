@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "silodem/contact/contact_lists.hpp"
+#include "silodem/core/exact_sum.hpp"
 #include "silodem/contact/laws.hpp"
 #include "silodem/geometry/wall.hpp"
 #include "silodem/particles/store.hpp"
@@ -104,7 +105,7 @@ void computePairForces(const particles::ParticleStore& s, PairList& pairs, const
 template <class Law>
 void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& walls,
                   const std::vector<geometry::Wall>& geometry, const ParamTable& wallTable, double springDt,
-                  std::vector<Vec3>& wallForce, ForceReport& report) {
+                  std::vector<std::array<ExactSum, 3>>& wallForce, ForceReport& report) {
   using Normal = typename Law::Normal;
   using Tangential = typename Law::Tangential;
   constexpr int maxWallContacts = 32;
@@ -114,7 +115,7 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
     double distance;
   };
   Touch touches[maxWallContacts];
-  for (auto& w : wallForce) w.setZero();
+  for (auto& w : wallForce) w = {};
   const std::size_t count = s.size();
   for (std::size_t i = 0; i < count; ++i) {
     Vec3 f = Vec3::Zero();
@@ -183,7 +184,7 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
           torque += c.distance * n.cross(ft);
         }
         f += fw;
-        wallForce[w] -= fw;
+        for (int axis = 0; axis < 3; ++axis) wallForce[w][axis].add(-fw[axis]);
         ++report.wallContacts;
         if (overlap > r) [[unlikely]] {
           const double ratio = overlap / r;

@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <span>
 
+#include "silodem/core/exact_sum.hpp"
+
 namespace silodem::parallel {
 
 // Initialises MPI for the life of the program (MPI_Init / MPI_Finalize).
@@ -23,8 +25,8 @@ class Context {
 
   std::int64_t sum(std::int64_t value) const;
   double max(double value) const;
-  // Sums each element across ranks in rank order, so the result does not depend on timing.
-  void sumInPlace(std::span<double> values) const;
+  // Exact sums across ranks: the result does not depend on the rank count or order.
+  void sumExact(std::span<ExactSum> sums) const;
   void barrier() const;
 
  private:

@@ -7,6 +7,7 @@
 
 #include "silodem/contact/contact_lists.hpp"
 #include "silodem/contact/kernels.hpp"
+#include "silodem/core/exact_sum.hpp"
 #include "silodem/geometry/cell_grid.hpp"
 #include "silodem/geometry/wall.hpp"
 #include "silodem/particles/store.hpp"
@@ -34,7 +35,10 @@ struct World {
   contact::ParamTable wallParams;  // by (particle material, wall material)
   bool hasHistory = false;
 
-  std::vector<Vec3> wallForce;     // N, on each wall by the particles, at the last force evaluation
+  // N, on each wall by this rank's particles at the last force evaluation: exact sums (the same bits in
+  // any order), and their values.
+  std::vector<std::array<ExactSum, 3>> wallForceSums;
+  std::vector<Vec3> wallForce;
   std::int64_t contactCount = 0;   // pair + wall contacts at the last force evaluation
   std::int64_t pairContactCount = 0;
   // Set by the Stepper: fills the pairs' law-specific constants after a rebuild.
@@ -70,7 +74,8 @@ struct World {
     }
     return removed;
   }
-  double kineticEnergy() const;
+  ExactSum kineticEnergySum() const;  // translational + rotational, this rank's particles
+  double kineticEnergy() const { return kineticEnergySum().value(); }
   // Throws RunError describing the particle, where, when, and what to change.
   [[noreturn]] void failFastParticle(std::uint32_t i, double step) const;
   [[noreturn]] void failDeepOverlap(const contact::ForceReport& report) const;

@@ -1,0 +1,79 @@
+#pragma once
+// An exact sum of doubles: the result does not depend on the order of the terms, so totals over
+// particles (kinetic energy, wall forces) are bitwise the same whatever the memory order or the number
+// of ranks. The sum is kept as a fixed-point number in 32-bit digits held in int64 limbs (headroom for
+// 2^30 additions between normalisations), as in the "superaccumulator" of Kulisch; it rounds once, at
+// the end.
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+namespace silodem {
+
+class ExactSum {
+ public:
+  static constexpr int limbs = 70;       // 70 × 32 bits from 2^-1130: every double and sums far beyond
+  static constexpr int lowestBit = -1130;
+
+  void add(double x) {
+    if (x == 0.0) return;
+    int exponent = 0;
+    const double fraction = std::frexp(x, &exponent);            // x = fraction · 2^exponent, |fraction| in [½, 1)
+    const auto mantissa = static_cast<std::int64_t>(std::ldexp(fraction, 53));  // exact, |m| < 2^53
+    const int shift = exponent - 53 - lowestBit;                 // bit position of the mantissa's lowest bit
+    const int limb = shift / 32, offset = shift % 32;
+    // Split m · 2^offset (up to 85 bits) into three 32-bit digits, keeping the sign on each.
+    const bool negative = mantissa < 0;
+    const auto magnitude = static_cast<unsigned __int128>(negative ? -mantissa : mantissa) << offset;
+    for (int k = 0; k < 3 && limb + k < limbs; ++k) {
+      const auto digit = static_cast<std::int64_t>((magnitude >> (32 * k)) & 0xffffffffu);
+      limb_[limb + k] += negative ? -digit : digit;
+    }
+    if (++pending_ == (1 << 30)) normalise();
+  }
+
+  // Adds another sum's limbs (exact; used to combine ranks).
+  void merge(const ExactSum& other) {
+    for (int k = 0; k < limbs; ++k) limb_[k] += other.limb_[k];
+    normalise();
+  }
+
+  // Brings every limb but the top into [0, 2^32); the value, and so the result, is then canonical.
+  void normalise() {
+    for (int k = 0; k + 1 < limbs; ++k) {
+      const std::int64_t carry = limb_[k] >> 32;  // arithmetic shift: floor division
+      limb_[k] -= carry * (std::int64_t{1} << 32);
+      limb_[k + 1] += carry;
+    }
+    pending_ = 0;
+  }
+
+  double value() {
+    normalise();
+    if (limb_[limbs - 1] >= 0) return magnitude(limb_);
+    // Negative: a borrow runs up to the top limb; the negated sum has only non-negative digits.
+    std::array<std::int64_t, limbs> negated;
+    for (int k = 0; k < limbs; ++k) negated[k] = -limb_[k];
+    ExactSum positive;
+    positive.limb_ = negated;
+    positive.normalise();
+    return -magnitude(positive.limb_);
+  }
+
+  std::array<std::int64_t, limbs>& raw() { return limb_; }
+
+ private:
+  // Most significant first, in a fixed order: the same digits always give the same double.
+  static double magnitude(const std::array<std::int64_t, limbs>& digits) {
+    double result = 0.0;
+    for (int k = limbs - 1; k >= 0; --k)
+      if (digits[k] != 0) result += std::ldexp(static_cast<double>(digits[k]), 32 * k + lowestBit);
+    return result;
+  }
+
+  std::array<std::int64_t, limbs> limb_{};
+  std::int64_t pending_ = 0;
+};
+
+}  // namespace silodem

@@ -1,0 +1,1 @@
+silodem_test(test_core LABEL unit SOURCES ${CMAKE_CURRENT_LIST_DIR}/exact_sum_test.cpp DEPS silodem_core)
