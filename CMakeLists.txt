@@ -65,7 +65,7 @@ silodem_module(core DEPS Eigen3::Eigen)
 silodem_module(scene DEPS silodem_core tomlplusplus::tomlplusplus)
 silodem_module(geometry DEPS silodem_core)
 silodem_module(contact DEPS silodem_core silodem_scene silodem_geometry)
-silodem_module(parallel DEPS silodem_core MPI::MPI_C)
+silodem_module(parallel DEPS silodem_core silodem_contact MPI::MPI_C)
 target_include_directories(silodem_parallel PUBLIC ${METIS_INCLUDE_DIR})
 target_link_libraries(silodem_parallel PUBLIC ${METIS_LIBRARY})
 # The C API only: MPI's deprecated C++ bindings would need their own library.

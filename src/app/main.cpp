@@ -78,14 +78,6 @@ int main(int argc, char** argv) {
   try {
     const scene::Scene scene = scene::parseSceneFile(args[1]);
     if (args[0] == "check") return context.isRoot() ? check(scene) : 0;
-    // Until the domain decomposition lands every rank would simulate the whole scene and write its
-    // particles again: refuse rather than write a wrong file.
-    if (context.size() > 1) {
-      if (context.isRoot())
-        std::fprintf(stderr, "silodem: this version runs on one rank only (started on %d); run without mpirun\n",
-                     context.size());
-      return exitInputError;
-    }
     run::Simulation simulation(scene, context, options);
     if (context.isRoot() && !options.quiet)
       std::printf("silodem: %s on %d rank(s), contact law %s\n", scene.path.c_str(), context.size(), simulation.lawName());

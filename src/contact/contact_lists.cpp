@@ -8,6 +8,7 @@ namespace silodem::contact {
 namespace {
 
 void addPair(const particles::ParticleStore& s, std::uint32_t i, std::uint32_t j, double skin, PairList& pairs) {
+  if (i >= s.owned && j >= s.owned) return;  // two ghosts: their owners see the pair
   const double reach = s.radius[i] + s.radius[j] + skin;
   if ((s.position[i] - s.position[j]).squaredNorm() >= reach * reach) return;
   if (s.id[i] < s.id[j]) {
@@ -85,6 +86,7 @@ void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& 
   auto consider = [&](std::uint32_t begin, std::uint32_t end, std::uint32_t w) {
     for (std::uint32_t p = begin; p < end; ++p) {
       const std::uint32_t i = order[p];
+      if (i >= s.owned) continue;  // a ghost's wall contacts belong to its owner
       const auto closest = walls[w].closestPoint(s.position[i]);
       const double limit = s.radius[i] + skin;
       // A centre slightly behind the plane may come back within the skin; farther is inactive.
@@ -135,11 +137,15 @@ SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pair
     for (std::uint32_t k = walls.start[i]; k < walls.start[i + 1]; ++k)
       if (k < walls.spring.size() && !walls.spring[k].isZero(0.0))
         saved.walls.push_back({s.id[i], walls.wall[k], walls.spring[k]});
+  sortSprings(saved);
+  return saved;
+}
+
+void sortSprings(SavedSprings& saved) {
   auto pairKey = [](const SavedSprings::PairSpring& x) { return std::tie(x.a, x.b); };
   auto wallKey = [](const SavedSprings::WallSpring& x) { return std::tie(x.particle, x.wall); };
   std::sort(saved.pairs.begin(), saved.pairs.end(), [&](auto& l, auto& r) { return pairKey(l) < pairKey(r); });
   std::sort(saved.walls.begin(), saved.walls.end(), [&](auto& l, auto& r) { return wallKey(l) < wallKey(r); });
-  return saved;
 }
 
 void restoreSprings(const particles::ParticleStore& s, const SavedSprings& saved, PairList& pairs, WallList& walls) {

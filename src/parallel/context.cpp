@@ -51,6 +51,35 @@ void Context::sumExact(std::span<ExactSum> sums) const {
   }
 }
 
+void Context::sumInPlace(std::span<std::int64_t> values) const {
+  if (size_ > 1 && !values.empty())
+    MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
+}
+
+void Context::maxInPlace(std::span<double> values) const {
+  if (size_ > 1 && !values.empty())
+    MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+}
+
+bool Context::broadcastFromRoot(bool value) const {
+  int flag = value ? 1 : 0;
+  if (size_ > 1) MPI_Bcast(&flag, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  return flag != 0;
+}
+
+std::optional<std::string> Context::firstMessage(const std::optional<std::string>& mine) const {
+  if (size_ == 1) return mine;
+  int first = mine ? rank_ : size_;
+  MPI_Allreduce(MPI_IN_PLACE, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  if (first == size_) return std::nullopt;
+  std::string message = rank_ == first ? *mine : std::string();
+  int length = static_cast<int>(message.size());
+  MPI_Bcast(&length, 1, MPI_INT, first, MPI_COMM_WORLD);
+  message.resize(static_cast<std::size_t>(length));
+  MPI_Bcast(message.data(), length, MPI_CHAR, first, MPI_COMM_WORLD);
+  return message;
+}
+
 void Context::barrier() const { MPI_Barrier(MPI_COMM_WORLD); }
 
 }  // namespace silodem::parallel

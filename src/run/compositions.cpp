@@ -32,29 +32,41 @@ class LawStepper final : public Stepper {
     w.contactCount = report.pairContacts + report.wallContacts;
     w.pairContactCount = report.pairContacts;
     w.forcesStale = false;
-    if (report.deepestRatio > 1.0) w.failDeepOverlap(report);
+    if (report.deepestRatio > 1.0 && !w.trouble) w.trouble = w.describeDeepOverlap(report);
   }
 
   void advance(World& w, std::int64_t steps) const override {
     if (w.forcesStale || w.needsRebuild) computeForces(w, 0.0);
+    w.reportTrouble();
     const double halfSkin2 = 0.25 * w.skin * w.skin;
     for (std::int64_t n = 0; n < steps; ++n) {
       const auto t0 = Clock::now();
       const auto drift = integrate::kickDrift<Law::needsRotation>(w.store, w.gravity, w.dt);
       ++w.step;
       const double cell = w.grid.smallestEdge();
-      if (!(drift.largestStep2 <= cell * cell)) w.failFastParticle(drift.largestStepParticle, std::sqrt(drift.largestStep2));
+      if (!(drift.largestStep2 <= cell * cell) && !w.trouble)
+        w.trouble = w.describeFastParticle(drift.largestStepParticle, std::sqrt(drift.largestStep2));
       const auto t1 = Clock::now();
-      // Particles that left the domain go at the next rebuild: outside it they touch nothing.
-      if (drift.largestSinceRebuild2 > halfSkin2) w.rebuild();
+      // One reduction a step decides the rebuild for all ranks alike (the same step on any rank
+      // count) and carries the news of trouble anywhere.
+      double global[2] = {drift.largestSinceRebuild2, w.trouble ? 1.0 : 0.0};
+      if (w.parallel()) {
+        w.halo.update(w.store);
+        w.context->maxInPlace(global);
+      }
       const auto t2 = Clock::now();
-      computeForces(w, w.dt);
+      if (global[1] > 0.0) w.reportTrouble();
+      if (global[0] > halfSkin2) w.rebuild();
       const auto t3 = Clock::now();
-      integrate::kick<Law::needsRotation>(w.store, w.gravity, w.dt);
+      computeForces(w, w.dt);
       const auto t4 = Clock::now();
-      w.times.integrate += seconds(t0, t1) + seconds(t3, t4);
-      w.times.force += seconds(t2, t3);
+      integrate::kick<Law::needsRotation>(w.store, w.gravity, w.dt);
+      const auto t5 = Clock::now();
+      w.times.integrate += seconds(t0, t1) + seconds(t4, t5);
+      w.times.communication += seconds(t1, t2);
+      w.times.force += seconds(t3, t4);
     }
+    w.reportTrouble();
   }
 
  private:

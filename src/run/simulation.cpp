@@ -72,6 +72,7 @@ std::int64_t stepsFor(double interval, double dt) {
 Simulation::Simulation(const scene::Scene& scene, const parallel::Context& context, RunOptions options)
     : scene_(scene), context_(context), options_(options) {
   World& w = world_;
+  w.context = &context_;
   const auto& sim = scene_.simulation;
   w.dt = sim.dt;
   w.gravity = sim.gravity;
@@ -107,6 +108,8 @@ Simulation::Simulation(const scene::Scene& scene, const parallel::Context& conte
     }
   w.skin = sim.skin >= 0.0 ? sim.skin : 0.2 * largest;
   w.noteRadius(largest);
+  w.rebalanceThreshold = sim.rebalanceThreshold;
+  w.setUpGrid();
   progressOnTerminal_ = isatty(STDOUT_FILENO);
 }
 
@@ -121,15 +124,18 @@ double Simulation::globalKineticEnergy() const {
 }
 
 std::int64_t Simulation::globalParticleCount() const {
-  return context_.sum(static_cast<std::int64_t>(world_.store.size()));
+  return context_.sum(static_cast<std::int64_t>(world_.store.owned));
 }
 
+// Every rank walks the same creation sequence and keeps the particles in its blocks: ids do not depend
+// on the rank count.
 void Simulation::addParticle(const Vec3& x, const Vec3& v, const Vec3& omega, double radius, int material) {
-  world_.store.add(nextId_++, x, v, omega, radius, scene_.materials[material].density, material);
-  world_.noteRadius(radius);
+  const ParticleId id = nextId_++;
+  if (world_.owns(x)) world_.store.add(id, x, v, omega, radius, scene_.materials[material].density, material);
 }
 
 void Simulation::create(const scene::CreateAction& action, std::size_t stageIndex) {
+  world_.beginChange();
   const std::uint64_t seed = scene_.simulation.seed;
   if (const auto* list = std::get_if<std::vector<scene::ParticleInit>>(&action.what)) {
     for (const auto& p : *list) addParticle(p.position, p.velocity, p.angularVelocity, p.radius, p.material);
@@ -151,52 +157,86 @@ void Simulation::create(const scene::CreateAction& action, std::size_t stageInde
           addParticle(x, v, Vec3::Zero(), lattice->radius, lattice->material);
         }
   } else if (const auto* random = std::get_if<scene::RandomFill>(&action.what)) {
-    // Candidates from the counter-based generator, accepted when they overlap neither a particle nor an
-    // active wall. A temporary cell grid keeps the overlap test O(1) per candidate.
-    const double rmax = std::max(random->radiusMax, world_.largestRadius);
-    geometry::CellGrid grid(random->box.min, random->box.max, 2.0 * rmax);
-    std::vector<std::vector<std::uint32_t>> cells(grid.cellCount());
-    for (std::uint32_t i = 0; i < world_.store.size(); ++i) cells[grid.cellOf(world_.store.position[i])].push_back(i);
-    const std::int64_t maxAttempts = 200 * random->count + 10000;
-    std::int64_t placed = 0;
-    for (std::int64_t attempt = 0; attempt < maxAttempts && placed < random->count; ++attempt) {
-      const std::uint64_t index = (static_cast<std::uint64_t>(stageIndex) << 40) | static_cast<std::uint64_t>(attempt);
-      auto u = [&](std::uint64_t draw) { return randomUniform(seed, RandomPurpose::RandomFill, index, draw); };
-      const double r = random->radiusMin + (random->radiusMax - random->radiusMin) * u(3);
-      Vec3 x;
-      for (int c = 0; c < 3; ++c) x[c] = random->box.min[c] + (random->box.max[c] - random->box.min[c]) * u(c);
-      bool free = true;
-      const auto centre = grid.cellCoordinates(x);
-      for (int dz = -1; dz <= 1 && free; ++dz)
-        for (int dy = -1; dy <= 1 && free; ++dy)
-          for (int dx = -1; dx <= 1 && free; ++dx) {
-            const std::array<int, 3> c{centre[0] + dx, centre[1] + dy, centre[2] + dz};
-            if (c[0] < 0 || c[1] < 0 || c[2] < 0 || c[0] >= grid.dims()[0] || c[1] >= grid.dims()[1] ||
-                c[2] >= grid.dims()[2])
-              continue;
-            for (std::uint32_t other : cells[grid.cellIndex(c)]) {
-              const double reach = r + world_.store.radius[other];
-              if ((world_.store.position[other] - x).squaredNorm() < reach * reach) free = false;
-            }
-          }
-      for (const auto& wall : world_.walls)
-        if (free && wall.active()) {
-          const auto closest = wall.closestPoint(x);
-          if (closest.signedHeight > 0.0 && (closest.point - x).squaredNorm() < r * r) free = false;
-        }
-      if (!free) continue;
-      cells[grid.cellOf(x)].push_back(static_cast<std::uint32_t>(world_.store.size()));
-      addParticle(x, random->velocity, Vec3::Zero(), r, random->material);
-      ++placed;
-    }
-    if (placed < random->count)
-      throw InputError(scene_.stages[stageIndex].where,
-                       "random fill placed only " + std::to_string(placed) + " of " + std::to_string(random->count) +
-                           " particles without overlap after " + std::to_string(maxAttempts) +
-                           " attempts; enlarge the region or lower count or radius");
+    createRandom(*random, stageIndex);
   }
   world_.needsRebuild = true;
   world_.forcesStale = true;
+}
+
+// Candidates come from the counter-based generator in batches that every rank draws alike. A candidate
+// is accepted when no rank reports an overlap with its particles or an active wall, and it overlaps
+// no candidate accepted before it: the same particles with the same ids on any rank count.
+void Simulation::createRandom(const scene::RandomFill& fill, std::size_t stageIndex) {
+  const std::uint64_t seed = scene_.simulation.seed;
+  const double rmax = std::max(fill.radiusMax, world_.largestRadius);
+  geometry::CellGrid grid(fill.box.min, fill.box.max, 2.0 * rmax);
+  std::vector<std::vector<std::uint32_t>> existing(grid.cellCount());
+  const auto& st = world_.store;
+  for (std::uint32_t i = 0; i < st.owned; ++i) existing[grid.cellOf(st.position[i])].push_back(i);
+  struct Candidate {
+    Vec3 x;
+    double r;
+  };
+  std::vector<Candidate> accepted;
+  std::vector<std::vector<std::uint32_t>> acceptedCells(grid.cellCount());
+  auto overlapsIn = [&](const Vec3& x, double r, const std::vector<std::vector<std::uint32_t>>& cells, auto position,
+                        auto radius) {
+    const auto centre = grid.cellCoordinates(x);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const std::array<int, 3> c{centre[0] + dx, centre[1] + dy, centre[2] + dz};
+          if (c[0] < 0 || c[1] < 0 || c[2] < 0 || c[0] >= grid.dims()[0] || c[1] >= grid.dims()[1] || c[2] >= grid.dims()[2])
+            continue;
+          for (std::uint32_t k : cells[grid.cellIndex(c)]) {
+            const double reach = r + radius(k);
+            if ((position(k) - x).squaredNorm() < reach * reach) return true;
+          }
+        }
+    return false;
+  };
+  const std::int64_t maxAttempts = 200 * fill.count + 10000;
+  const std::int64_t batch = 4096;
+  std::vector<Candidate> candidates;
+  std::vector<std::int64_t> blocked;
+  for (std::int64_t first = 0; first < maxAttempts && static_cast<std::int64_t>(accepted.size()) < fill.count;
+       first += batch) {
+    const std::int64_t count = std::min(batch, maxAttempts - first);
+    candidates.clear();
+    blocked.assign(static_cast<std::size_t>(count), 0);
+    for (std::int64_t k = 0; k < count; ++k) {
+      const std::uint64_t index = (static_cast<std::uint64_t>(stageIndex) << 40) | static_cast<std::uint64_t>(first + k);
+      auto u = [&](std::uint64_t draw) { return randomUniform(seed, RandomPurpose::RandomFill, index, draw); };
+      Candidate c;
+      c.r = fill.radiusMin + (fill.radiusMax - fill.radiusMin) * u(3);
+      for (int axis = 0; axis < 3; ++axis) c.x[axis] = fill.box.min[axis] + (fill.box.max[axis] - fill.box.min[axis]) * u(axis);
+      candidates.push_back(c);
+      bool hit = overlapsIn(c.x, c.r, existing, [&](std::uint32_t i) { return st.position[i]; },
+                            [&](std::uint32_t i) { return st.radius[i]; });
+      for (const auto& wall : world_.walls)
+        if (!hit && wall.active()) {
+          const auto closest = wall.closestPoint(c.x);
+          hit = closest.signedHeight > 0.0 && (closest.point - c.x).squaredNorm() < c.r * c.r;
+        }
+      blocked[static_cast<std::size_t>(k)] = hit ? 1 : 0;
+    }
+    context_.sumInPlace(blocked);
+    for (std::int64_t k = 0; k < count && static_cast<std::int64_t>(accepted.size()) < fill.count; ++k) {
+      const Candidate& c = candidates[static_cast<std::size_t>(k)];
+      if (blocked[static_cast<std::size_t>(k)] ||
+          overlapsIn(c.x, c.r, acceptedCells, [&](std::uint32_t i) { return accepted[i].x; },
+                     [&](std::uint32_t i) { return accepted[i].r; }))
+        continue;
+      acceptedCells[grid.cellOf(c.x)].push_back(static_cast<std::uint32_t>(accepted.size()));
+      accepted.push_back(c);
+    }
+  }
+  if (static_cast<std::int64_t>(accepted.size()) < fill.count)
+    throw InputError(scene_.stages[stageIndex].where,
+                     "random fill placed only " + std::to_string(accepted.size()) + " of " + std::to_string(fill.count) +
+                         " particles without overlap after " + std::to_string(maxAttempts) +
+                         " attempts; enlarge the region or lower count or radius");
+  for (const auto& c : accepted) addParticle(c.x, fill.velocity, Vec3::Zero(), c.r, fill.material);
 }
 
 void Simulation::executeStage(std::size_t index) {
@@ -209,9 +249,8 @@ void Simulation::executeStage(std::size_t index) {
         } else if constexpr (std::is_same_v<A, scene::RemoveAction>) {
           world_.removedCount += world_.removeIf([&](std::uint32_t i) { return action.region.contains(world_.store.position[i]); });
         } else if constexpr (std::is_same_v<A, scene::SwitchWallsAction>) {
+          world_.beginChange();
           for (int w : action.walls) world_.walls[w].setActive(action.activate);
-          world_.needsRebuild = true;
-          world_.forcesStale = true;
         } else if constexpr (std::is_same_v<A, scene::RunAction>) {
           runFor(action.duration, index);
         }
@@ -254,30 +293,39 @@ void Simulation::sampleIfDue(bool atEnd) {
     io::SnapshotRows rows;
     rows.time = world_.time();
     rows.step = step;
-    rows.id = s.id;
-    rows.position = s.position;
-    rows.velocity = s.velocity;
-    rows.angularVelocity = s.angularVelocity;
-    rows.radius = s.radius;
-    rows.material = s.material;
+    const std::size_t n = s.owned;
+    rows.id = {s.id.data(), n};
+    rows.position = {s.position.data(), n};
+    rows.velocity = {s.velocity.data(), n};
+    if (s.rotates) rows.angularVelocity = {s.angularVelocity.data(), n};
+    rows.radius = {s.radius.data(), n};
+    rows.material = {s.material.data(), n};
     output_->writeSnapshot(rows);
     lastSnapshotStep_ = step;
   }
 }
 
 void Simulation::progress(bool final) {
-  if (options_.quiet || !context_.isRoot()) return;
+  if (options_.quiet) return;
+  // Rank 0 keeps the clock; the others follow its decision, since the figures are collective.
   const auto now = Clock::now();
   const double sinceLast = std::chrono::duration<double>(now - lastProgress_).count();
-  if (!final && sinceLast < (progressOnTerminal_ ? 0.5 : 3.0)) return;
+  if (!context_.broadcastFromRoot(final || sinceLast >= (progressOnTerminal_ ? 0.5 : 3.0))) return;
   lastProgress_ = now;
+  const std::int64_t particles = globalParticleCount();
+  const std::int64_t contacts = context_.sum(world_.contactCount);
+  const double energy = globalKineticEnergy();
+  if (!context_.isRoot()) return;
   const double elapsed = std::chrono::duration<double>(now - started_).count();
   const double rate = elapsed > 0 ? doneSteps_ / elapsed : 0.0;
   const double left = rate > 0 ? (plannedSteps_ - doneSteps_) / rate : 0.0;
-  char line[256];
-  std::snprintf(line, sizeof line, "step %lld  t = %.6g s  particles %zu  contacts %lld  KE %.4g J  %.0f steps/s  left %.0f s",
-                static_cast<long long>(world_.step), world_.time(), world_.store.size(),
-                static_cast<long long>(world_.contactCount), world_.kineticEnergy(), rate, left);
+  char line[320];
+  int length = std::snprintf(line, sizeof line,
+                             "step %lld  t = %.6g s  particles %lld  contacts %lld  KE %.4g J  %.0f steps/s  left %.0f s",
+                             static_cast<long long>(world_.step), world_.time(), static_cast<long long>(particles),
+                             static_cast<long long>(contacts), energy, rate, left);
+  if (context_.size() > 1 && length > 0 && length < static_cast<int>(sizeof line))
+    std::snprintf(line + length, sizeof line - length, "  imbalance %.3f", world_.imbalance);
   if (progressOnTerminal_) {
     const double fraction = plannedSteps_ > 0 ? static_cast<double>(doneSteps_) / plannedSteps_ : 1.0;
     const int filled = static_cast<int>(20 * fraction);
@@ -301,29 +349,36 @@ void Simulation::runFor(double duration, std::size_t stageIndex) {
     std::int64_t chunk = std::min<std::int64_t>(target - world_.step, 100);
     for (std::int64_t interval : {seriesInterval_, snapshotInterval_})
       if (interval > 0) chunk = std::min(chunk, interval - world_.step % interval);
-    particleSteps += static_cast<double>(world_.store.size()) * chunk;
+    particleSteps += static_cast<double>(world_.store.owned) * chunk;
     stepper_->advance(world_, chunk);
     doneSteps_ += chunk;
     progress(false);
   }
   if (options_.timings) {
+    // Per-phase figures are rank 0's time per global particle-step (on one rank, simply the cost per
+    // particle-step); communication includes waiting for slower ranks.
     const double wall = std::chrono::duration<double>(Clock::now() - begin).count();
     const double total = context_.max(wall);
-    const double perStep = 1e6 / std::max(1.0, particleSteps);
+    std::int64_t steppedParticles = static_cast<std::int64_t>(particleSteps);
+    context_.sumInPlace({&steppedParticles, 1});
+    const double perStep = 1e6 / std::max<double>(1.0, static_cast<double>(steppedParticles));
     const PhaseTimes& after = world_.times;
     const double force = after.force - before.force, integrate = after.integrate - before.integrate,
-                 neighbour = after.neighbour - before.neighbour;
+                 neighbour = after.neighbour - before.neighbour,
+                 communication = after.communication - before.communication;
     const std::int64_t particles = globalParticleCount();
     // Contacts per particle as a coordination number: a pair contact counts for both its particles.
     const std::int64_t contacts = context_.sum(world_.contactCount + world_.pairContactCount);
     if (context_.isRoot())
       std::printf(
           "timing stage=%zu steps=%lld particles=%lld seconds=%.4f us_per_particle_step=%.5f contacts_per_particle=%.3f "
-          "force_us=%.5f integrate_us=%.5f neighbour_us=%.5f other_us=%.5f rebuilds=%lld\n",
+          "force_us=%.5f integrate_us=%.5f neighbour_us=%.5f other_us=%.5f comm_us=%.5f rebuilds=%lld ranks=%d "
+          "imbalance=%.3f rebalances=%lld\n",
           stageIndex, static_cast<long long>(steps), static_cast<long long>(particles), total, total * perStep,
           particles > 0 ? static_cast<double>(contacts) / particles : 0.0, force * perStep, integrate * perStep,
-          neighbour * perStep, std::max(0.0, wall - force - integrate - neighbour) * perStep,
-          static_cast<long long>(world_.rebuildCount - rebuildsBefore));
+          neighbour * perStep, std::max(0.0, wall - force - integrate - neighbour - communication) * perStep,
+          communication * perStep, static_cast<long long>(world_.rebuildCount - rebuildsBefore), context_.size(),
+          world_.imbalance, static_cast<long long>(world_.rebalanceCount));
   }
 }
 

@@ -9,12 +9,17 @@ namespace silodem::run {
 
 namespace {
 
+using Clock = std::chrono::steady_clock;
+
 std::string formatVector(const Vec3& v) {
   std::ostringstream out;
   out.precision(6);
   out << "(" << v.x() << ", " << v.y() << ", " << v.z() << ") m";
   return out.str();
 }
+
+// Blocks of this many cells a side: small enough to balance silos, large enough for METIS to be quick.
+constexpr int blockEdgeCells = 4;
 
 }  // namespace
 
@@ -25,28 +30,76 @@ void World::noteRadius(double radius) {
   }
 }
 
+void World::setUpGrid() {
+  grid = geometry::CellGrid(domainMin, domainMax, 2.0 * largestRadius + skin);
+  if (context && context->size() > 1) domains = std::make_unique<parallel::Decomposition>(*context, grid, blockEdgeCells);
+}
+
+void World::beginChange() {
+  if (!haveSaved_) {
+    if (hasHistory) savedSprings_ = contact::saveSprings(store, pairs, wallContacts);
+    haveSaved_ = true;
+  }
+  store.dropGhosts();
+  needsRebuild = true;
+  forcesStale = true;
+}
+
+void World::rebalanceIfNeeded() {
+  // Work per block: each particle and each of its candidate pairs from the last build.
+  std::vector<std::int64_t> work(domains->blockCount(), 0);
+  for (std::uint32_t i = 0; i < store.owned; ++i) {
+    const std::int64_t pairsOfParticle =
+        i + 1 < pairs.start.size() ? static_cast<std::int64_t>(pairs.start[i + 1] - pairs.start[i]) : 0;
+    work[domains->blockOfCell(grid.cellOf(store.position[i]))] += 1 + pairsOfParticle;
+  }
+  context->sumInPlace(work);
+  std::vector<std::int64_t> perRank(domains->ranks(), 0);
+  for (std::size_t b = 0; b < work.size(); ++b) perRank[domains->rankOfBlock()[b]] += work[b];
+  std::int64_t total = 0, most = 0;
+  for (auto w : perRank) {
+    total += w;
+    most = std::max(most, w);
+  }
+  imbalance = total > 0 ? static_cast<double>(most) * domains->ranks() / static_cast<double>(total) : 1.0;
+  if (imbalance > rebalanceThreshold) {
+    domains->partition(work);
+    ++rebalanceCount;
+  }
+}
+
 void World::rebuild() {
-  const auto begin = std::chrono::steady_clock::now();
+  const auto begin = Clock::now();
   contact::SavedSprings saved;
-  if (hasHistory) saved = haveSaved_ ? std::move(savedSprings_) : contact::saveSprings(store, pairs, wallContacts);
+  if (haveSaved_)
+    saved = std::move(savedSprings_);
+  else if (hasHistory)
+    saved = contact::saveSprings(store, pairs, wallContacts);
   haveSaved_ = false;
   savedSprings_ = {};
+  store.dropGhosts();
 
-  // Leaving the domain ends a particle's life; sorting by cell puts neighbours next to each other in memory.
-  const double cutoff = 2.0 * largestRadius + skin;
-  if (cutoff != gridCutoff_) {
-    grid = geometry::CellGrid(domainMin, domainMax, cutoff);
-    gridCutoff_ = cutoff;
-  }
-  grid.bin(store.position);
-  std::vector<std::uint32_t> order;
-  order.reserve(store.size());
-  for (std::uint32_t i : grid.order()) {
+  // Leaving the domain ends a particle's life.
+  std::vector<std::uint32_t> inside;
+  inside.reserve(store.owned);
+  for (std::uint32_t i = 0; i < store.owned; ++i) {
     const Vec3& x = store.position[i];
-    if ((x.array() >= domainMin.array()).all() && (x.array() <= domainMax.array()).all()) order.push_back(i);
+    if ((x.array() >= domainMin.array()).all() && (x.array() <= domainMax.array()).all()) inside.push_back(i);
   }
-  removedCount += static_cast<std::int64_t>(store.size() - order.size());
-  store.permute(order);
+  removedCount += static_cast<std::int64_t>(store.owned - inside.size());
+  if (inside.size() != store.owned) store.permute(inside);
+
+  const auto communicationBegin = Clock::now();
+  if (domains) {
+    rebalanceIfNeeded();
+    parallel::migrate(store, saved, *domains, grid);
+  }
+  const auto communicationEnd = Clock::now();
+
+  // Sorting by cell puts neighbours next to each other in memory.
+  grid.bin(std::span<const Vec3>(store.position.data(), store.owned));
+  store.permute(grid.order());
+  if (domains) halo.build(store, *domains, grid);
   grid.bin(store.position);
   store.positionAtRebuild = store.position;
 
@@ -56,19 +109,29 @@ void World::rebuild() {
   if (preparePairs) preparePairs(*this);
   ++rebuildCount;
   needsRebuild = false;
-  times.neighbour += std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  const double communication = std::chrono::duration<double>(communicationEnd - communicationBegin).count();
+  times.communication += communication;
+  times.neighbour += std::chrono::duration<double>(Clock::now() - begin).count() - communication;
 }
 
 ExactSum World::kineticEnergySum() const {
   ExactSum energy;
-  for (std::size_t i = 0; i < store.size(); ++i) {
+  for (std::size_t i = 0; i < store.owned; ++i) {
     energy.add(0.5 * store.velocity[i].squaredNorm() / store.inverseMass[i]);
     if (store.rotates) energy.add(0.5 * store.angularVelocity[i].squaredNorm() / store.inverseInertia[i]);
   }
   return energy;
 }
 
-void World::failFastParticle(std::uint32_t i, double step) const {
+void World::reportTrouble() {
+  if (!context || context->size() == 1) {
+    if (trouble) throw RunError(*trouble);
+    return;
+  }
+  if (auto message = context->firstMessage(trouble)) throw RunError(*message);
+}
+
+std::string World::describeFastParticle(std::uint32_t i, double step) const {
   std::ostringstream out;
   out.precision(6);
   out << "t = " << time() << " s (step " << this->step << "): particle " << store.id[i] << " at "
@@ -84,10 +147,10 @@ void World::failFastParticle(std::uint32_t i, double step) const {
            "initial velocity too high for dt = "
         << dt << " s; reduce dt or check the create stages.";
   }
-  throw RunError(out.str());
+  return out.str();
 }
 
-void World::failDeepOverlap(const contact::ForceReport& report) const {
+std::string World::describeDeepOverlap(const contact::ForceReport& report) const {
   const std::uint32_t i = report.deepestParticle;
   std::ostringstream out;
   out.precision(6);
@@ -102,7 +165,7 @@ void World::failDeepOverlap(const contact::ForceReport& report) const {
       << " of its radius (more than a radius deep). Likely cause: contacts too soft for the load or the impact "
          "speed, or dt = "
       << dt << " s too large; raise youngs_modulus / normal_stiffness or reduce dt.";
-  throw RunError(out.str());
+  return out.str();
 }
 
 }  // namespace silodem::run

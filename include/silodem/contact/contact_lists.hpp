@@ -54,6 +54,7 @@ struct SavedSprings {
   std::vector<PairSpring> pairs;
   std::vector<WallSpring> walls;
 };
+void sortSprings(SavedSprings& saved);  // by ids, as restoreSprings expects
 SavedSprings saveSprings(const particles::ParticleStore& store, const PairList& pairs, const WallList& walls);
 void restoreSprings(const particles::ParticleStore& store, const SavedSprings& saved, PairList& pairs,
                     WallList& walls);

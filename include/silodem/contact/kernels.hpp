@@ -85,7 +85,7 @@ void computePairForces(const particles::ParticleStore& s, PairList& pairs, const
     } else {
       pairs.force[p] = -normalForce * n;
     }
-    ++contacts;
+    contacts += i < s.owned;  // a pair across ranks is counted by the owner of its lower id
     if (overlap > std::min(ri, rj)) [[unlikely]] {
       const double ratio = overlap / std::min(ri, rj);
       if (ratio > report.deepestRatio) {
@@ -116,7 +116,7 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
   };
   Touch touches[maxWallContacts];
   for (auto& w : wallForce) w = {};
-  const std::size_t count = s.size();
+  const std::size_t count = s.owned;  // ghosts' forces are their owners' business
   for (std::size_t i = 0; i < count; ++i) {
     Vec3 f = Vec3::Zero();
     Vec3 torque = Vec3::Zero();

@@ -22,7 +22,7 @@ template <bool rotates>
 DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double dt) {
   DriftReport report;
   const double half = 0.5 * dt;
-  const std::size_t count = s.size();
+  const std::size_t count = s.owned;
   for (std::size_t i = 0; i < count; ++i) {
     s.velocity[i] += half * (s.force[i] * s.inverseMass[i] + gravity);
     if constexpr (rotates) s.angularVelocity[i] += half * s.inverseInertia[i] * s.torque[i];
@@ -43,7 +43,7 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
 template <bool rotates>
 void kick(particles::ParticleStore& s, const Vec3& gravity, double dt) {
   const double half = 0.5 * dt;
-  const std::size_t count = s.size();
+  const std::size_t count = s.owned;
   for (std::size_t i = 0; i < count; ++i) {
     s.velocity[i] += half * (s.force[i] * s.inverseMass[i] + gravity);
     if constexpr (rotates) s.angularVelocity[i] += half * s.inverseInertia[i] * s.torque[i];

@@ -1,7 +1,9 @@
 #pragma once
 // The one door to MPI for the rest of silodem: rank, size and the few reductions a run needs.
 #include <cstdint>
+#include <optional>
 #include <span>
+#include <string>
 
 #include "silodem/core/exact_sum.hpp"
 
@@ -27,6 +29,11 @@ class Context {
   double max(double value) const;
   // Exact sums across ranks: the result does not depend on the rank count or order.
   void sumExact(std::span<ExactSum> sums) const;
+  void sumInPlace(std::span<std::int64_t> values) const;
+  void maxInPlace(std::span<double> values) const;
+  bool broadcastFromRoot(bool value) const;
+  // When some rank has a message, every rank gets the one of the lowest such rank.
+  std::optional<std::string> firstMessage(const std::optional<std::string>& mine) const;
   void barrier() const;
 
  private:

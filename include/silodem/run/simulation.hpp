@@ -38,6 +38,7 @@ class Simulation {
 
  private:
   void create(const scene::CreateAction& action, std::size_t stageIndex);
+  void createRandom(const scene::RandomFill& fill, std::size_t stageIndex);
   void runFor(double duration, std::size_t stageIndex);
   void sampleIfDue(bool force);
   void refreshForces();

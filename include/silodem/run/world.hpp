@@ -2,6 +2,8 @@
 // Everything a step works on, on this rank. The Stepper for the scene's law advances it.
 #include <chrono>
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,12 +12,15 @@
 #include "silodem/core/exact_sum.hpp"
 #include "silodem/geometry/cell_grid.hpp"
 #include "silodem/geometry/wall.hpp"
+#include "silodem/parallel/context.hpp"
+#include "silodem/parallel/decomposition.hpp"
+#include "silodem/parallel/halo.hpp"
 #include "silodem/particles/store.hpp"
 
 namespace silodem::run {
 
 struct PhaseTimes {
-  double force = 0.0, integrate = 0.0, neighbour = 0.0, other = 0.0;  // s
+  double force = 0.0, integrate = 0.0, neighbour = 0.0, communication = 0.0;  // s
 };
 
 struct World {
@@ -24,11 +29,15 @@ struct World {
   Vec3 domainMin = Vec3::Zero(), domainMax = Vec3::Zero();
   double skin = 0.0;          // m
   double largestRadius = 0.0; // m, sets the cell edge
+  double rebalanceThreshold = 1.10;  // repartition when max/mean work per rank exceeds this
 
+  const parallel::Context* context = nullptr;
   particles::ParticleStore store;
   std::vector<geometry::Wall> walls;
   std::vector<std::string> wallNames;
   geometry::CellGrid grid;
+  std::unique_ptr<parallel::Decomposition> domains;  // only on more than one rank
+  parallel::Halo halo;
   contact::PairList pairs;
   contact::WallList wallContacts;
   contact::ParamTable pairParams;  // by (material, material)
@@ -39,51 +48,55 @@ struct World {
   // any order), and their values.
   std::vector<std::array<ExactSum, 3>> wallForceSums;
   std::vector<Vec3> wallForce;
-  std::int64_t contactCount = 0;   // pair + wall contacts at the last force evaluation
+  std::int64_t contactCount = 0;   // pair + wall contacts at the last force evaluation (this rank's)
   std::int64_t pairContactCount = 0;
   // Set by the Stepper: fills the pairs' law-specific constants after a rebuild.
   void (*preparePairs)(World&) = nullptr;
   std::int64_t step = 0;
-  std::int64_t removedCount = 0;
+  std::int64_t removedCount = 0;   // this rank's
   std::int64_t rebuildCount = 0;
+  std::int64_t rebalanceCount = 0;
+  double imbalance = 1.0;          // max/mean work per rank at the last rebuild
   bool needsRebuild = true;        // particles or walls changed: lists are stale
   bool forcesStale = true;         // forces do not match the current state
+  std::optional<std::string> trouble;  // numerical trouble seen on this rank, not yet reported
   PhaseTimes times;
 
+  bool parallel() const { return domains != nullptr; }
   double time() const { return static_cast<double>(step) * dt; }
-  // Removes out-of-domain particles, sorts the rest by cell for locality, rebuilds the cell grid and
-  // the contact lists, and carries the tangential springs over by particle id.
+  // Sets up the global cell grid (and the domains on more than one rank) once the radii are known.
+  void setUpGrid();
+  bool owns(const Vec3& p) const { return !domains || domains->rankOf(p) == domains->rank(); }
+  // Before the timeline changes particles or walls: keeps the springs by id and drops the ghosts.
+  void beginChange();
+  // Removes out-of-domain particles, migrates particles to their owners (repartitioning when the work
+  // is out of balance), sorts them by cell for locality, refreshes the ghosts, rebuilds the cell grid
+  // and the contact lists, and carries the tangential springs over by particle id.
   void rebuild();
-  // Grows the cell edge when a larger particle arrives.
   void noteRadius(double radius);
-  // Removes the particles for which `doomed` is true; returns how many.
+  // Removes the owned particles for which `doomed` is true; returns how many.
   template <class Predicate>
   std::int64_t removeIf(Predicate doomed) {
+    beginChange();
     std::vector<std::uint32_t> keep;
-    keep.reserve(store.size());
-    for (std::uint32_t i = 0; i < store.size(); ++i)
+    keep.reserve(store.owned);
+    for (std::uint32_t i = 0; i < store.owned; ++i)
       if (!doomed(i)) keep.push_back(i);
-    const std::int64_t removed = static_cast<std::int64_t>(store.size() - keep.size());
-    if (removed > 0) {
-      const auto saved = contact::saveSprings(store, pairs, wallContacts);
-      store.permute(keep);
-      savedSprings_ = saved;
-      haveSaved_ = true;
-      needsRebuild = true;
-      forcesStale = true;
-    }
+    const auto removed = static_cast<std::int64_t>(store.owned - keep.size());
+    if (removed > 0) store.permute(keep);
     return removed;
   }
   ExactSum kineticEnergySum() const;  // translational + rotational, this rank's particles
   double kineticEnergy() const { return kineticEnergySum().value(); }
-  // Throws RunError describing the particle, where, when, and what to change.
-  [[noreturn]] void failFastParticle(std::uint32_t i, double step) const;
-  [[noreturn]] void failDeepOverlap(const contact::ForceReport& report) const;
+  std::string describeFastParticle(std::uint32_t i, double step) const;
+  std::string describeDeepOverlap(const contact::ForceReport& report) const;
+  // Collective: when any rank has seen trouble, every rank throws the lowest such rank's message.
+  void reportTrouble();
 
  private:
+  void rebalanceIfNeeded();
   contact::SavedSprings savedSprings_;
   bool haveSaved_ = false;
-  double gridCutoff_ = -1.0;
 };
 
 // Advances a World with the scene's contact law; one instantiation per composition (compositions.cpp).

@@ -23,6 +23,7 @@ struct Simulation {
   Box domain;                       // m; particles leaving it are removed
   std::uint64_t seed = 1;
   double skin = -1.0;               // m, extra neighbour-list distance; < 0: 0.1 × largest diameter
+  double rebalanceThreshold = 1.10; // repartition the domains when max/mean work per rank exceeds this
   SourceLocation where;
 };
 

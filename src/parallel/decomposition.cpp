@@ -1,0 +1,102 @@
+#include "silodem/parallel/decomposition.hpp"
+
+#include <metis.h>
+#include <mpi.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace silodem::parallel {
+
+Decomposition::Decomposition(const Context& context, const geometry::CellGrid& grid, int blockEdge)
+    : context_(context), grid_(grid), rank_(context.rank()), ranks_(context.size()), blockEdge_(blockEdge) {
+  const auto& dims = grid_.dims();
+  for (int k = 0; k < 3; ++k) blockDims_[k] = (dims[k] + blockEdge_ - 1) / blockEdge_;
+  blockOfCell_.resize(grid_.cellCount());
+  for (int z = 0; z < dims[2]; ++z)
+    for (int y = 0; y < dims[1]; ++y)
+      for (int x = 0; x < dims[0]; ++x)
+        blockOfCell_[grid_.cellIndex({x, y, z})] = static_cast<std::uint32_t>(
+            ((z / blockEdge_) * blockDims_[1] + y / blockEdge_) * blockDims_[0] + x / blockEdge_);
+  const std::size_t blocks = static_cast<std::size_t>(blockDims_[0]) * blockDims_[1] * blockDims_[2];
+  partition(std::vector<std::int64_t>(blocks, 1));
+}
+
+void Decomposition::partition(std::span<const std::int64_t> blockWork) {
+  const std::size_t blocks = blockWork.size();
+  rankOfBlock_.assign(blocks, 0);
+  if (ranks_ > 1 && static_cast<std::size_t>(ranks_) >= blocks) {
+    for (std::size_t b = 0; b < blocks; ++b) rankOfBlock_[b] = static_cast<int>(b);  // more ranks than blocks
+  } else if (ranks_ > 1) {
+    // Rank 0 partitions and broadcasts, so every rank holds the same map.
+    if (rank_ == 0) {
+      std::vector<idx_t> xadj{0}, adjncy, weight(blocks);
+      for (std::size_t b = 0; b < blocks; ++b) {
+        // Work plus one, so that empty space is spread too and METIS never sees a zero-weight graph.
+        weight[b] = static_cast<idx_t>(std::min<std::int64_t>(blockWork[b] + 1, 1 << 30));
+        const int bx = static_cast<int>(b % blockDims_[0]), by = static_cast<int>(b / blockDims_[0] % blockDims_[1]),
+                  bz = static_cast<int>(b / blockDims_[0] / blockDims_[1]);
+        for (int dz = -1; dz <= 1; ++dz)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              const int nx = bx + dx, ny = by + dy, nz = bz + dz;
+              if ((dx == 0 && dy == 0 && dz == 0) || nx < 0 || ny < 0 || nz < 0 || nx >= blockDims_[0] ||
+                  ny >= blockDims_[1] || nz >= blockDims_[2])
+                continue;
+              adjncy.push_back((nz * blockDims_[1] + ny) * blockDims_[0] + nx);
+            }
+        xadj.push_back(static_cast<idx_t>(adjncy.size()));
+      }
+      idx_t vertices = static_cast<idx_t>(blocks), constraints = 1, parts = ranks_, cut = 0;
+      idx_t options[METIS_NOPTIONS];
+      METIS_SetDefaultOptions(options);
+      options[METIS_OPTION_SEED] = 1;
+      std::vector<idx_t> part(blocks);
+      // Recursive bisection cuts better for a few parts, k-way for many (METIS manual, 5.4).
+      const int status = ranks_ <= 8
+                             ? METIS_PartGraphRecursive(&vertices, &constraints, xadj.data(), adjncy.data(),
+                                                        weight.data(), nullptr, nullptr, &parts, nullptr, nullptr,
+                                                        options, &cut, part.data())
+                             : METIS_PartGraphKway(&vertices, &constraints, xadj.data(), adjncy.data(), weight.data(),
+                                                   nullptr, nullptr, &parts, nullptr, nullptr, options, &cut, part.data());
+      if (status != METIS_OK) throw std::runtime_error("METIS failed to partition " + std::to_string(blocks) + " blocks");
+      for (std::size_t b = 0; b < blocks; ++b) rankOfBlock_[b] = static_cast<int>(part[b]);
+    }
+    MPI_Bcast(rankOfBlock_.data(), static_cast<int>(blocks), MPI_INT, 0, MPI_COMM_WORLD);
+  }
+  deriveCellTables();
+}
+
+void Decomposition::deriveCellTables() {
+  const auto& dims = grid_.dims();
+  haloStart_.assign(grid_.cellCount() + 1, 0);
+  haloRanks_.clear();
+  std::vector<char> isNeighbour(ranks_, 0);
+  for (int z = 0; z < dims[2]; ++z)
+    for (int y = 0; y < dims[1]; ++y)
+      for (int x = 0; x < dims[0]; ++x) {
+        const std::uint32_t c = grid_.cellIndex({x, y, z});
+        const std::size_t first = haloRanks_.size();
+        if (ranks_ > 1)
+          for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+              for (int dx = -1; dx <= 1; ++dx) {
+                const int nx = x + dx, ny = y + dy, nz = z + dz;
+                if (nx < 0 || ny < 0 || nz < 0 || nx >= dims[0] || ny >= dims[1] || nz >= dims[2]) continue;
+                const int r = rankOfCell(grid_.cellIndex({nx, ny, nz}));
+                if (r == rankOfCell(c) || std::find(haloRanks_.begin() + first, haloRanks_.end(), r) != haloRanks_.end())
+                  continue;
+                haloRanks_.push_back(r);
+              }
+        std::sort(haloRanks_.begin() + first, haloRanks_.end());
+        if (rankOfCell(c) == rank_)
+          for (std::size_t k = first; k < haloRanks_.size(); ++k) isNeighbour[haloRanks_[k]] = 1;
+        haloStart_[c + 1] = static_cast<std::uint32_t>(haloRanks_.size());
+      }
+  neighbours_.clear();
+  for (int r = 0; r < ranks_; ++r)
+    if (isNeighbour[r]) neighbours_.push_back(r);
+}
+
+}  // namespace silodem::parallel

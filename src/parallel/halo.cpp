@@ -1,0 +1,186 @@
+#include "silodem/parallel/halo.hpp"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <unordered_map>
+
+namespace silodem::parallel {
+
+namespace {
+
+constexpr int tagCount = 11, tagRecords = 12, tagState = 13;
+
+template <class T>
+MPI_Datatype bytes() {
+  return MPI_BYTE;
+}
+
+// Exchanges variable-length arrays of T with the given ranks (symmetric neighbour lists).
+template <class T>
+std::vector<std::vector<T>> exchange(const std::vector<int>& ranks, const std::vector<std::vector<T>>& outgoing) {
+  const std::size_t n = ranks.size();
+  std::vector<std::uint64_t> sendCounts(n), recvCounts(n);
+  std::vector<MPI_Request> requests;
+  requests.reserve(2 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    sendCounts[k] = outgoing[k].size();
+    requests.emplace_back();
+    MPI_Irecv(&recvCounts[k], 1, MPI_UINT64_T, ranks[k], tagCount, MPI_COMM_WORLD, &requests.back());
+    requests.emplace_back();
+    MPI_Isend(&sendCounts[k], 1, MPI_UINT64_T, ranks[k], tagCount, MPI_COMM_WORLD, &requests.back());
+  }
+  MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+  requests.clear();
+  std::vector<std::vector<T>> incoming(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    incoming[k].resize(recvCounts[k]);
+    requests.emplace_back();
+    MPI_Irecv(incoming[k].data(), static_cast<int>(recvCounts[k] * sizeof(T)), MPI_BYTE, ranks[k], tagRecords,
+              MPI_COMM_WORLD, &requests.back());
+    requests.emplace_back();
+    MPI_Isend(outgoing[k].data(), static_cast<int>(outgoing[k].size() * sizeof(T)), MPI_BYTE, ranks[k], tagRecords,
+              MPI_COMM_WORLD, &requests.back());
+  }
+  MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+  return incoming;
+}
+
+}  // namespace
+
+struct Halo::Plan {
+  std::vector<int> ranks;
+  std::vector<std::vector<std::uint32_t>> send;  // owned slots, per neighbour
+  std::vector<std::size_t> recvStart;            // first ghost slot from each neighbour; one past the end last
+  std::vector<std::vector<double>> sendBuffer, recvBuffer;
+  std::vector<MPI_Request> requests;
+  std::size_t sent = 0;
+};
+
+Halo::Halo() : plan_(std::make_unique<Plan>()) {}
+Halo::~Halo() = default;
+
+std::size_t Halo::sentLastBuild() const { return plan_->sent; }
+
+void Halo::build(particles::ParticleStore& store, const Decomposition& domains, const geometry::CellGrid& grid) {
+  Plan& plan = *plan_;
+  plan.ranks = domains.neighbours();
+  const std::size_t n = plan.ranks.size();
+  plan.send.assign(n, {});
+  std::vector<std::vector<particles::ParticleRecord>> outgoing(n);
+  for (std::uint32_t i = 0; i < store.owned; ++i)
+    for (int r : domains.haloRanksOfCell(grid.cellOf(store.position[i]))) {
+      const std::size_t k = static_cast<std::size_t>(std::lower_bound(plan.ranks.begin(), plan.ranks.end(), r) - plan.ranks.begin());
+      plan.send[k].push_back(i);
+      outgoing[k].push_back(store.record(i));
+    }
+  const auto incoming = exchange(plan.ranks, outgoing);
+  plan.recvStart.assign(n + 1, store.size());
+  plan.sent = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    plan.recvStart[k] = store.size();
+    for (const auto& record : incoming[k]) store.append(record, false);
+    plan.sent += plan.send[k].size();
+  }
+  plan.recvStart[n] = store.size();
+  const std::size_t fields = store.rotates ? 9 : 6;  // only what the contact law reads travels
+  plan.sendBuffer.resize(n);
+  plan.recvBuffer.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    plan.sendBuffer[k].resize(plan.send[k].size() * fields);
+    plan.recvBuffer[k].resize((plan.recvStart[k + 1] - plan.recvStart[k]) * fields);
+  }
+  plan.requests.resize(2 * n);
+}
+
+void Halo::update(particles::ParticleStore& store) {
+  Plan& plan = *plan_;
+  const std::size_t n = plan.ranks.size();
+  const bool rotates = store.rotates;
+  const std::size_t fields = rotates ? 9 : 6;
+  for (std::size_t k = 0; k < n; ++k)
+    MPI_Irecv(plan.recvBuffer[k].data(), static_cast<int>(plan.recvBuffer[k].size()), MPI_DOUBLE, plan.ranks[k],
+              tagState, MPI_COMM_WORLD, &plan.requests[k]);
+  for (std::size_t k = 0; k < n; ++k) {
+    double* out = plan.sendBuffer[k].data();
+    for (std::uint32_t i : plan.send[k]) {
+      for (int c = 0; c < 3; ++c) out[c] = store.position[i][c];
+      for (int c = 0; c < 3; ++c) out[3 + c] = store.velocity[i][c];
+      if (rotates)
+        for (int c = 0; c < 3; ++c) out[6 + c] = store.angularVelocity[i][c];
+      out += fields;
+    }
+    MPI_Isend(plan.sendBuffer[k].data(), static_cast<int>(plan.sendBuffer[k].size()), MPI_DOUBLE, plan.ranks[k],
+              tagState, MPI_COMM_WORLD, &plan.requests[n + k]);
+  }
+  MPI_Waitall(static_cast<int>(2 * n), plan.requests.data(), MPI_STATUSES_IGNORE);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double* in = plan.recvBuffer[k].data();
+    for (std::size_t g = plan.recvStart[k]; g < plan.recvStart[k + 1]; ++g) {
+      store.position[g] = Vec3(in[0], in[1], in[2]);
+      store.velocity[g] = Vec3(in[3], in[4], in[5]);
+      if (rotates) store.angularVelocity[g] = Vec3(in[6], in[7], in[8]);
+      in += fields;
+    }
+  }
+}
+
+std::int64_t migrate(particles::ParticleStore& store, contact::SavedSprings& springs, const Decomposition& domains,
+                     const geometry::CellGrid& grid) {
+  const int ranks = domains.ranks(), me = domains.rank();
+  std::vector<std::vector<particles::ParticleRecord>> out(ranks);
+  std::vector<std::vector<contact::SavedSprings::PairSpring>> pairOut(ranks);
+  std::vector<std::vector<contact::SavedSprings::WallSpring>> wallOut(ranks);
+  std::unordered_map<ParticleId, int> leaving;
+  std::vector<std::uint32_t> keep;
+  for (std::uint32_t i = 0; i < store.owned; ++i) {
+    const int r = domains.rankOf(store.position[i]);
+    if (r == me) {
+      keep.push_back(i);
+    } else {
+      out[r].push_back(store.record(i));
+      leaving.emplace(store.id[i], r);
+    }
+  }
+  if (!leaving.empty()) {
+    for (const auto& s : springs.pairs) {
+      if (auto it = leaving.find(s.a); it != leaving.end()) pairOut[it->second].push_back(s);
+      if (auto it = leaving.find(s.b); it != leaving.end()) pairOut[it->second].push_back(s);
+    }
+    for (const auto& s : springs.walls)
+      if (auto it = leaving.find(s.particle); it != leaving.end()) wallOut[it->second].push_back(s);
+  }
+  // Any rank may receive after a repartition: every rank exchanges with every other here (at rebuilds
+  // only, never per step).
+  std::vector<int> all;
+  for (int r = 0; r < ranks; ++r)
+    if (r != me) all.push_back(r);
+  auto pick = [&](auto& perRank) {
+    std::remove_reference_t<decltype(perRank)> result;
+    for (int r : all) result.push_back(std::move(perRank[r]));
+    return result;
+  };
+  auto outRecords = pick(out);
+  auto outPairs = pick(pairOut);
+  auto outWalls = pick(wallOut);
+  const auto inRecords = exchange(all, outRecords);
+  const auto inPairs = exchange(all, outPairs);
+  const auto inWalls = exchange(all, outWalls);
+  store.permute(keep);
+  for (const auto& records : inRecords)
+    for (const auto& r : records) store.append(r, true);
+  bool added = false;
+  for (const auto& list : inPairs) {
+    springs.pairs.insert(springs.pairs.end(), list.begin(), list.end());
+    added |= !list.empty();
+  }
+  for (const auto& list : inWalls) {
+    springs.walls.insert(springs.walls.end(), list.begin(), list.end());
+    added |= !list.empty();
+  }
+  if (added) contact::sortSprings(springs);
+  (void)grid;
+  return static_cast<std::int64_t>(leaving.size());
+}
+
+}  // namespace silodem::parallel
