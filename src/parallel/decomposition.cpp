@@ -68,6 +68,11 @@ void Decomposition::partition(std::span<const std::int64_t> blockWork) {
   deriveCellTables();
 }
 
+void Decomposition::assign(const std::vector<int>& rankOfBlock) {
+  rankOfBlock_ = rankOfBlock;
+  deriveCellTables();
+}
+
 void Decomposition::deriveCellTables() {
   const auto& dims = grid_.dims();
   haloStart_.assign(grid_.cellCount() + 1, 0);

@@ -367,18 +367,20 @@ void Simulation::runFor(double duration, std::size_t stageIndex) {
                  neighbour = after.neighbour - before.neighbour,
                  communication = after.communication - before.communication;
     const std::int64_t particles = globalParticleCount();
+    const std::int64_t migrations = context_.sum(world_.migratedCount);
     // Contacts per particle as a coordination number: a pair contact counts for both its particles.
     const std::int64_t contacts = context_.sum(world_.contactCount + world_.pairContactCount);
     if (context_.isRoot())
       std::printf(
           "timing stage=%zu steps=%lld particles=%lld seconds=%.4f us_per_particle_step=%.5f contacts_per_particle=%.3f "
           "force_us=%.5f integrate_us=%.5f neighbour_us=%.5f other_us=%.5f comm_us=%.5f rebuilds=%lld ranks=%d "
-          "imbalance=%.3f rebalances=%lld\n",
+          "imbalance=%.3f peak_imbalance=%.3f rebalances=%lld migrations=%lld\n",
           stageIndex, static_cast<long long>(steps), static_cast<long long>(particles), total, total * perStep,
           particles > 0 ? static_cast<double>(contacts) / particles : 0.0, force * perStep, integrate * perStep,
           neighbour * perStep, std::max(0.0, wall - force - integrate - neighbour - communication) * perStep,
           communication * perStep, static_cast<long long>(world_.rebuildCount - rebuildsBefore), context_.size(),
-          world_.imbalance, static_cast<long long>(world_.rebalanceCount));
+          world_.imbalance, world_.peakImbalance, static_cast<long long>(world_.rebalanceCount),
+          static_cast<long long>(migrations));
   }
 }
 

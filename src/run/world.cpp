@@ -54,17 +54,30 @@ void World::rebalanceIfNeeded() {
     work[domains->blockOfCell(grid.cellOf(store.position[i]))] += 1 + pairsOfParticle;
   }
   context->sumInPlace(work);
-  std::vector<std::int64_t> perRank(domains->ranks(), 0);
-  for (std::size_t b = 0; b < work.size(); ++b) perRank[domains->rankOfBlock()[b]] += work[b];
-  std::int64_t total = 0, most = 0;
-  for (auto w : perRank) {
-    total += w;
-    most = std::max(most, w);
-  }
-  imbalance = total > 0 ? static_cast<double>(most) * domains->ranks() / static_cast<double>(total) : 1.0;
+  auto measure = [&] {
+    std::vector<std::int64_t> perRank(domains->ranks(), 0);
+    for (std::size_t b = 0; b < work.size(); ++b) perRank[domains->rankOfBlock()[b]] += work[b];
+    std::int64_t total = 0, most = 0;
+    for (auto w : perRank) {
+      total += w;
+      most = std::max(most, w);
+    }
+    return total > 0 ? static_cast<double>(most) * domains->ranks() / static_cast<double>(total) : 1.0;
+  };
+  imbalance = measure();
+  peakImbalance = std::max(peakImbalance, imbalance);
   if (imbalance > rebalanceThreshold) {
+    // Blocks are coarse: when a new partition would not do clearly better, keep the old one rather
+    // than migrate for nothing at every rebuild.
+    const std::vector<int> previous = domains->rankOfBlock();
     domains->partition(work);
-    ++rebalanceCount;
+    const double balanced = measure();
+    if (balanced < 0.98 * imbalance) {
+      imbalance = balanced;
+      ++rebalanceCount;
+    } else {
+      domains->assign(previous);
+    }
   }
 }
 
@@ -92,7 +105,7 @@ void World::rebuild() {
   const auto communicationBegin = Clock::now();
   if (domains) {
     rebalanceIfNeeded();
-    parallel::migrate(store, saved, *domains, grid);
+    migratedCount += parallel::migrate(store, saved, *domains, grid);
   }
   const auto communicationEnd = Clock::now();
 

@@ -137,7 +137,7 @@ class SceneParser {
   // --- sections ----------------------------------------------------------------------------------
 
   void parseSimulation(const TableReader& t) {
-    t.allowOnly({"dt", "gravity", "domain", "seed", "skin"});
+    t.allowOnly({"dt", "gravity", "domain", "seed", "skin", "rebalance_threshold"});
     Simulation& s = scene_.simulation;
     s.where = t.where();
     s.dt = t.number("dt", "s");
@@ -150,6 +150,12 @@ class SceneParser {
     const std::int64_t seed = t.integer("seed", 1);
     if (seed < 0) t.fail("seed", "seed must be >= 0, got " + std::to_string(seed));
     s.seed = static_cast<std::uint64_t>(seed);
+    if (t.has("rebalance_threshold")) {
+      s.rebalanceThreshold = t.number("rebalance_threshold", "");
+      if (!(s.rebalanceThreshold >= 1.0))
+        t.fail("rebalance_threshold", "rebalance_threshold must be >= 1 (max/mean work per rank; default 1.10), got " +
+                                          formatNumber(s.rebalanceThreshold, 6));
+    }
     if (t.has("skin")) {
       s.skin = t.number("skin", "m");
       if (s.skin < 0)

@@ -32,6 +32,8 @@ class Decomposition {
 
   // Repartitions by the work in each block (summed over ranks by the caller; the same on every rank).
   void partition(std::span<const std::int64_t> blockWork);
+  // Restores a block-to-rank map (the same on every rank).
+  void assign(const std::vector<int>& rankOfBlock);
 
  private:
   void deriveCellTables();

@@ -56,7 +56,9 @@ struct World {
   std::int64_t removedCount = 0;   // this rank's
   std::int64_t rebuildCount = 0;
   std::int64_t rebalanceCount = 0;
-  double imbalance = 1.0;          // max/mean work per rank at the last rebuild
+  double imbalance = 1.0;          // max/mean work per rank after the last rebuild (and rebalancing)
+  double peakImbalance = 1.0;      // the largest imbalance measured before any rebalancing
+  std::int64_t migratedCount = 0;  // particles that left this rank for another
   bool needsRebuild = true;        // particles or walls changed: lists are stale
   bool forcesStale = true;         // forces do not match the current state
   std::optional<std::string> trouble;  // numerical trouble seen on this rank, not yet reported

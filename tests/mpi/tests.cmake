@@ -1,0 +1,13 @@
+# The same answer on any number of ranks: each scene runs on 1 rank and on 2 or 3 (oversubscribed),
+# and the output files must agree bit for bit (tests/mpi/run-and-compare.sh, tools/compare-runs).
+foreach(ranks 2 3)
+  add_test(NAME mpi_pour_same_answer_${ranks}
+           COMMAND ${CMAKE_CURRENT_LIST_DIR}/run-and-compare.sh $<TARGET_FILE:silodem> pour.toml ${ranks})
+  set_tests_properties(mpi_pour_same_answer_${ranks} PROPERTIES LABELS mpi PROCESSORS ${ranks} TIMEOUT 600)
+endforeach()
+add_test(NAME mpi_sliding_contact_migrates_with_history
+         COMMAND ${CMAKE_CURRENT_LIST_DIR}/run-and-compare.sh $<TARGET_FILE:silodem> sliding.toml 2 migrated)
+add_test(NAME mpi_rebalance_after_the_column_falls
+         COMMAND ${CMAKE_CURRENT_LIST_DIR}/run-and-compare.sh $<TARGET_FILE:silodem> rebalance.toml 2 rebalanced)
+set_tests_properties(mpi_sliding_contact_migrates_with_history mpi_rebalance_after_the_column_falls
+                     PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 600)
