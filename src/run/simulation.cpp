@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <numbers>
 
 #include "silodem/core/error.hpp"
@@ -110,7 +111,8 @@ Simulation::Simulation(const scene::Scene& scene, const parallel::Context& conte
   w.noteRadius(largest);
   w.rebalanceThreshold = sim.rebalanceThreshold;
   w.setUpGrid();
-  progressOnTerminal_ = isatty(STDOUT_FILENO);
+  // Under mpirun stdout is a pseudo-terminal whatever it is forwarded to: lines, not a live bar.
+  progressOnTerminal_ = isatty(STDOUT_FILENO) && !std::getenv("OMPI_COMM_WORLD_RANK") && !std::getenv("PMI_RANK");
 }
 
 Simulation::~Simulation() = default;
