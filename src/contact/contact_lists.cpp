@@ -48,6 +48,23 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
     }
   }
 
+  // Interior pairs first (see PairList::interior), each group in the order found.
+  {
+    std::vector<std::uint32_t> a, b;
+    a.reserve(pairs.size());
+    b.reserve(pairs.size());
+    for (int boundary = 0; boundary < 2; ++boundary) {
+      for (std::size_t p = 0; p < pairs.size(); ++p)
+        if ((pairs.a[p] >= s.owned || pairs.b[p] >= s.owned) == (boundary == 1)) {
+          a.push_back(pairs.a[p]);
+          b.push_back(pairs.b[p]);
+        }
+      if (boundary == 0) pairs.interior = a.size();
+    }
+    pairs.a.swap(a);
+    pairs.b.swap(b);
+  }
+
   // Per-particle entries sorted by partner id.
   const std::size_t n = s.size();
   pairs.start.assign(n + 1, 0);

@@ -93,7 +93,7 @@ void Halo::build(particles::ParticleStore& store, const Decomposition& domains, 
   plan.requests.resize(2 * n);
 }
 
-void Halo::update(particles::ParticleStore& store) {
+void Halo::start(const particles::ParticleStore& store) {
   Plan& plan = *plan_;
   const std::size_t n = plan.ranks.size();
   const bool rotates = store.rotates;
@@ -113,6 +113,13 @@ void Halo::update(particles::ParticleStore& store) {
     MPI_Isend(plan.sendBuffer[k].data(), static_cast<int>(plan.sendBuffer[k].size()), MPI_DOUBLE, plan.ranks[k],
               tagState, MPI_COMM_WORLD, &plan.requests[n + k]);
   }
+}
+
+void Halo::finish(particles::ParticleStore& store) {
+  Plan& plan = *plan_;
+  const std::size_t n = plan.ranks.size();
+  const bool rotates = store.rotates;
+  const std::size_t fields = rotates ? 9 : 6;
   MPI_Waitall(static_cast<int>(2 * n), plan.requests.data(), MPI_STATUSES_IGNORE);
   for (std::size_t k = 0; k < n; ++k) {
     const double* in = plan.recvBuffer[k].data();

@@ -24,21 +24,13 @@ class LawStepper final : public Stepper {
 
   void computeForces(World& w, double springDt) const override {
     if (w.needsRebuild) w.rebuild();
-    contact::ForceReport report;
-    contact::computePairForces<Law>(w.store, w.pairs, w.pairParams, springDt, report);
-    contact::gatherForces<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.wallParams, springDt, w.wallForceSums, report);
-    for (std::size_t k = 0; k < w.walls.size(); ++k)
-      for (int axis = 0; axis < 3; ++axis) w.wallForce[k][axis] = w.wallForceSums[k][axis].value();
-    w.contactCount = report.pairContacts + report.wallContacts;
-    w.pairContactCount = report.pairContacts;
-    w.forcesStale = false;
-    if (report.deepestRatio > 1.0 && !w.trouble) w.trouble = w.describeDeepOverlap(report);
+    forces(w, springDt, false);
   }
 
   void advance(World& w, std::int64_t steps) const override {
     if (w.forcesStale || w.needsRebuild) computeForces(w, 0.0);
     w.reportTrouble();
-    const double halfSkin2 = 0.25 * w.skin * w.skin;
+    const double halfSkin = 0.5 * w.skin;
     for (std::int64_t n = 0; n < steps; ++n) {
       const auto t0 = Clock::now();
       const auto drift = integrate::kickDrift<Law::needsRotation>(w.store, w.gravity, w.dt);
@@ -47,18 +39,21 @@ class LawStepper final : public Stepper {
       if (!(drift.largestStep2 <= cell * cell) && !w.trouble)
         w.trouble = w.describeFastParticle(drift.largestStepParticle, std::sqrt(drift.largestStep2));
       const auto t1 = Clock::now();
-      // One reduction a step decides the rebuild for all ranks alike (the same step on any rank
-      // count) and carries the news of trouble anywhere.
-      double global[2] = {drift.largestSinceRebuild2, w.trouble ? 1.0 : 0.0};
-      if (w.parallel()) {
-        w.halo.update(w.store);
-        w.context->maxInPlace(global);
+      // The reduction posted a step ago decides this step's rebuild for every rank alike (the same
+      // steps on any rank count) and carries the news of trouble. Deciding a step ahead keeps it off
+      // the critical path; the margin of two of the largest steps covers the step in between.
+      bool rebuildNow = false;
+      if (w.stepReduction->running()) {
+        const auto global = w.stepReduction->finish();
+        if (global[2] > 0.0) w.reportTrouble();
+        rebuildNow = std::sqrt(global[0]) + 2.0 * std::sqrt(global[1]) > halfSkin;
       }
       const auto t2 = Clock::now();
-      if (global[1] > 0.0) w.reportTrouble();
-      if (global[0] > halfSkin2) w.rebuild();
+      if (rebuildNow) w.rebuild();
+      const double local[3] = {rebuildNow ? 0.0 : drift.largestSinceRebuild2, drift.largestStep2, w.trouble ? 1.0 : 0.0};
+      w.stepReduction->start(local);
       const auto t3 = Clock::now();
-      computeForces(w, w.dt);
+      forces(w, w.dt, w.parallel() && !rebuildNow);
       const auto t4 = Clock::now();
       integrate::kick<Law::needsRotation>(w.store, w.gravity, w.dt);
       const auto t5 = Clock::now();
@@ -70,6 +65,29 @@ class LawStepper final : public Stepper {
   }
 
  private:
+  // The force passes. With `overlapHalo` the ghosts' new states are sent for while the interior pairs
+  // (two owned particles) are computed, and the pairs with a ghost follow once they have arrived.
+  static void forces(World& w, double springDt, bool overlapHalo) {
+    contact::ForceReport report;
+    if (overlapHalo) {
+      w.halo.start(w.store);
+      contact::computePairForces<Law>(w.store, w.pairs, w.pairParams, springDt, report, 0, w.pairs.interior);
+      const auto waitBegin = Clock::now();
+      w.halo.finish(w.store);
+      w.times.communication += seconds(waitBegin, Clock::now());
+      contact::computePairForces<Law>(w.store, w.pairs, w.pairParams, springDt, report, w.pairs.interior);
+    } else {
+      contact::computePairForces<Law>(w.store, w.pairs, w.pairParams, springDt, report);
+    }
+    contact::gatherForces<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.wallParams, springDt, w.wallForceSums, report);
+    for (std::size_t k = 0; k < w.walls.size(); ++k)
+      for (int axis = 0; axis < 3; ++axis) w.wallForce[k][axis] = w.wallForceSums[k][axis].value();
+    w.contactCount = report.pairContacts + report.wallContacts;
+    w.pairContactCount = report.pairContacts;
+    w.forcesStale = false;
+    if (report.deepestRatio > 1.0 && !w.trouble) w.trouble = w.describeDeepOverlap(report);
+  }
+
   static inline const std::string nameString_ = std::string(Law::Normal::name) + "+" + Law::Tangential::name;
   const char* name_ = nameString_.c_str();
 };

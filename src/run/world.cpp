@@ -33,6 +33,7 @@ void World::noteRadius(double radius) {
 void World::setUpGrid() {
   grid = geometry::CellGrid(domainMin, domainMax, 2.0 * largestRadius + skin);
   if (context && context->size() > 1) domains = std::make_unique<parallel::Decomposition>(*context, grid, blockEdgeCells);
+  if (context) stepReduction = std::make_unique<parallel::BackgroundMax>(*context);
 }
 
 void World::beginChange() {

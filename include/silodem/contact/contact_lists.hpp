@@ -29,6 +29,9 @@ struct PairList {
   // Per particle, its pairs in partner-id order (the canonical summation order): pair << 1 | (is b).
   std::vector<std::uint32_t> start, entries;
   std::size_t size() const { return a.size(); }
+  // Pairs [0, interior) join two owned particles; the rest have a ghost, whose fresh state arrives
+  // from its owner while the interior pairs are computed.
+  std::size_t interior = 0;
 };
 
 struct WallList {

@@ -43,15 +43,17 @@ void computePairStiffness(const particles::ParticleStore& s, PairList& pairs, co
 }
 
 // Pass 1: each candidate pair's force on its lower-id particle (and torques), spring advanced by
-// springDt (0 re-evaluates forces without advancing the history, e.g. after a stage action).
+// springDt (0 re-evaluates forces without advancing the history, e.g. after a stage action); pairs
+// [first, last) only, so that interior pairs can go while the ghosts are on their way.
 template <class Law>
 void computePairForces(const particles::ParticleStore& s, PairList& pairs, const ParamTable& table,
-                       double springDt, ForceReport& report) {
+                       double springDt, ForceReport& report, std::size_t first = 0,
+                       std::size_t last = static_cast<std::size_t>(-1)) {
   using Normal = typename Law::Normal;
   using Tangential = typename Law::Tangential;
-  const std::size_t count = pairs.size();
+  const std::size_t count = std::min(last, pairs.size());
   std::int64_t contacts = 0;
-  for (std::size_t p = 0; p < count; ++p) {
+  for (std::size_t p = first; p < count; ++p) {
     const std::uint32_t i = pairs.a[p], j = pairs.b[p];
     const Vec3 d = s.position[j] - s.position[i];
     const double ri = s.radius[i], rj = s.radius[j];

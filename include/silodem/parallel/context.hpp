@@ -1,7 +1,9 @@
 #pragma once
 // The one door to MPI for the rest of silodem: rank, size and the few reductions a run needs.
 #include <cstdint>
+#include <memory>
 #include <optional>
+#include <vector>
 #include <span>
 #include <string>
 
@@ -39,6 +41,23 @@ class Context {
  private:
   int rank_ = 0;
   int size_ = 1;
+};
+
+// A maximum over ranks that runs in the background: start() posts it, finish() waits for it.
+class BackgroundMax {
+ public:
+  explicit BackgroundMax(const Context& context);
+  ~BackgroundMax();
+  void start(std::span<const double> values);
+  std::span<const double> finish();
+  bool running() const { return running_; }
+
+ private:
+  struct Request;
+  const Context& context_;
+  std::unique_ptr<Request> request_;
+  std::vector<double> send_, result_;
+  bool running_ = false;
 };
 
 }  // namespace silodem::parallel

@@ -38,6 +38,7 @@ struct World {
   geometry::CellGrid grid;
   std::unique_ptr<parallel::Decomposition> domains;  // only on more than one rank
   parallel::Halo halo;
+  std::unique_ptr<parallel::BackgroundMax> stepReduction;  // the per-step decision, in flight
   contact::PairList pairs;
   contact::WallList wallContacts;
   contact::ParamTable pairParams;  // by (material, material)
