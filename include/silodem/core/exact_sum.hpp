@@ -5,6 +5,7 @@
 // 2^30 additions between normalisations), as in the "superaccumulator" of Kulisch; it rounds once, at
 // the end.
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -17,15 +18,17 @@ class ExactSum {
   static constexpr int lowestBit = -1130;
 
   void add(double x) {
-    if (x == 0.0) return;
-    int exponent = 0;
-    const double fraction = std::frexp(x, &exponent);            // x = fraction · 2^exponent, |fraction| in [½, 1)
-    const auto mantissa = static_cast<std::int64_t>(std::ldexp(fraction, 53));  // exact, |m| < 2^53
-    const int shift = exponent - 53 - lowestBit;                 // bit position of the mantissa's lowest bit
+    // x = ±m · 2^e read off its bits (IEEE 754 binary64), without a library call: this runs per contact.
+    const auto bits = std::bit_cast<std::uint64_t>(x);
+    const int biased = static_cast<int>((bits >> 52) & 0x7ff);
+    std::uint64_t m = bits & ((std::uint64_t{1} << 52) - 1);
+    if (biased == 0 && m == 0) return;
+    if (biased != 0) m |= std::uint64_t{1} << 52;                  // normal: the hidden bit
+    const int shift = (biased == 0 ? 1 : biased) - 1075 - lowestBit;  // bit position of m's lowest bit
+    const bool negative = (bits >> 63) != 0;
     const int limb = shift / 32, offset = shift % 32;
     // Split m · 2^offset (up to 85 bits) into three 32-bit digits, keeping the sign on each.
-    const bool negative = mantissa < 0;
-    const auto magnitude = static_cast<unsigned __int128>(negative ? -mantissa : mantissa) << offset;
+    const auto magnitude = static_cast<unsigned __int128>(m) << offset;
     for (int k = 0; k < 3 && limb + k < limbs; ++k) {
       const auto digit = static_cast<std::int64_t>((magnitude >> (32 * k)) & 0xffffffffu);
       limb_[limb + k] += negative ? -digit : digit;
