@@ -11,3 +11,6 @@ add_test(NAME mpi_rebalance_after_the_column_falls
          COMMAND ${CMAKE_CURRENT_LIST_DIR}/run-and-compare.sh $<TARGET_FILE:silodem> rebalance.toml 2 rebalanced)
 set_tests_properties(mpi_sliding_contact_migrates_with_history mpi_rebalance_after_the_column_falls
                      PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 600)
+add_test(NAME mpi_more_ranks_than_blocks
+         COMMAND ${CMAKE_CURRENT_LIST_DIR}/run-and-compare.sh $<TARGET_FILE:silodem> tiny.toml 3)
+set_tests_properties(mpi_more_ranks_than_blocks PROPERTIES LABELS mpi PROCESSORS 3 TIMEOUT 600)
