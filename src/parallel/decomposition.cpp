@@ -10,7 +10,7 @@
 namespace silodem::parallel {
 
 Decomposition::Decomposition(const Context& context, const geometry::CellGrid& grid, int blockEdge)
-    : context_(context), grid_(grid), rank_(context.rank()), ranks_(context.size()), blockEdge_(blockEdge) {
+    : grid_(grid), rank_(context.rank()), ranks_(context.size()), blockEdge_(blockEdge) {
   const auto& dims = grid_.dims();
   for (int k = 0; k < 3; ++k) blockDims_[k] = (dims[k] + blockEdge_ - 1) / blockEdge_;
   blockOfCell_.resize(grid_.cellCount());

@@ -11,11 +11,6 @@ namespace {
 
 constexpr int tagCount = 11, tagRecords = 12, tagState = 13;
 
-template <class T>
-MPI_Datatype bytes() {
-  return MPI_BYTE;
-}
-
 // Exchanges variable-length arrays of T with the given ranks (symmetric neighbour lists).
 template <class T>
 std::vector<std::vector<T>> exchange(const std::vector<int>& ranks, const std::vector<std::vector<T>>& outgoing) {
@@ -132,8 +127,7 @@ void Halo::finish(particles::ParticleStore& store) {
   }
 }
 
-std::int64_t migrate(particles::ParticleStore& store, contact::SavedSprings& springs, const Decomposition& domains,
-                     const geometry::CellGrid& grid) {
+std::int64_t migrate(particles::ParticleStore& store, contact::SavedSprings& springs, const Decomposition& domains) {
   const int ranks = domains.ranks(), me = domains.rank();
   std::vector<std::vector<particles::ParticleRecord>> out(ranks);
   std::vector<std::vector<contact::SavedSprings::PairSpring>> pairOut(ranks);
@@ -186,7 +180,6 @@ std::int64_t migrate(particles::ParticleStore& store, contact::SavedSprings& spr
     added |= !list.empty();
   }
   if (added) contact::sortSprings(springs);
-  (void)grid;
   return static_cast<std::int64_t>(leaving.size());
 }
 

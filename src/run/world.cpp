@@ -106,7 +106,7 @@ void World::rebuild() {
   const auto communicationBegin = Clock::now();
   if (domains) {
     rebalanceIfNeeded();
-    migratedCount += parallel::migrate(store, saved, *domains, grid);
+    migratedCount += parallel::migrate(store, saved, *domains);
   }
   const auto communicationEnd = Clock::now();
 

@@ -38,7 +38,6 @@ class Decomposition {
  private:
   void deriveCellTables();
 
-  const Context& context_;
   geometry::CellGrid grid_;
   int rank_, ranks_, blockEdge_;
   std::array<int, 3> blockDims_{};

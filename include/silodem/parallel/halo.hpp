@@ -38,7 +38,6 @@ class Halo {
 // Sends every owned particle whose cell belongs to another rank there, with the springs of its contacts;
 // received particles are appended as owned and their springs added to `springs`. The store must hold
 // no ghosts. Returns how many particles left this rank.
-std::int64_t migrate(particles::ParticleStore& store, contact::SavedSprings& springs, const Decomposition& domains,
-                     const geometry::CellGrid& grid);
+std::int64_t migrate(particles::ParticleStore& store, contact::SavedSprings& springs, const Decomposition& domains);
 
 }  // namespace silodem::parallel
