@@ -87,6 +87,7 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
     std::sort(pairs.entries.begin() + pairs.start[i], pairs.entries.begin() + pairs.start[i + 1],
               [&](std::uint32_t l, std::uint32_t r) { return partner(l) < partner(r); });
 
+  pairs.touching.assign(pairs.size(), 1);  // restored springs of pairs apart are cleared at the first pass
   if (s.rotates)
     pairs.action.assign(pairs.size(), {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
   else

@@ -18,6 +18,9 @@ struct PairList {
   // one order whatever rank or slot the particles are in.
   std::vector<std::uint32_t> a, b;
   std::vector<double> stiffness;      // kn of the pair (its radii do not change)
+  // Whether the pair touched at the last evaluation: a pair apart stays zeroed without being rewritten
+  // each step (memory traffic is what limits two ranks sharing a machine).
+  std::vector<std::uint8_t> touching;
   std::vector<Vec3> spring;           // tangential history, only for laws with history
   std::vector<Vec3> force;            // on a, this step (b gets the opposite); laws without torque
   // Laws with torque keep force and both torques side by side: the per-particle sum reads them

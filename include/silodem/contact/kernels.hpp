@@ -60,14 +60,18 @@ void computePairForces(const particles::ParticleStore& s, PairList& pairs, const
     const double sumR = ri + rj;
     const double dist2 = d.squaredNorm();
     if (dist2 >= sumR * sumR) {
-      if constexpr (Law::needsRotation) {
-        pairs.action[p] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-      } else {
-        pairs.force[p].setZero();
+      if (pairs.touching[p]) {
+        if constexpr (Law::needsRotation) {
+          pairs.action[p] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+        } else {
+          pairs.force[p].setZero();
+        }
+        if constexpr (Law::hasHistory) pairs.spring[p].setZero();  // the contact ended: drop its spring
+        pairs.touching[p] = 0;
       }
-      if constexpr (Law::hasHistory) pairs.spring[p].setZero();  // the contact ended: drop its spring
       continue;
     }
+    pairs.touching[p] = 1;
     const double dist = std::sqrt(dist2);
     const Vec3 n = d * (1.0 / dist);  // from i to j
     const double overlap = sumR - dist;
