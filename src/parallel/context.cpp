@@ -56,11 +56,6 @@ void Context::sumInPlace(std::span<std::int64_t> values) const {
     MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
 }
 
-void Context::maxInPlace(std::span<double> values) const {
-  if (size_ > 1 && !values.empty())
-    MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
-}
-
 bool Context::broadcastFromRoot(bool value) const {
   int flag = value ? 1 : 0;
   if (size_ > 1) MPI_Bcast(&flag, 1, MPI_INT, 0, MPI_COMM_WORLD);
@@ -106,7 +101,5 @@ std::span<const double> BackgroundMax::finish() {
   running_ = false;
   return result_;
 }
-
-void Context::barrier() const { MPI_Barrier(MPI_COMM_WORLD); }
 
 }  // namespace silodem::parallel

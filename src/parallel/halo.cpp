@@ -49,13 +49,10 @@ struct Halo::Plan {
   std::vector<std::size_t> recvStart;            // first ghost slot from each neighbour; one past the end last
   std::vector<std::vector<double>> sendBuffer, recvBuffer;
   std::vector<MPI_Request> requests;
-  std::size_t sent = 0;
 };
 
 Halo::Halo() : plan_(std::make_unique<Plan>()) {}
 Halo::~Halo() = default;
-
-std::size_t Halo::sentLastBuild() const { return plan_->sent; }
 
 void Halo::build(particles::ParticleStore& store, const Decomposition& domains, const geometry::CellGrid& grid) {
   Plan& plan = *plan_;
@@ -71,11 +68,9 @@ void Halo::build(particles::ParticleStore& store, const Decomposition& domains, 
     }
   const auto incoming = exchange(plan.ranks, outgoing);
   plan.recvStart.assign(n + 1, store.size());
-  plan.sent = 0;
   for (std::size_t k = 0; k < n; ++k) {
     plan.recvStart[k] = store.size();
     for (const auto& record : incoming[k]) store.append(record, false);
-    plan.sent += plan.send[k].size();
   }
   plan.recvStart[n] = store.size();
   const std::size_t fields = store.rotates ? 9 : 6;  // only what the contact law reads travels

@@ -32,11 +32,9 @@ class Context {
   // Exact sums across ranks: the result does not depend on the rank count or order.
   void sumExact(std::span<ExactSum> sums) const;
   void sumInPlace(std::span<std::int64_t> values) const;
-  void maxInPlace(std::span<double> values) const;
   bool broadcastFromRoot(bool value) const;
   // When some rank has a message, every rank gets the one of the lowest such rank.
   std::optional<std::string> firstMessage(const std::optional<std::string>& mine) const;
-  void barrier() const;
 
  private:
   int rank_ = 0;

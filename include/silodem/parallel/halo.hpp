@@ -24,11 +24,6 @@ class Halo {
   // start() sends this rank's boundary particles and posts the receives, finish() waits and unpacks.
   void start(const particles::ParticleStore& store);
   void finish(particles::ParticleStore& store);
-  void update(particles::ParticleStore& store) {
-    start(store);
-    finish(store);
-  }
-  std::size_t sentLastBuild() const;
 
  private:
   struct Plan;

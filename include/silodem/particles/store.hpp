@@ -33,7 +33,6 @@ struct ParticleStore {
   std::size_t owned = 0;  // slots [0, owned) are this rank's particles, [owned, size()) ghost copies
 
   std::size_t size() const { return id.size(); }
-  std::size_t ghosts() const { return size() - owned; }
 
   ParticleRecord record(std::size_t i) const {
     ParticleRecord r{};
