@@ -62,7 +62,7 @@ function(silodem_module name)
 endfunction()
 
 silodem_module(core DEPS Eigen3::Eigen)
-silodem_module(scene DEPS silodem_core tomlplusplus::tomlplusplus)
+silodem_module(scene DEPS silodem_core silodem_geometry tomlplusplus::tomlplusplus)  # geometry: STL meshes
 silodem_module(geometry DEPS silodem_core)
 silodem_module(contact DEPS silodem_core silodem_scene silodem_geometry)
 silodem_module(parallel DEPS silodem_core silodem_contact MPI::MPI_C)

@@ -16,15 +16,19 @@ namespace {
 
 constexpr int exitRunError = 3;
 constexpr int exitInputError = 2;
+constexpr int exitInterrupted = 4;  // a signal stopped the run after a checkpoint: resubmit with --restart
 
 void usage() {
   std::fprintf(stderr,
-               "usage: silodem run SCENE.toml [--quiet] [--timings]\n"
+               "usage: silodem run SCENE.toml [--quiet] [--timings] [--restart CHECKPOINT]\n"
                "       silodem check SCENE.toml\n"
                "  run     runs the scene's timeline and writes its output file\n"
                "  check   validates the scene and prints particle count, time-step estimates and memory\n"
                "  --quiet    no progress lines\n"
-               "  --timings  a line of cost per particle-step after each run stage\n");
+               "  --timings  a line of cost per particle-step after each run stage\n"
+               "  --restart  continue the run from a checkpoint (on any rank count), bit for bit\n"
+               "exit status: 0 done, 2 bad input, 3 numerical trouble, 4 stopped by SIGTERM/SIGUSR1 after\n"
+               "writing a checkpoint, 1 other errors\n");
 }
 
 int check(const silodem::scene::Scene& scene) {
@@ -64,9 +68,11 @@ int main(int argc, char** argv) {
     return exitInputError;
   }
   run::RunOptions options;
+  std::string restartFrom;
   for (std::size_t k = 2; k < args.size(); ++k) {
     if (args[k] == "--quiet") options.quiet = true;
     else if (args[k] == "--timings") options.timings = true;
+    else if (args[k] == "--restart" && args[0] == "run" && k + 1 < args.size()) restartFrom = args[++k];
     else {
       if (context.isRoot()) {
         std::fprintf(stderr, "silodem: unknown option '%s'\n", args[k].c_str());
@@ -77,14 +83,21 @@ int main(int argc, char** argv) {
   }
   try {
     const scene::Scene scene = scene::parseSceneFile(args[1]);
+    if (context.isRoot())
+      for (const auto& warning : scene.warnings) std::fprintf(stderr, "%s\n", warning.c_str());
     if (args[0] == "check") return context.isRoot() ? check(scene) : 0;
     run::Simulation simulation(scene, context, options);
+    if (!restartFrom.empty()) simulation.restore(restartFrom);
     if (context.isRoot() && !options.quiet)
-      std::printf("silodem: %s on %d rank(s), contact law %s\n", scene.path.c_str(), context.size(), simulation.lawName());
+      std::printf("silodem: %s on %d rank(s), contact law %s%s\n", scene.path.c_str(), context.size(),
+                  simulation.lawName(), restartFrom.empty() ? "" : (", restarted from " + restartFrom).c_str());
     simulation.run();
     if (context.isRoot() && !options.quiet && !scene.output.file.empty())
       std::printf("silodem: output in %s\n", scene.output.file.c_str());
     return 0;
+  } catch (const run::Interrupted& e) {
+    if (context.isRoot()) std::fprintf(stderr, "silodem: %s\n", e.what());
+    return exitInterrupted;
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return exitInputError;

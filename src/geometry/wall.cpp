@@ -65,4 +65,28 @@ bool Wall::contains(const Vec3& q, double tol) const {
   return true;
 }
 
+namespace {
+
+// Sutherland–Hodgman against one half-space: keeps the points with sign · (z − level) >= 0.
+std::vector<Vec3> clipAtHeight(const std::vector<Vec3>& polygon, double level, double sign) {
+  std::vector<Vec3> out;
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Vec3& a = polygon[i];
+    const Vec3& b = polygon[(i + 1) % polygon.size()];
+    const double da = sign * (a.z() - level), db = sign * (b.z() - level);
+    if (da >= 0) out.push_back(a);
+    if ((da >= 0) != (db >= 0)) out.push_back(a + (b - a) * (da / (da - db)));
+  }
+  return out;
+}
+
+}  // namespace
+
+double Wall::areaBetweenHeights(double z0, double z1) const {
+  const std::vector<Vec3> part = clipAtHeight(clipAtHeight(vertices_, z0, 1.0), z1, -1.0);
+  Vec3 twiceArea = Vec3::Zero();
+  for (std::size_t i = 2; i < part.size(); ++i) twiceArea += (part[i - 1] - part[0]).cross(part[i] - part[0]);
+  return 0.5 * twiceArea.norm();
+}
+
 }  // namespace silodem::geometry

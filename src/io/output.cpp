@@ -1,5 +1,8 @@
 #include "silodem/io/output.hpp"
 
+#include "hdf5_handle.hpp"
+#include "silodem/io/xdmf.hpp"
+
 #include <hdf5.h>
 #include <mpi.h>
 
@@ -8,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <system_error>
@@ -29,65 +33,6 @@ constexpr hsize_t snapshotChunkRows = 65536;
 constexpr hsize_t seriesChunkRows = OutputFile::seriesBufferRows;
 // Keeps a wall_force chunk near 1 MiB (HDF5's default chunk cache) when there are many walls.
 constexpr hsize_t seriesChunkDoubles = 131072;
-
-// Owns one HDF5 id and closes it with the matching H5?close.
-class Handle {
- public:
-  using Closer = herr_t (*)(hid_t);
-  Handle() = default;
-  Handle(hid_t id, Closer close) : id_(id), close_(close) {}
-  Handle(Handle&& other) noexcept : id_(std::exchange(other.id_, H5I_INVALID_HID)), close_(other.close_) {}
-  Handle& operator=(Handle&& other) noexcept {
-    if (this != &other) {
-      reset();
-      id_ = std::exchange(other.id_, H5I_INVALID_HID);
-      close_ = other.close_;
-    }
-    return *this;
-  }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  ~Handle() { reset(); }
-
-  hid_t get() const { return id_; }
-  // Returns the close call's status so the file's own close can be checked.
-  herr_t reset() {
-    herr_t status = 0;
-    if (id_ >= 0) status = close_(id_);
-    id_ = H5I_INVALID_HID;
-    return status;
-  }
-
- private:
-  hid_t id_ = H5I_INVALID_HID;
-  Closer close_ = nullptr;
-};
-
-// The innermost message of HDF5's error stack: the most specific reason (e.g. the MPI-IO error).
-std::string hdf5Reason() {
-  std::string reason;
-  H5Ewalk2(
-      H5E_DEFAULT, H5E_WALK_UPWARD,
-      [](unsigned n, const H5E_error2_t* error, void* data) -> herr_t {
-        auto* text = static_cast<std::string*>(data);
-        if (n == 0 && error->desc != nullptr) *text = error->desc;
-        if (n == 0 && text->empty() && error->func_name != nullptr) *text = std::string(error->func_name) + "() failed";
-        return 0;
-      },
-      &reason);
-  H5Eclear2(H5E_DEFAULT);
-  return reason;
-}
-
-// A fixed-length, null-padded UTF-8 string type: parallel HDF5 cannot write variable-length data
-// collectively, and h5py reads these as bytes (.asstr() for str).
-Handle makeStringType(std::size_t length) {
-  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-  if (type.get() < 0 || H5Tset_size(type.get(), std::max<std::size_t>(length, 1)) < 0 ||
-      H5Tset_strpad(type.get(), H5T_STR_NULLPAD) < 0 || H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0)
-    return Handle();
-  return type;
-}
 
 std::size_t longest(const std::vector<std::string>& names) {
   std::size_t length = 0;
@@ -115,6 +60,8 @@ std::string broadcastError(std::string error, int rank) {
 
 struct OutputFile::Impl {
   std::string path;
+  std::string xdmfPath;  // beside the file: same name, .xdmf
+  std::vector<XdmfSnapshot> xdmfSnapshots;
   int rank = 0;
   std::size_t wallCount = 0;
   int snapshotCount = 0;
@@ -125,8 +72,22 @@ struct OutputFile::Impl {
   Handle file;
   Handle collective;  // dataset transfer: collective MPI-IO
   Handle snapshots;
-  Handle seriesTime, seriesStep, seriesParticleCount, seriesContactCount, seriesRemovedCount, seriesKineticEnergy,
-      seriesWallForce;
+  // A series dataset: `shape` values per row, filled from a row by `values`.
+  struct SeriesColumn {
+    std::string name;
+    bool integer = false;
+    std::vector<hsize_t> shape;  // per row
+    std::function<void(const SeriesRow&, double*)> doubles;
+    std::function<void(const SeriesRow&, std::int64_t*)> integers;
+    Handle dataset;
+    hsize_t perRow() const {
+      hsize_t n = 1;
+      for (hsize_t d : shape) n *= d;
+      return n;
+    }
+  };
+  std::vector<SeriesColumn> columns;
+  std::size_t stressBins = 0;
 
   [[noreturn]] void fail(const std::string& what) const {
     const std::string reason = hdf5Reason();
@@ -139,6 +100,7 @@ struct OutputFile::Impl {
 
   Impl(const std::string& filePath, const FileHeader& header) : path(filePath) {
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    xdmfPath = std::filesystem::path(path).replace_extension(".xdmf").string();
     // Failures come back as return values and become exceptions; no stack dumps on stderr.
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
 
@@ -170,8 +132,83 @@ struct OutputFile::Impl {
     snapshots = Handle(check(H5Gcreate2(file.get(), "snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                              "creating /snapshots"),
                        H5Gclose);
+    defineSeries(header);
     createSeries();
     check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flushing the header");
+  }
+
+  Impl(const std::string& filePath, const FileHeader& header, OutputFile::Resume resume) : path(filePath) {
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    xdmfPath = std::filesystem::path(path).replace_extension(".xdmf").string();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    wallCount = header.wallNames.size();
+    int exists = std::filesystem::exists(path) ? 1 : 0;
+    MPI_Allreduce(MPI_IN_PLACE, &exists, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    if (!exists)
+      throw std::runtime_error("output file '" + path + "': missing; a restart continues the run's output file, so "
+                               "keep it next to the checkpoint");
+    Handle access(check(H5Pcreate(H5P_FILE_ACCESS), "creating the file access list"), H5Pclose);
+    check(H5Pset_fapl_mpio(access.get(), MPI_COMM_WORLD, MPI_INFO_NULL), "selecting MPI-IO");
+    check(H5Pset_all_coll_metadata_ops(access.get(), true), "selecting collective metadata reads");
+    check(H5Pset_coll_metadata_write(access.get(), true), "selecting collective metadata writes");
+    check(H5Pset_fclose_degree(access.get(), H5F_CLOSE_SEMI), "setting the close degree");
+    file = Handle(check(H5Fopen(path.c_str(), H5F_ACC_RDWR, access.get()), "opening the file to continue it"), H5Fclose);
+    collective = Handle(check(H5Pcreate(H5P_DATASET_XFER), "creating the transfer list"), H5Pclose);
+    check(H5Pset_dxpl_mpio(collective.get(), H5FD_MPIO_COLLECTIVE), "selecting collective transfers");
+    snapshots = Handle(check(H5Gopen2(file.get(), "snapshots", H5P_DEFAULT), "opening /snapshots"), H5Gclose);
+    defineSeries(header);
+    for (auto& c : columns) {
+      const std::string name = "/series/" + c.name;
+      c.dataset = Handle(check(H5Dopen2(file.get(), name.c_str(), H5P_DEFAULT), "opening " + name), H5Dclose);
+      Handle space(check(H5Dget_space(c.dataset.get()), name), H5Sclose);
+      std::array<hsize_t, 3> dims{};
+      const int rankCount = H5Sget_simple_extent_ndims(space.get());
+      if (rankCount != static_cast<int>(c.shape.size()) + 1) fail(name + " has another shape than this scene writes");
+      check(H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr), name);
+      if (dims[0] < resume.seriesRows)
+        throw std::runtime_error("output file '" + path + "': " + name + " has " + std::to_string(dims[0]) +
+                                 " rows, fewer than the checkpoint's " + std::to_string(resume.seriesRows));
+      std::vector<hsize_t> cut{resume.seriesRows};
+      cut.insert(cut.end(), c.shape.begin(), c.shape.end());
+      check(H5Dset_extent(c.dataset.get(), cut.data()), "cutting " + name + " back to the checkpoint");
+    }
+    seriesRows = resume.seriesRows;
+    // Snapshots written after the checkpoint go; the ones before describe the run as it was.
+    for (int k = resume.snapshotCount;; ++k) {
+      char name[16];
+      std::snprintf(name, sizeof name, "%06d", k);
+      if (H5Lexists(snapshots.get(), name, H5P_DEFAULT) <= 0) break;
+      check(H5Ldelete(snapshots.get(), name, H5P_DEFAULT), std::string("deleting /snapshots/") + name);
+    }
+    for (int k = 0; k < resume.snapshotCount; ++k) {
+      char name[16];
+      std::snprintf(name, sizeof name, "%06d", k);
+      Handle group(check(H5Gopen2(snapshots.get(), name, H5P_DEFAULT), std::string("opening /snapshots/") + name), H5Gclose);
+      XdmfSnapshot entry;
+      entry.group = std::string("/snapshots/") + name;
+      Handle attribute(check(H5Aopen(group.get(), "time", H5P_DEFAULT), "reading " + entry.group + " time"), H5Aclose);
+      check(H5Aread(attribute.get(), H5T_NATIVE_DOUBLE, &entry.time), "reading " + entry.group + " time");
+      Handle ids(check(H5Dopen2(group.get(), "id", H5P_DEFAULT), "opening " + entry.group + "/id"), H5Dclose);
+      Handle space(check(H5Dget_space(ids.get()), entry.group), H5Sclose);
+      hsize_t count = 0;
+      check(H5Sget_simple_extent_dims(space.get(), &count, nullptr), entry.group);
+      entry.count = count;
+      xdmfSnapshots.push_back(entry);
+    }
+    snapshotCount = resume.snapshotCount;
+    check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flushing the file");
+    writeXdmfFile();
+  }
+
+  void writeXdmfFile() {
+    std::string error;
+    if (rank == 0) try {
+        writeXdmf(xdmfPath, std::filesystem::path(path).filename().string(), xdmfSnapshots);
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+    error = broadcastError(error, rank);
+    if (!error.empty()) throw std::runtime_error(error);
   }
 
   void createParentFolders() {
@@ -273,25 +310,103 @@ struct OutputFile::Impl {
     Handle dataset =
         createDataset(walls.get(), "vertices", H5T_IEEE_F64LE, {w, 4, 3}, {w, 4, 3}, {std::max<hsize_t>(w, 1), 4, 3});
     writeRows(dataset.get(), H5T_NATIVE_DOUBLE, vertices.data(), 0, rank == 0 ? w : 0, "writing /walls/vertices");
+    if (header.wallMaterial.size() == wallCount)
+      writeVector(walls.get(), "material", H5T_STD_I32LE, H5T_NATIVE_INT32, header.wallMaterial.data(), {w});
+    if (header.materialDensity.size() == header.materialNames.size())
+      writeVector(materials.get(), "density", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, header.materialDensity.data(),
+                  {header.materialDensity.size()});
+
+    Handle contacts(check(H5Gcreate2(file.get(), "contacts", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "creating /contacts"),
+                    H5Gclose);
+    const hsize_t c = header.contactBetween.size();
+    writeVector(contacts.get(), "between", H5T_STD_I32LE, H5T_NATIVE_INT32, header.contactBetween.data(), {c, 2});
+    writeVector(contacts.get(), "friction", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, header.contactFriction.data(), {c});
+
+    if (!header.stressBinEdges.empty()) {
+      Handle stress(check(H5Gcreate2(file.get(), "wall_stress", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                          "creating /wall_stress"),
+                    H5Gclose);
+      const hsize_t edges = header.stressBinEdges.size();
+      writeVector(stress.get(), "bin_edges", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, header.stressBinEdges.data(), {edges});
+      writeVector(stress.get(), "wall_area", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, header.stressWallArea.data(), {w, edges - 1});
+      writeVector(stress.get(), "profile_walls", H5T_STD_I32LE, H5T_NATIVE_INT32, header.stressProfileWalls.data(),
+                  {header.stressProfileWalls.size()});
+      writeAttribute(stress.get(), "window", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &header.stressWindow);
+    }
+  }
+
+  // A fixed-size header dataset of `dims`, written by rank 0.
+  void writeVector(hid_t parent, const char* name, hid_t fileType, hid_t memoryType, const void* data,
+                   const std::vector<hsize_t>& dims) {
+    std::vector<hsize_t> chunk;
+    for (hsize_t d : dims) chunk.push_back(std::max<hsize_t>(d, 1));
+    Handle dataset = createDataset(parent, name, fileType, dims, dims, chunk);
+    static const double nothing = 0.0;
+    writeRows(dataset.get(), memoryType, data ? data : &nothing, 0, rank == 0 ? dims[0] : 0,
+              std::string("writing ") + name);
+  }
+
+  void defineSeries(const FileHeader& header) {
+    const hsize_t w = wallCount;
+    auto integerColumn = [&](const char* name, std::int64_t SeriesRow::*field) {
+      SeriesColumn c;
+      c.name = name;
+      c.integer = true;
+      c.integers = [field](const SeriesRow& row, std::int64_t* out) { *out = row.*field; };
+      columns.push_back(std::move(c));
+    };
+    auto doubleColumn = [&](const char* name, std::vector<hsize_t> shape,
+                            std::function<void(const SeriesRow&, double*)> values) {
+      SeriesColumn c;
+      c.name = name;
+      c.shape = std::move(shape);
+      c.doubles = std::move(values);
+      columns.push_back(std::move(c));
+    };
+    auto scalar = [](double SeriesRow::*field) { return [field](const SeriesRow& row, double* out) { *out = row.*field; }; };
+    auto vectors = [](std::vector<Vec3> SeriesRow::*field) {
+      return [field](const SeriesRow& row, double* out) {
+        for (const Vec3& v : row.*field)
+          for (int c = 0; c < 3; ++c) *out++ = v[c];
+      };
+    };
+    auto list = [](std::vector<double> SeriesRow::*field) {
+      return [field](const SeriesRow& row, double* out) { std::copy((row.*field).begin(), (row.*field).end(), out); };
+    };
+    doubleColumn("time", {}, scalar(&SeriesRow::time));
+    integerColumn("step", &SeriesRow::step);
+    integerColumn("particle_count", &SeriesRow::particleCount);
+    integerColumn("contact_count", &SeriesRow::contactCount);
+    integerColumn("removed_count", &SeriesRow::removedCount);
+    doubleColumn("kinetic_energy", {}, scalar(&SeriesRow::kineticEnergy));
+    doubleColumn("wall_force", {w, 3}, vectors(&SeriesRow::wallForce));
+    doubleColumn("removed_mass", {}, scalar(&SeriesRow::removedMass));
+    doubleColumn("wall_normal_force", {w}, list(&SeriesRow::wallNormalForce));
+    doubleColumn("wall_friction_force", {w, 3}, vectors(&SeriesRow::wallFrictionForce));
+    if (!header.stressBinEdges.empty()) {
+      const hsize_t b = header.stressBinEdges.size() - 1;
+      stressBins = b;
+      doubleColumn("wall_pressure", {w, b}, list(&SeriesRow::wallPressure));
+      doubleColumn("wall_shear", {w, b}, list(&SeriesRow::wallShear));
+      doubleColumn("silo_wall_pressure", {b}, list(&SeriesRow::siloPressure));
+      doubleColumn("silo_wall_shear", {b}, list(&SeriesRow::siloShear));
+    }
   }
 
   void createSeries() {
     Handle series(check(H5Gcreate2(file.get(), "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "creating /series"),
                   H5Gclose);
-    auto column = [&](const char* name, hid_t type) {
-      return createDataset(series.get(), name, type, {0}, {H5S_UNLIMITED}, {seriesChunkRows});
-    };
-    seriesTime = column("time", H5T_IEEE_F64LE);
-    seriesStep = column("step", H5T_STD_I64LE);
-    seriesParticleCount = column("particle_count", H5T_STD_I64LE);
-    seriesContactCount = column("contact_count", H5T_STD_I64LE);
-    seriesRemovedCount = column("removed_count", H5T_STD_I64LE);
-    seriesKineticEnergy = column("kinetic_energy", H5T_IEEE_F64LE);
-    const hsize_t w = wallCount;
-    const hsize_t wallChunk = std::max<hsize_t>(w, 1);
-    const hsize_t rowChunk = std::clamp<hsize_t>(seriesChunkDoubles / (3 * wallChunk), 1, seriesChunkRows);
-    seriesWallForce =
-        createDataset(series.get(), "wall_force", H5T_IEEE_F64LE, {0, w, 3}, {H5S_UNLIMITED, w, 3}, {rowChunk, wallChunk, 3});
+    for (auto& c : columns) {
+      std::vector<hsize_t> dims{0}, maxDims{H5S_UNLIMITED}, chunk;
+      const hsize_t perRow = std::max<hsize_t>(c.perRow(), 1);
+      chunk.push_back(std::clamp<hsize_t>(seriesChunkDoubles / perRow, 1, seriesChunkRows));
+      for (hsize_t d : c.shape) {
+        dims.push_back(d);
+        maxDims.push_back(d);
+        chunk.push_back(std::max<hsize_t>(d, 1));
+      }
+      c.dataset = createDataset(series.get(), c.name.c_str(), c.integer ? H5T_STD_I64LE : H5T_IEEE_F64LE, dims, maxDims, chunk);
+    }
   }
 
   void writeSnapshot(const SnapshotRows& rows) {
@@ -337,17 +452,28 @@ struct OutputFile::Impl {
     write("material", H5T_STD_I32LE, H5T_NATIVE_INT32, false, rows.material.data());
     group.reset();
     ++snapshotCount;
+    xdmfSnapshots.push_back({where, rows.time, static_cast<std::uint64_t>(total)});
 
     // The series up to this snapshot goes to disk with it.
     writePendingSeries();
     check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flushing " + where);
+    writeXdmfFile();
   }
 
   void appendSeries(const SeriesRow& row) {
-    if (row.wallForce.size() != wallCount)
+    auto wrong = [&](const char* what, std::size_t got, std::size_t want) {
       throw std::runtime_error("output file '" + path + "': series row at step " + std::to_string(row.step) + " has " +
-                               std::to_string(row.wallForce.size()) + " wall forces for " + std::to_string(wallCount) +
-                               " walls");
+                               std::to_string(got) + " " + what + ", not " + std::to_string(want));
+    };
+    if (row.wallForce.size() != wallCount) wrong("wall forces", row.wallForce.size(), wallCount);
+    if (row.wallNormalForce.size() != wallCount) wrong("wall normal forces", row.wallNormalForce.size(), wallCount);
+    if (row.wallFrictionForce.size() != wallCount) wrong("wall friction forces", row.wallFrictionForce.size(), wallCount);
+    if (stressBins > 0) {
+      if (row.wallPressure.size() != wallCount * stressBins) wrong("wall pressures", row.wallPressure.size(), wallCount * stressBins);
+      if (row.wallShear.size() != wallCount * stressBins) wrong("wall shears", row.wallShear.size(), wallCount * stressBins);
+      if (row.siloPressure.size() != stressBins) wrong("silo pressures", row.siloPressure.size(), stressBins);
+      if (row.siloShear.size() != stressBins) wrong("silo shears", row.siloShear.size(), stressBins);
+    }
     pending.push_back(row);
     if (pending.size() >= seriesBufferRows) flush();
   }
@@ -358,36 +484,25 @@ struct OutputFile::Impl {
     if (pending.empty()) return;  // the same on every rank, so every rank skips
     const hsize_t k = pending.size();
     const hsize_t rows = seriesRows + k;
-    const hsize_t w = wallCount;
     const hsize_t mine = rank == 0 ? k : 0;
-    for (hid_t dataset : {seriesTime.get(), seriesStep.get(), seriesParticleCount.get(), seriesContactCount.get(),
-                          seriesRemovedCount.get(), seriesKineticEnergy.get()})
-      check(H5Dset_extent(dataset, &rows), "extending /series");
-    const std::array<hsize_t, 3> wallDims{rows, w, 3};
-    check(H5Dset_extent(seriesWallForce.get(), wallDims.data()), "extending /series/wall_force");
-
-    std::vector<double> doubles(k);
-    std::vector<std::int64_t> integers(k);
-    auto writeDoubles = [&](hid_t dataset, double SeriesRow::*field, const char* what) {
-      for (hsize_t i = 0; i < k; ++i) doubles[i] = pending[i].*field;
-      writeRows(dataset, H5T_NATIVE_DOUBLE, doubles.data(), seriesRows, mine, what);
-    };
-    auto writeIntegers = [&](hid_t dataset, std::int64_t SeriesRow::*field, const char* what) {
-      for (hsize_t i = 0; i < k; ++i) integers[i] = pending[i].*field;
-      writeRows(dataset, H5T_NATIVE_INT64, integers.data(), seriesRows, mine, what);
-    };
-    writeDoubles(seriesTime.get(), &SeriesRow::time, "writing /series/time");
-    writeIntegers(seriesStep.get(), &SeriesRow::step, "writing /series/step");
-    writeIntegers(seriesParticleCount.get(), &SeriesRow::particleCount, "writing /series/particle_count");
-    writeIntegers(seriesContactCount.get(), &SeriesRow::contactCount, "writing /series/contact_count");
-    writeIntegers(seriesRemovedCount.get(), &SeriesRow::removedCount, "writing /series/removed_count");
-    writeDoubles(seriesKineticEnergy.get(), &SeriesRow::kineticEnergy, "writing /series/kinetic_energy");
-    std::vector<double> forces(k * w * 3);
-    for (hsize_t i = 0; i < k; ++i)
-      for (hsize_t j = 0; j < w; ++j)
-        for (hsize_t c = 0; c < 3; ++c) forces[(i * w + j) * 3 + c] = pending[i].wallForce[j][c];
-    writeRows(seriesWallForce.get(), H5T_NATIVE_DOUBLE, forces.data(), seriesRows, mine, "writing /series/wall_force");
-
+    std::vector<double> doubles;
+    std::vector<std::int64_t> integers;
+    for (auto& c : columns) {
+      std::vector<hsize_t> dims{rows};
+      dims.insert(dims.end(), c.shape.begin(), c.shape.end());
+      const std::string what = "writing /series/" + c.name;
+      check(H5Dset_extent(c.dataset.get(), dims.data()), "extending /series/" + c.name);
+      const hsize_t perRow = c.perRow();
+      if (c.integer) {
+        integers.assign(k * perRow, 0);
+        for (hsize_t i = 0; i < k; ++i) c.integers(pending[i], integers.data() + i * perRow);
+        writeRows(c.dataset.get(), H5T_NATIVE_INT64, integers.data(), seriesRows, mine, what);
+      } else {
+        doubles.assign(k * perRow, 0.0);
+        for (hsize_t i = 0; i < k; ++i) c.doubles(pending[i], doubles.data() + i * perRow);
+        writeRows(c.dataset.get(), H5T_NATIVE_DOUBLE, doubles.data(), seriesRows, mine, what);
+      }
+    }
     seriesRows = rows;
     pending.clear();
   }
@@ -399,8 +514,9 @@ struct OutputFile::Impl {
 
   // Closes everything inside the file, then the file; throws if HDF5 refuses.
   void close() {
-    for (Handle* handle : {&seriesTime, &seriesStep, &seriesParticleCount, &seriesContactCount, &seriesRemovedCount,
-                           &seriesKineticEnergy, &seriesWallForce, &snapshots, &collective})
+    for (auto& c : columns)
+      if (c.dataset.reset() < 0) fail("closing /series/" + c.name);
+    for (Handle* handle : {&snapshots, &collective})
       if (handle->reset() < 0) fail("closing an object in the file");
     if (file.reset() < 0) fail("closing the file");
   }
@@ -408,6 +524,9 @@ struct OutputFile::Impl {
 
 OutputFile::OutputFile(const std::string& path, const FileHeader& header)
     : impl_(std::make_unique<Impl>(path, header)) {}
+
+OutputFile::OutputFile(const std::string& path, const FileHeader& header, Resume resume)
+    : impl_(std::make_unique<Impl>(path, header, resume)) {}
 
 OutputFile::~OutputFile() {
   // A destructor cannot throw: report on stderr and close what can be closed.
@@ -428,5 +547,7 @@ void OutputFile::appendSeries(const SeriesRow& row) { impl_->appendSeries(row); 
 void OutputFile::flush() { impl_->flush(); }
 const std::string& OutputFile::path() const { return impl_->path; }
 int OutputFile::snapshotCount() const { return impl_->snapshotCount; }
+std::uint64_t OutputFile::seriesRows() const { return impl_->seriesRows + impl_->pending.size(); }
+const std::string& OutputFile::xdmfPath() const { return impl_->xdmfPath; }
 
 }  // namespace silodem::io

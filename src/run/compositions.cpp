@@ -24,7 +24,7 @@ class LawStepper final : public Stepper {
 
   void computeForces(World& w, double springDt) const override {
     if (w.needsRebuild) w.rebuild();
-    forces(w, springDt, false);
+    forces(w, springDt, false, false);
   }
 
   void advance(World& w, std::int64_t steps) const override {
@@ -43,8 +43,15 @@ class LawStepper final : public Stepper {
       // steps on any rank count) and carries the news of trouble. Deciding a step ahead keeps it off
       // the critical path; the margin of two of the largest steps covers the step in between.
       bool rebuildNow = false;
-      if (w.stepReduction->running()) {
-        const auto global = w.stepReduction->finish();
+      if (w.decidedAhead || w.stepReduction->running()) {
+        std::array<double, 3> global;
+        if (w.decidedAhead) {
+          global = *w.decidedAhead;
+          w.decidedAhead.reset();
+        } else {
+          const auto result = w.stepReduction->finish();
+          std::copy(result.begin(), result.end(), global.begin());
+        }
         if (global[2] > 0.0) w.reportTrouble();
         rebuildNow = std::sqrt(global[0]) + 2.0 * std::sqrt(global[1]) > halfSkin;
       }
@@ -53,7 +60,7 @@ class LawStepper final : public Stepper {
       const double local[3] = {rebuildNow ? 0.0 : drift.largestSinceRebuild2, drift.largestStep2, w.trouble ? 1.0 : 0.0};
       w.stepReduction->start(local);
       const auto t3 = Clock::now();
-      forces(w, w.dt, w.parallel() && !rebuildNow);
+      forces(w, w.dt, w.parallel() && !rebuildNow, true);
       const auto t4 = Clock::now();
       integrate::kick<Law::needsRotation>(w.store, w.gravity, w.dt);
       const auto t5 = Clock::now();
@@ -66,8 +73,9 @@ class LawStepper final : public Stepper {
 
  private:
   // The force passes. With `overlapHalo` the ghosts' new states are sent for while the interior pairs
-  // (two owned particles) are computed, and the pairs with a ghost follow once they have arrived.
-  static void forces(World& w, double springDt, bool overlapHalo) {
+  // (two owned particles) are computed, and the pairs with a ghost follow once they have arrived. A
+  // step (not a refresh of the forces) adds to the wall-stress average.
+  static void forces(World& w, double springDt, bool overlapHalo, bool isStep) {
     contact::ForceReport report;
     if (overlapHalo) {
       w.halo.start(w.store);
@@ -79,7 +87,10 @@ class LawStepper final : public Stepper {
     } else {
       contact::computePairForces<Law>(w.store, w.pairs, w.pairParams, springDt, report);
     }
-    contact::gatherForces<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.wallParams, springDt, w.wallForceSums, report);
+    contact::WallStressSums* stress = isStep && w.wallStress.bins > 0 ? &w.wallStress : nullptr;
+    contact::gatherForces<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.wallParams, springDt, w.wallForceSums, report,
+                               stress);
+    if (stress) ++stress->steps;
     for (std::size_t k = 0; k < w.walls.size(); ++k)
       for (int axis = 0; axis < 3; ++axis) w.wallForce[k][axis] = w.wallForceSums[k][axis].value();
     w.contactCount = report.pairContacts + report.wallContacts;

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <limits>
 #include <numbers>
 
 #include "silodem/core/error.hpp"
@@ -13,6 +15,7 @@
 #include "silodem/io/output.hpp"
 #include "silodem/run/compositions.hpp"
 #include "silodem/scene/lattice.hpp"
+#include "placement.hpp"
 
 namespace silodem::run {
 
@@ -93,6 +96,11 @@ Simulation::Simulation(const scene::Scene& scene, const parallel::Context& conte
   w.wallForce.assign(w.walls.size(), Vec3::Zero());
   w.wallForceSums.resize(w.walls.size());
   seriesInterval_ = stepsFor(scene_.output.seriesEvery, w.dt);
+  checkpointInterval_ = stepsFor(scene_.output.checkpointEvery, w.dt);
+  if (!scene_.output.checkpointFile.empty())
+    checkpointPath_ = scene_.output.checkpointFile;
+  else if (!scene_.output.file.empty())
+    checkpointPath_ = std::filesystem::path(scene_.output.file).replace_extension(".checkpoint.h5").string();
   snapshotInterval_ = stepsFor(scene_.output.snapshotEvery, w.dt);
   for (const auto& stage : scene_.stages)
     if (const auto* r = std::get_if<scene::RunAction>(&stage.action)) plannedSteps_ += stepsFor(r->duration, w.dt);
@@ -106,11 +114,14 @@ Simulation::Simulation(const scene::Scene& scene, const parallel::Context& conte
         largest = std::max(largest, lattice->radius);
       else if (const auto* random = std::get_if<scene::RandomFill>(&c->what))
         largest = std::max(largest, random->radiusMax);
+    } else if (const auto* source = std::get_if<scene::SourceAction>(&stage.action)) {
+      largest = std::max(largest, source->radius.max);
     }
   w.skin = sim.skin >= 0.0 ? sim.skin : 0.2 * largest;
   w.noteRadius(largest);
   w.rebalanceThreshold = sim.rebalanceThreshold;
   w.setUpGrid();
+  setUpWallStress();
   // Under mpirun stdout is a pseudo-terminal whatever it is forwarded to: lines, not a live bar.
   progressOnTerminal_ = isatty(STDOUT_FILENO) && !std::getenv("OMPI_COMM_WORLD_RANK") && !std::getenv("PMI_RANK");
 }
@@ -165,80 +176,111 @@ void Simulation::create(const scene::CreateAction& action, std::size_t stageInde
   world_.forcesStale = true;
 }
 
-// Candidates come from the counter-based generator in batches that every rank draws alike. A candidate
-// is accepted when no rank reports an overlap with its particles or an active wall, and it overlaps
-// no candidate accepted before it: the same particles with the same ids on any rank count.
+// Candidates come from the counter-based generator; placeWithoutOverlap accepts the same ones on any
+// rank count, so the particles and their ids do not depend on it.
 void Simulation::createRandom(const scene::RandomFill& fill, std::size_t stageIndex) {
   const std::uint64_t seed = scene_.simulation.seed;
-  const double rmax = std::max(fill.radiusMax, world_.largestRadius);
-  geometry::CellGrid grid(fill.box.min, fill.box.max, 2.0 * rmax);
-  std::vector<std::vector<std::uint32_t>> existing(grid.cellCount());
-  const auto& st = world_.store;
-  for (std::uint32_t i = 0; i < st.owned; ++i) existing[grid.cellOf(st.position[i])].push_back(i);
-  struct Candidate {
-    Vec3 x;
-    double r;
-  };
-  std::vector<Candidate> accepted;
-  std::vector<std::vector<std::uint32_t>> acceptedCells(grid.cellCount());
-  auto overlapsIn = [&](const Vec3& x, double r, const std::vector<std::vector<std::uint32_t>>& cells, auto position,
-                        auto radius) {
-    const auto centre = grid.cellCoordinates(x);
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const std::array<int, 3> c{centre[0] + dx, centre[1] + dy, centre[2] + dz};
-          if (c[0] < 0 || c[1] < 0 || c[2] < 0 || c[0] >= grid.dims()[0] || c[1] >= grid.dims()[1] || c[2] >= grid.dims()[2])
-            continue;
-          for (std::uint32_t k : cells[grid.cellIndex(c)]) {
-            const double reach = r + radius(k);
-            if ((position(k) - x).squaredNorm() < reach * reach) return true;
-          }
-        }
-    return false;
-  };
   const std::int64_t maxAttempts = 200 * fill.count + 10000;
-  const std::int64_t batch = 4096;
-  std::vector<Candidate> candidates;
-  std::vector<std::int64_t> blocked;
-  for (std::int64_t first = 0; first < maxAttempts && static_cast<std::int64_t>(accepted.size()) < fill.count;
-       first += batch) {
-    const std::int64_t count = std::min(batch, maxAttempts - first);
-    candidates.clear();
-    blocked.assign(static_cast<std::size_t>(count), 0);
-    for (std::int64_t k = 0; k < count; ++k) {
-      const std::uint64_t index = (static_cast<std::uint64_t>(stageIndex) << 40) | static_cast<std::uint64_t>(first + k);
-      auto u = [&](std::uint64_t draw) { return randomUniform(seed, RandomPurpose::RandomFill, index, draw); };
-      Candidate c;
-      c.r = fill.radiusMin + (fill.radiusMax - fill.radiusMin) * u(3);
-      for (int axis = 0; axis < 3; ++axis) c.x[axis] = fill.box.min[axis] + (fill.box.max[axis] - fill.box.min[axis]) * u(axis);
-      candidates.push_back(c);
-      bool hit = overlapsIn(c.x, c.r, existing, [&](std::uint32_t i) { return st.position[i]; },
-                            [&](std::uint32_t i) { return st.radius[i]; });
-      for (const auto& wall : world_.walls)
-        if (!hit && wall.active()) {
-          const auto closest = wall.closestPoint(c.x);
-          hit = closest.signedHeight > 0.0 && (closest.point - c.x).squaredNorm() < c.r * c.r;
-        }
-      blocked[static_cast<std::size_t>(k)] = hit ? 1 : 0;
-    }
-    context_.sumInPlace(blocked);
-    for (std::int64_t k = 0; k < count && static_cast<std::int64_t>(accepted.size()) < fill.count; ++k) {
-      const Candidate& c = candidates[static_cast<std::size_t>(k)];
-      if (blocked[static_cast<std::size_t>(k)] ||
-          overlapsIn(c.x, c.r, acceptedCells, [&](std::uint32_t i) { return accepted[i].x; },
-                     [&](std::uint32_t i) { return accepted[i].r; }))
-        continue;
-      acceptedCells[grid.cellOf(c.x)].push_back(static_cast<std::uint32_t>(accepted.size()));
-      accepted.push_back(c);
-    }
-  }
+  std::vector<Candidate> accepted;
+  placeWithoutOverlap(
+      world_, context_, fill.box, fill.radiusMax, maxAttempts,
+      [&](std::int64_t k) {
+        const std::uint64_t index = (static_cast<std::uint64_t>(stageIndex) << 40) | static_cast<std::uint64_t>(k);
+        auto u = [&](std::uint64_t draw) { return randomUniform(seed, RandomPurpose::RandomFill, index, draw); };
+        Candidate c;
+        c.r = fill.radiusMin + (fill.radiusMax - fill.radiusMin) * u(3);
+        for (int axis = 0; axis < 3; ++axis) c.x[axis] = fill.box.min[axis] + (fill.box.max[axis] - fill.box.min[axis]) * u(axis);
+        return c;
+      },
+      [&](const Candidate& c) {
+        accepted.push_back(c);
+        return static_cast<std::int64_t>(accepted.size()) < fill.count;
+      });
   if (static_cast<std::int64_t>(accepted.size()) < fill.count)
     throw InputError(scene_.stages[stageIndex].where,
                      "random fill placed only " + std::to_string(accepted.size()) + " of " + std::to_string(fill.count) +
                          " particles without overlap after " + std::to_string(maxAttempts) +
                          " attempts; enlarge the region or lower count or radius");
   for (const auto& c : accepted) addParticle(c.x, fill.velocity, Vec3::Zero(), c.r, fill.material);
+}
+
+double Simulation::sourceInterval(const scene::SourceAction& source) const {
+  if (source.interval > 0.0) return source.interval;
+  // Long enough for a new particle to move one largest diameter, so the next ones find room.
+  const double distance = 2.0 * source.radius.max;
+  const double g = world_.gravity.norm();
+  const double v0 = g > 0.0 ? std::max(0.0, source.velocity.dot(world_.gravity) / g) : source.velocity.norm();
+  if (g > 0.0) return (-v0 + std::sqrt(v0 * v0 + 2.0 * g * distance)) / g;
+  if (v0 > 0.0) return distance / v0;
+  return 100.0 * world_.dt;
+}
+
+void Simulation::startSource(const scene::SourceAction& source, std::size_t stageIndex) {
+  Pour pour;
+  pour.stage = stageIndex;
+  pour.startStep = pour.nextStep = world_.step;
+  pour.intervalSteps = stepsFor(sourceInterval(source), world_.dt);
+  pours_.push_back(pour);
+  pourDue();
+}
+
+bool Simulation::poursDone() const {
+  return std::all_of(pours_.begin(), pours_.end(), [](const Pour& p) { return p.done; });
+}
+
+// Each insertion places what the rate asks for up to the next one: rate × (t − t0 + interval).
+void Simulation::pourDue() {
+  const std::uint64_t seed = scene_.simulation.seed;
+  for (Pour& pour : pours_) {
+    if (pour.done || world_.step < pour.nextStep) continue;
+    const auto& source = std::get<scene::SourceAction>(scene_.stages[pour.stage].action);
+    const double density = scene_.materials[source.material].density;
+    const double dueAmount = source.rate * (static_cast<double>(world_.step - pour.startStep + pour.intervalSteps) * world_.dt);
+    auto wanted = [&] {
+      if (source.count > 0 && pour.inserted >= source.count) return false;
+      if (source.mass > 0.0 && pour.insertedMass >= source.mass) return false;
+      return source.rateIsMass ? pour.insertedMass < dueAmount : static_cast<double>(pour.inserted) < dueAmount;
+    };
+    if (wanted()) {
+      const double meanMass = density * 4.0 / 3.0 * std::numbers::pi * std::pow(0.5 * (source.radius.min + source.radius.max), 3);
+      const double missing = source.rateIsMass ? (dueAmount - pour.insertedMass) / meanMass : dueAmount - static_cast<double>(pour.inserted);
+      const auto attempts = static_cast<std::int64_t>(std::min(1.0e6, 50.0 * std::ceil(missing) + 1000.0));
+      world_.beginChange();
+      std::vector<Candidate> accepted;
+      const std::int64_t examined = placeWithoutOverlap(
+          world_, context_, source.region, source.radius.max, attempts,
+          [&](std::int64_t k) {
+            const std::uint64_t index = (static_cast<std::uint64_t>(pour.stage) << 40) | (pour.attempts + static_cast<std::uint64_t>(k));
+            auto u = [&](std::uint64_t draw) { return randomUniform(seed, RandomPurpose::Source, index, draw); };
+            Candidate c;
+            c.r = drawRadius(source.radius, [&](std::uint64_t draw) { return u(3 + draw); });
+            for (int axis = 0; axis < 3; ++axis) {
+              const double low = source.region.min[axis] + c.r, high = source.region.max[axis] - c.r;
+              c.x[axis] = low + (high - low) * u(axis);
+            }
+            return c;
+          },
+          [&](const Candidate& c) {
+            accepted.push_back(c);
+            ++pour.inserted;
+            pour.insertedMass += density * 4.0 / 3.0 * std::numbers::pi * c.r * c.r * c.r;
+            return wanted();
+          });
+      pour.attempts += static_cast<std::uint64_t>(examined);
+      for (const auto& c : accepted) addParticle(c.x, source.velocity, Vec3::Zero(), c.r, source.material);
+      world_.needsRebuild = true;
+      world_.forcesStale = true;
+      if (wanted() && !pour.warnedBehind && context_.isRoot()) {
+        std::fprintf(stderr,
+                     "silodem: warning: t = %.6g s: source '%s' (stage %zu) is behind its rate: its region is full, the "
+                     "particles due wait for room; enlarge the region or lower the rate\n",
+                     world_.time(), source.name.c_str(), pour.stage + 1);
+        pour.warnedBehind = true;
+      }
+    }
+    pour.done = (source.count > 0 && pour.inserted >= source.count) || (source.mass > 0.0 && pour.insertedMass >= source.mass);
+    pour.nextStep = world_.step + pour.intervalSteps;
+  }
 }
 
 void Simulation::executeStage(std::size_t index) {
@@ -249,12 +291,14 @@ void Simulation::executeStage(std::size_t index) {
         if constexpr (std::is_same_v<A, scene::CreateAction>) {
           create(action, index);
         } else if constexpr (std::is_same_v<A, scene::RemoveAction>) {
-          world_.removedCount += world_.removeIf([&](std::uint32_t i) { return action.region.contains(world_.store.position[i]); });
+          world_.removeIf([&](std::uint32_t i) { return action.region.contains(world_.store.position[i]); });
         } else if constexpr (std::is_same_v<A, scene::SwitchWallsAction>) {
           world_.beginChange();
           for (int w : action.walls) world_.walls[w].setActive(action.activate);
         } else if constexpr (std::is_same_v<A, scene::RunAction>) {
-          runFor(action.duration, index);
+          runFor(action, index);
+        } else if constexpr (std::is_same_v<A, scene::SourceAction>) {
+          startSource(action, index);
         }
       },
       stage.action);
@@ -287,6 +331,16 @@ void Simulation::sampleIfDue(bool atEnd) {
     for (std::size_t k = 0; k < world_.walls.size(); ++k)
       row.wallForce.emplace_back(forces[3 * k].value(), forces[3 * k + 1].value(), forces[3 * k + 2].value());
     row.removedCount = context_.sum(world_.removedCount);
+    ExactSum removedMass = world_.removedMass;
+    context_.sumExact({&removedMass, 1});
+    row.removedMass = removedMass.value();
+    for (std::size_t k = 0; k < world_.walls.size(); ++k) {
+      const Vec3& n = world_.walls[k].normal();
+      const double pressing = -row.wallForce[k].dot(n);
+      row.wallNormalForce.push_back(pressing);
+      row.wallFrictionForce.push_back(row.wallForce[k] + pressing * n);
+    }
+    if (world_.wallStress.bins > 0) wallStressRow(row);
     output_->appendSeries(row);
     lastSeriesStep_ = step;
   }
@@ -304,6 +358,86 @@ void Simulation::sampleIfDue(bool atEnd) {
     rows.material = {s.material.data(), n};
     output_->writeSnapshot(rows);
     lastSnapshotStep_ = step;
+  }
+}
+
+void Simulation::setUpWallStress() {
+  const scene::WallStress& config = scene_.output.wallStress;
+  if (config.bins == 0) return;
+  std::vector<Vec3> normals;
+  for (const auto& wall : world_.walls) normals.push_back(wall.normal());
+  world_.wallStress.setUp(config.bins, config.zMin, config.zMax, std::move(normals));
+  const double height = (config.zMax - config.zMin) / config.bins;
+  stressArea_.assign(world_.walls.size() * config.bins, 0.0);
+  for (std::size_t w = 0; w < world_.walls.size(); ++w)
+    for (int b = 0; b < config.bins; ++b)
+      stressArea_[w * config.bins + b] =
+          world_.walls[w].areaBetweenHeights(config.zMin + b * height, config.zMin + (b + 1) * height);
+  stressWindowRows_ = seriesInterval_ > 0 ? std::max<std::int64_t>(1, std::llround(config.window / (seriesInterval_ * world_.dt))) : 1;
+}
+
+// The sums since the last row, over all ranks, join the window; the row gets the window's means.
+void Simulation::wallStressRow(io::SeriesRow& row) {
+  auto& sums = world_.wallStress;
+  std::vector<std::int64_t> limbs;
+  limbs.reserve(sums.sums.size() * ForceSum::limbs + 1);
+  for (auto& sum : sums.sums) {
+    sum.normalise();
+    limbs.insert(limbs.end(), sum.raw().begin(), sum.raw().end());
+  }
+  limbs.push_back(sums.steps);
+  context_.sumInPlace(limbs);
+  StressPart part;
+  part.steps = limbs.back();
+  part.sums.resize(sums.sums.size());
+  for (std::size_t k = 0; k < sums.sums.size(); ++k) {
+    ForceSum total;
+    std::copy_n(limbs.begin() + static_cast<std::ptrdiff_t>(k * ForceSum::limbs), ForceSum::limbs, total.raw().begin());
+    part.sums[k] = total.value();
+  }
+  // Every rank's step count is the same; the reduction summed it once per rank.
+  part.steps /= context_.size();
+  sums.clear();
+  stressWindow_.push_back(std::move(part));
+  while (static_cast<std::int64_t>(stressWindow_.size()) > stressWindowRows_) stressWindow_.erase(stressWindow_.begin());
+
+  const int bins = sums.bins;
+  const std::size_t walls = world_.walls.size();
+  constexpr int C = contact::WallStressSums::components;
+  std::vector<double> window(walls * bins * C, 0.0);
+  std::int64_t steps = 0;
+  for (const auto& p : stressWindow_) {  // oldest first: a fixed order of rounding
+    steps += p.steps;
+    for (std::size_t k = 0; k < window.size(); ++k) window[k] += p.sums[k];
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto stress = [&](double normal, const Vec3& inPlane, double area, double& pressure, double& shear) {
+    if (steps == 0 || !(area > 0.0)) {
+      pressure = shear = nan;
+      return;
+    }
+    pressure = normal / (static_cast<double>(steps) * area);
+    shear = inPlane.norm() / (static_cast<double>(steps) * area);
+  };
+  row.wallPressure.resize(walls * bins);
+  row.wallShear.resize(walls * bins);
+  for (std::size_t w = 0; w < walls; ++w)
+    for (int b = 0; b < bins; ++b) {
+      const double* v = &window[(w * bins + b) * C];
+      stress(v[0], Vec3(v[1], v[2], v[3]), stressArea_[w * bins + b], row.wallPressure[w * bins + b], row.wallShear[w * bins + b]);
+    }
+  row.siloPressure.resize(bins);
+  row.siloShear.resize(bins);
+  for (int b = 0; b < bins; ++b) {
+    double normal = 0.0, area = 0.0;
+    Vec3 inPlane = Vec3::Zero();
+    for (int w : scene_.output.wallStress.profileWalls) {
+      const double* v = &window[(static_cast<std::size_t>(w) * bins + b) * C];
+      normal += v[0];
+      inPlane += Vec3(v[1], v[2], v[3]);
+      area += stressArea_[static_cast<std::size_t>(w) * bins + b];
+    }
+    stress(normal, inPlane, area, row.siloPressure[b], row.siloShear[b]);
   }
 }
 
@@ -339,22 +473,51 @@ void Simulation::progress(bool final) {
   std::fflush(stdout);
 }
 
-void Simulation::runFor(double duration, std::size_t stageIndex) {
-  const std::int64_t steps = std::max<std::int64_t>(1, std::llround(duration / world_.dt));
-  const std::int64_t target = world_.step + steps;
+bool Simulation::settled(double threshold) const {
+  if (!poursDone()) return false;
+  const std::int64_t particles = globalParticleCount();
+  return particles > 0 && globalKineticEnergy() < threshold * static_cast<double>(particles);
+}
+
+void Simulation::runFor(const scene::RunAction& run, std::size_t stageIndex) {
+  const std::int64_t steps = std::max<std::int64_t>(1, std::llround(run.duration / world_.dt));
+  if (stageTarget_ < 0) stageTarget_ = world_.step + steps;  // a restart resumes with the saved target
+  const std::int64_t target = stageTarget_;
   const PhaseTimes before = world_.times;
   const std::int64_t rebuildsBefore = world_.rebuildCount;
   const auto begin = Clock::now();
   double particleSteps = 0.0;
+  bool settledEarly = false;
   while (world_.step < target) {
     sampleIfDue(false);
-    std::int64_t chunk = std::min<std::int64_t>(target - world_.step, 100);
-    for (std::int64_t interval : {seriesInterval_, snapshotInterval_})
+    checkpointIfDue();
+    // The settling test runs at whole chunks of simulated time, the same steps on any rank count.
+    if (run.settledEnergy > 0.0 && world_.step % chunkSteps == 0 && settled(run.settledEnergy)) {
+      settledEarly = true;
+      break;
+    }
+    pourDue();
+    // Chunks end at multiples of chunkSteps and at the sampling, pouring and checkpoint steps: the
+    // same boundaries in an uninterrupted run and in one restarted from a checkpoint.
+    std::int64_t chunk = std::min<std::int64_t>(target - world_.step, chunkSteps - world_.step % chunkSteps);
+    for (std::int64_t interval : {seriesInterval_, snapshotInterval_, checkpointInterval_})
       if (interval > 0) chunk = std::min(chunk, interval - world_.step % interval);
+    for (const Pour& pour : pours_)
+      if (!pour.done) chunk = std::min(chunk, pour.nextStep - world_.step);
+    chunk = std::max<std::int64_t>(chunk, 1);
     particleSteps += static_cast<double>(world_.store.owned) * chunk;
     stepper_->advance(world_, chunk);
     doneSteps_ += chunk;
     progress(false);
+  }
+  stageTarget_ = -1;
+  if (run.settledEnergy > 0.0 && !options_.quiet && context_.isRoot()) {
+    if (settledEarly)
+      std::printf("stage %zu: settled at t = %.6g s (kinetic energy per particle below %.3g J)\n", stageIndex + 1,
+                  world_.time(), run.settledEnergy);
+    else
+      std::fprintf(stderr, "silodem: warning: stage %zu: not settled after max_time = %.6g s (kinetic energy per particle "
+                   "still above %.3g J); the timeline goes on\n", stageIndex + 1, run.duration, run.settledEnergy);
   }
   if (options_.timings) {
     // Per-phase figures are rank 0's time per global particle-step (on one rank, simply the cost per
@@ -386,20 +549,41 @@ void Simulation::runFor(double duration, std::size_t stageIndex) {
   }
 }
 
+io::FileHeader Simulation::fileHeader() const {
+  io::FileHeader header;
+  for (const auto& m : scene_.materials) {
+    header.materialNames.push_back(m.name);
+    header.materialDensity.push_back(m.density);
+  }
+  for (const auto& w : scene_.walls) {
+    header.wallNames.push_back(w.name);
+    header.wallVertices.push_back(w.vertices);
+    header.wallMaterial.push_back(w.material);
+  }
+  for (const auto& c : scene_.contacts) {
+    header.contactBetween.push_back({c.materialA, c.materialB});
+    header.contactFriction.push_back(c.tangential == scene::TangentialLaw::Cundall ? c.friction : 0.0);
+  }
+  const scene::WallStress& stress = scene_.output.wallStress;
+  if (stress.bins > 0) {
+    for (int b = 0; b <= stress.bins; ++b)
+      header.stressBinEdges.push_back(stress.zMin + (stress.zMax - stress.zMin) * b / stress.bins);
+    header.stressWallArea = stressArea_;
+    header.stressProfileWalls.assign(stress.profileWalls.begin(), stress.profileWalls.end());
+    header.stressWindow = static_cast<double>(stressWindowRows_ * seriesInterval_) * world_.dt;
+  }
+  return header;
+}
+
 void Simulation::run() {
   started_ = lastProgress_ = Clock::now();
-  if (!scene_.output.file.empty()) {
-    io::FileHeader header;
-    for (const auto& m : scene_.materials) header.materialNames.push_back(m.name);
-    for (const auto& w : scene_.walls) {
-      header.wallNames.push_back(w.name);
-      header.wallVertices.push_back(w.vertices);
-    }
-    output_ = std::make_unique<io::OutputFile>(scene_.output.file, header);
-  }
+  if (!scene_.output.file.empty())
+    output_ = resume_ ? std::make_unique<io::OutputFile>(scene_.output.file, fileHeader(), *resume_)
+                      : std::make_unique<io::OutputFile>(scene_.output.file, fileHeader());
   try {
-    for (std::size_t k = 0; k < scene_.stages.size(); ++k) executeStage(k);
+    for (; currentStage_ < scene_.stages.size(); ++currentStage_) executeStage(currentStage_);
     sampleIfDue(true);
+    if (!checkpointPath_.empty() && lastCheckpointStep_ != world_.step) writeCheckpoint();
   } catch (...) {
     if (!options_.quiet && context_.isRoot() && progressOnTerminal_) std::printf("\n");
     output_.reset();  // closes the file: what was written stays readable

@@ -30,6 +30,18 @@ void World::noteRadius(double radius) {
   }
 }
 
+void World::noteRemoved(const std::vector<std::uint32_t>& keep) {
+  removedCount += static_cast<std::int64_t>(store.owned - keep.size());
+  std::size_t next = 0;
+  for (std::uint32_t i = 0; i < store.owned; ++i) {
+    if (next < keep.size() && keep[next] == i) {
+      ++next;
+      continue;
+    }
+    removedMass.add(1.0 / store.inverseMass[i]);
+  }
+}
+
 void World::setUpGrid() {
   grid = geometry::CellGrid(domainMin, domainMax, 2.0 * largestRadius + skin);
   if (context && context->size() > 1) domains = std::make_unique<parallel::Decomposition>(*context, grid, blockEdgeCells);
@@ -82,7 +94,26 @@ void World::rebalanceIfNeeded() {
   }
 }
 
-void World::rebuild() {
+void World::rebuild() { rebuild(false); }
+
+// A restored World's lists are built as they were at its last rebuild: at the positions of then (the
+// same candidates, the same ghosts), and without removing anyone or moving the reference positions, so
+// the next rebuild falls on the same step as in the uninterrupted run.
+void World::rebuildAfterRestore(contact::SavedSprings springs) {
+  savedSprings_ = std::move(springs);
+  haveSaved_ = true;
+  std::swap(store.position, store.positionAtRebuild);
+  rebuild(true);
+  std::swap(store.position, store.positionAtRebuild);
+  // The ghosts were copied at the old positions.
+  if (domains) {
+    halo.start(store);
+    halo.finish(store);
+  }
+  forcesStale = false;
+}
+
+void World::rebuild(bool restoring) {
   const auto begin = Clock::now();
   contact::SavedSprings saved;
   if (haveSaved_)
@@ -98,14 +129,16 @@ void World::rebuild() {
   inside.reserve(store.owned);
   for (std::uint32_t i = 0; i < store.owned; ++i) {
     const Vec3& x = store.position[i];
-    if ((x.array() >= domainMin.array()).all() && (x.array() <= domainMax.array()).all()) inside.push_back(i);
+    if (restoring || ((x.array() >= domainMin.array()).all() && (x.array() <= domainMax.array()).all())) inside.push_back(i);
   }
-  removedCount += static_cast<std::int64_t>(store.owned - inside.size());
-  if (inside.size() != store.owned) store.permute(inside);
+  if (inside.size() != store.owned) {
+    noteRemoved(inside);
+    store.permute(inside);
+  }
 
   const auto communicationBegin = Clock::now();
   if (domains) {
-    rebalanceIfNeeded();
+    if (!restoring) rebalanceIfNeeded();
     migratedCount += parallel::migrate(store, saved, *domains);
   }
   const auto communicationEnd = Clock::now();
@@ -115,7 +148,7 @@ void World::rebuild() {
   store.permute(grid.order());
   if (domains) halo.build(store, *domains, grid);
   grid.bin(store.position);
-  store.positionAtRebuild = store.position;
+  if (!restoring) store.positionAtRebuild = store.position;
 
   contact::buildPairList(store, grid, skin, pairs);
   contact::buildWallList(store, grid, walls, skin, wallContacts);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
+#include <numbers>
 #include <optional>
 #include <sstream>
 
@@ -12,6 +14,7 @@
 
 #include "silodem/scene/lattice.hpp"
 #include "silodem/scene/timestep.hpp"
+#include "generated_walls.hpp"
 #include "toml_reader.hpp"
 
 namespace silodem::scene {
@@ -62,13 +65,19 @@ class SceneParser {
   }
 
   Scene parse() {
-    root_.allowOnly({"simulation", "output", "material", "contact", "wall", "stage"});
+    root_.allowOnly({"simulation", "output", "material", "contact", "wall", "silo", "mesh", "stage"});
     if (!root_.has("simulation")) src_.fail(rootWhere(), "the scene has no [simulation] table (it sets dt and domain)");
     parseSimulation(root_.subTable("simulation", "[simulation]", ""));
     if (root_.has("output")) parseOutput(root_.subTable("output", "[output]", ""));
     for (const auto* t : tableArray("material")) parseMaterial(TableReader(src_, *t, "[[material]]"));
     for (const auto* t : tableArray("contact")) parseContact(TableReader(src_, *t, "[[contact]]"));
     for (const auto* t : tableArray("wall")) parseWall(TableReader(src_, *t, "[[wall]]"));
+    const detail::MaterialLookup lookup = [this](const TableReader& t, std::string_view key) {
+      return materialOf(t, key);
+    };
+    if (root_.has("silo")) detail::addSilo(root_.subTable("silo", "[silo]", ""), lookup, scene_);
+    for (const auto* t : tableArray("mesh")) detail::addMesh(TableReader(src_, *t, "[[mesh]]"), lookup, scene_);
+    parseWallStress();
     for (const auto* t : tableArray("stage")) parseStage(TableReader(src_, *t, "[[stage]]"));
     checkContactCoverage();
     // Last, so that every other problem is reported first with its own location.
@@ -165,13 +174,63 @@ class SceneParser {
   }
 
   void parseOutput(const TableReader& t) {
-    t.allowOnly({"file", "snapshot_every", "series_every"});
+    t.allowOnly({"file", "snapshot_every", "series_every", "checkpoint_every", "checkpoint_file", "wall_stress"});
     Output& o = scene_.output;
     o.where = t.where();
     o.file = t.string("file");
     if (o.file.empty()) t.fail("file", "file must not be empty (leave out [output] to write no file)");
     o.snapshotEvery = t.nonNegative("snapshot_every", "s", 0.0);
     o.seriesEvery = t.nonNegative("series_every", "s", 0.0);
+    o.checkpointEvery = t.nonNegative("checkpoint_every", "s", 0.0);
+    o.checkpointFile = t.string("checkpoint_file", "");
+    if (t.has("checkpoint_file") && o.checkpointFile.empty()) t.fail("checkpoint_file", "checkpoint_file must not be empty");
+    if (o.checkpointFile == o.file)
+      t.fail("checkpoint_file", "checkpoint_file must differ from file (\"" + o.file + "\")");
+    if (t.has("wall_stress")) wallStressTable_ = &t.subTable("wall_stress", "[output.wall_stress]", "wall_stress.").table();
+  }
+
+  // After the walls: the profile walls are named.
+  void parseWallStress() {
+    if (!wallStressTable_) return;
+    const TableReader t(src_, *wallStressTable_, "[output.wall_stress]", "wall_stress.");
+    t.allowOnly({"bins", "z_min", "z_max", "window", "profile_walls"});
+    WallStress& w = scene_.output.wallStress;
+    w.where = t.where();
+    if (scene_.walls.empty()) src_.fail(t.where(), "[output.wall_stress] needs walls, but the scene has none");
+    const std::int64_t bins = t.integer("bins");
+    if (bins < 1 || bins > 100000) t.fail("bins", "wall_stress.bins must be in 1..100000, got " + std::to_string(bins));
+    w.bins = static_cast<int>(bins);
+    double low = std::numeric_limits<double>::infinity(), high = -low;
+    for (const auto& wall : scene_.walls)
+      for (const auto& v : wall.vertices) {
+        low = std::min(low, v.z());
+        high = std::max(high, v.z());
+      }
+    w.zMin = t.number("z_min", "m", low);
+    w.zMax = t.number("z_max", "m", high);
+    if (!(w.zMax > w.zMin))
+      t.fail(t.has("z_max") ? "z_max" : "z_min", "wall_stress.z_max = " + formatNumber(w.zMax, 6) +
+                                                       " m must be above wall_stress.z_min = " + formatNumber(w.zMin, 6) + " m");
+    const double series = scene_.output.seriesEvery;
+    w.window = t.nonNegative("window", "s", series);
+    if (t.has("window")) {
+      if (!(series > 0))
+        t.fail("window", "wall_stress.window needs [output] series_every > 0 (the window is a whole number of series "
+                         "intervals)");
+      const double ratio = w.window / series;
+      if (ratio < 0.5 || std::abs(ratio - std::round(ratio)) > 1e-6 * ratio)
+        t.fail("window", "wall_stress.window = " + formatNumber(w.window, 6) +
+                             " s must be a whole number of series intervals (series_every = " + formatNumber(series, 6) + " s)");
+    }
+    if (t.has("profile_walls")) {
+      const SwitchWallsAction named = parseSwitch(t, "profile_walls");
+      w.profileWalls = named.walls;
+    } else {
+      for (const auto& group : scene_.wallGroups)
+        if (group.name == "bin") w.profileWalls = group.walls;
+      if (w.profileWalls.empty())
+        for (std::size_t i = 0; i < scene_.walls.size(); ++i) w.profileWalls.push_back(static_cast<int>(i));
+    }
   }
 
   void parseMaterial(const TableReader& t) {
@@ -291,55 +350,24 @@ class SceneParser {
     scene_.walls.push_back(std::move(w));
   }
 
-  // Vertices count from 1 in messages, as a reader counts them.
   void checkWallGeometry(const std::vector<Vec3>& v, const SourceLocation& where) const {
-    const std::size_t n = v.size();
-    double size = 0.0;
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t j = i + 1; j < n; ++j) size = std::max(size, (v[i] - v[j]).norm());
-    if (!(size > 0)) src_.fail(where, "degenerate wall: all vertices coincide (zero area)");
-    const double lengthTol = 1e-9 * size;
-    const double areaTol = 1e-12 * size * size;
-    for (std::size_t i = 0; i < n; ++i)
-      if ((v[(i + 1) % n] - v[i]).norm() <= lengthTol)
-        src_.fail(where, "degenerate wall: vertices " + std::to_string(i + 1) + " and " +
-                             std::to_string((i + 1) % n + 1) + " coincide");
-    const Vec3 normal = (v[1] - v[0]).cross(v[2] - v[0]);
-    if (normal.norm() <= areaTol) {
-      if (n == 3) src_.fail(where, "degenerate wall: the 3 vertices are collinear (zero area)");
-      src_.fail(where, "degenerate wall: vertices 1, 2 and 3 are collinear, so they do not define the wall's "
-                       "plane (give a triangle as 3 vertices)");
-    }
-    if (n == 3) return;
-    const Vec3 unit = normal.normalized();
-    const double offPlane = std::abs((v[3] - v[0]).dot(unit));
-    if (offPlane > lengthTol)
-      src_.fail(where, "non-planar wall: vertex 4 is " + formatNumber(offPlane) +
-                           " m off the plane of vertices 1-3 (tolerance 1e-9 × size = " + formatNumber(lengthTol) +
-                           " m)");
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec3 turn = (v[(i + 1) % n] - v[i]).cross(v[(i + 2) % n] - v[(i + 1) % n]);
-      if (!(turn.dot(unit) > areaTol))
-        src_.fail(where, "non-convex wall: the corner at vertex " + std::to_string((i + 1) % n + 1) +
-                             " turns the wrong way; list the 4 vertices in order around a convex quadrilateral");
-    }
+    const std::string problem = detail::wallGeometryProblem(v);
+    if (!problem.empty()) src_.fail(where, problem);
   }
 
   // --- stages ------------------------------------------------------------------------------------
 
   void parseStage(const TableReader& t) {
-    static const std::vector<std::string_view> actions = {"create", "remove", "activate", "deactivate", "run"};
-    if (t.has("source"))
-      src_.fail(t.whereKey("source"), "stage action 'source' is not supported yet (allowed: create, remove, "
-                                      "activate, deactivate, run)");
-    t.allowOnly({"create", "remove", "activate", "deactivate", "run"});
+    static const std::vector<std::string_view> actions = {"create", "source", "remove", "activate", "deactivate", "run"};
+    t.allowOnly({"create", "source", "remove", "activate", "deactivate", "run"});
     std::vector<std::string_view> present;
     for (auto a : actions)
       if (t.has(a)) present.push_back(a);
     std::sort(present.begin(), present.end(),
               [&](std::string_view a, std::string_view b) { return before(t.whereKey(a), t.whereKey(b)); });
     if (present.empty())
-      src_.fail(t.where(), "[[stage]] has no action; give exactly one of create, remove, activate, deactivate, run");
+      src_.fail(t.where(),
+                "[[stage]] has no action; give exactly one of create, source, remove, activate, deactivate, run");
     if (present.size() > 1)
       src_.fail(t.whereKey(present[1]), "[[stage]] has two actions, '" + std::string(present[0]) + "' and '" +
                                             std::string(present[1]) +
@@ -357,19 +385,144 @@ class SceneParser {
       stage.action = RemoveAction{readBox(region)};
     } else if (action == "activate" || action == "deactivate") {
       stage.action = parseSwitch(t, action);
+    } else if (action == "source") {
+      stage.action = parseSource(t.subTable("source", "source", ""), stage.where);
     } else {
-      const double duration = t.number("run", "s");
-      if (!(duration > 0)) t.fail("run", "run must be > 0 s (the simulated time to advance), got " +
-                                             formatNumber(duration, 6));
-      stage.action = RunAction{duration};
+      stage.action = parseRun(t);
     }
     scene_.stages.push_back(std::move(stage));
+  }
+
+  // run = 0.5, or run = { until_settled = 1e-7, max_time = 2.0 }.
+  RunAction parseRun(const TableReader& t) const {
+    RunAction run;
+    const toml::node& value = t.require("run", "a time in s, or { until_settled, max_time }");
+    if (const auto* table = value.as_table()) {
+      const TableReader r(src_, *table, "run", "run.");
+      r.allowOnly({"until_settled", "max_time"});
+      run.settledEnergy = r.positive("until_settled", "J");
+      run.duration = r.positive("max_time", "s");
+      return run;
+    }
+    if (!value.is_number())
+      src_.fail(src_.at(value), "run must be a time in s or a table { until_settled = J per particle, max_time = s }, got " +
+                                    detail::typeName(value));
+    run.duration = t.number("run", "s");
+    if (!(run.duration > 0))
+      t.fail("run", "run must be > 0 s (the simulated time to advance), got " + formatNumber(run.duration, 6));
+    return run;
+  }
+
+  // radius = 0.002 | { min, max } | { mean, std, min, max } | { sizes, fractions | mass_fractions }.
+  RadiusDistribution parseRadiusDistribution(const TableReader& c) const {
+    RadiusDistribution d;
+    const toml::node& radius =
+        c.require("radius", "a number in m, { min, max }, { mean, std, min, max } or { sizes, fractions }");
+    const auto* table = radius.as_table();
+    if (!table) {
+      if (!radius.is_number())
+        src_.fail(src_.at(radius), "radius must be a number (m) or a table ({ min, max }, { mean, std, min, max } or "
+                                   "{ sizes, fractions }), got " + detail::typeName(radius));
+      d.min = d.max = c.positive("radius", "m");
+      return d;
+    }
+    const TableReader r(src_, *table, "radius", "radius.");
+    r.allowOnly({"min", "max", "mean", "std", "sizes", "fractions", "mass_fractions"});
+    if (r.has("sizes")) {
+      r.allowOnly({"sizes", "fractions", "mass_fractions"});
+      d.kind = RadiusDistribution::Kind::Table;
+      const toml::array& sizes = r.array("sizes", "an array of radii in m");
+      if (sizes.empty()) r.fail("sizes", "radius.sizes must list at least one radius");
+      const bool byMass = r.has("mass_fractions");
+      if (byMass && r.has("fractions"))
+        r.fail("mass_fractions", "give either radius.fractions (by number) or radius.mass_fractions, not both");
+      if (!byMass && !r.has("fractions")) r.missing("fractions", "number fractions, one per size (or mass_fractions)");
+      const std::string fractionsKey = byMass ? "mass_fractions" : "fractions";
+      const toml::array& fractions = r.array(fractionsKey, "an array of fractions, one per size");
+      if (fractions.size() != sizes.size())
+        r.fail(fractionsKey, "radius." + fractionsKey + " has " + std::to_string(fractions.size()) +
+                                 " entries but radius.sizes has " + std::to_string(sizes.size()) + "; give one per size");
+      std::vector<double> weights;
+      double total = 0.0;
+      for (std::size_t i = 0; i < sizes.size(); ++i) {
+        const double size = detail::numberOf(src_, sizes[i], "radius.sizes[" + std::to_string(i) + "]", "m");
+        if (!(size > 0)) src_.fail(src_.at(sizes[i]), "radius.sizes[" + std::to_string(i) + "] must be > 0 m");
+        double f = detail::numberOf(src_, fractions[i], "radius." + fractionsKey + "[" + std::to_string(i) + "]", "");
+        if (!(f >= 0)) src_.fail(src_.at(fractions[i]), "radius." + fractionsKey + "[" + std::to_string(i) + "] must be >= 0");
+        d.sizes.push_back(size);
+        if (byMass) f /= size * size * size;  // a particle's mass grows as r³
+        weights.push_back(f);
+        total += f;
+      }
+      if (!(total > 0)) r.fail(fractionsKey, "radius." + fractionsKey + " must not all be zero");
+      double running = 0.0;
+      for (double w : weights) d.cumulative.push_back(running += w / total);
+      d.cumulative.back() = 1.0;
+      d.min = *std::min_element(d.sizes.begin(), d.sizes.end());
+      d.max = *std::max_element(d.sizes.begin(), d.sizes.end());
+      return d;
+    }
+    d.min = r.positive("min", "m");
+    d.max = r.positive("max", "m");
+    if (d.min > d.max)
+      r.fail("min", "radius.min = " + formatNumber(d.min, 6) + " m is larger than radius.max = " + formatNumber(d.max, 6) + " m");
+    if (r.has("mean") || r.has("std")) {
+      d.kind = RadiusDistribution::Kind::Normal;
+      d.mean = r.positive("mean", "m");
+      d.stddev = r.nonNegative("std", "m", 0.0);
+      if (!r.has("std")) r.missing("std", "the standard deviation in m");
+      if (d.mean < d.min || d.mean > d.max)
+        r.fail("mean", "radius.mean = " + formatNumber(d.mean, 6) + " m must lie in [min, max] = [" +
+                           formatNumber(d.min, 6) + ", " + formatNumber(d.max, 6) + "] m");
+    } else {
+      d.kind = d.min == d.max ? RadiusDistribution::Kind::Fixed : RadiusDistribution::Kind::Uniform;
+    }
+    return d;
+  }
+
+  SourceAction parseSource(const TableReader& c, const SourceLocation& stageWhere) {
+    c.allowOnly({"name", "region", "rate", "mass_rate", "count", "mass", "radius", "material", "velocity", "interval"});
+    SourceAction s;
+    s.where = c.where();
+    s.name = c.string("name", "source");
+    const TableReader region = c.subTable("region", "source.region", "region.");
+    region.allowOnly({"min", "max"});
+    s.region = readBox(region);
+    requireInsideDomain(s.region, c.whereValue("region"), "the source region");
+    if (c.has("rate") == c.has("mass_rate"))
+      src_.fail(c.has("rate") ? c.whereKey("mass_rate") : c.where(),
+                "source needs exactly one of rate (particles/s) or mass_rate (kg/s)");
+    s.rateIsMass = c.has("mass_rate");
+    s.rate = c.positive(s.rateIsMass ? "mass_rate" : "rate", s.rateIsMass ? "kg/s" : "1/s");
+    if (!c.has("count") && !c.has("mass"))
+      src_.fail(c.where(), "source needs a limit: count (particles) or mass (kg), or both (it stops at the first)");
+    if (c.has("count")) {
+      s.count = c.integer("count");
+      if (s.count <= 0) c.fail("count", "source.count must be > 0, got " + std::to_string(s.count));
+    }
+    if (c.has("mass")) s.mass = c.positive("mass", "kg");
+    s.radius = parseRadiusDistribution(c);
+    for (int i = 0; i < 3; ++i)
+      if (!(s.region.max[i] - s.region.min[i] > 2.0 * s.radius.max))
+        region.fail("max", "the source region is " + formatNumber(s.region.max[i] - s.region.min[i]) + " m wide along " +
+                               kAxis[i] + ", not wider than the largest diameter " + formatNumber(2.0 * s.radius.max) +
+                               " m (whole spheres are placed inside it)");
+    s.material = materialOf(c, "material");
+    s.velocity = c.vec3("velocity", "m/s", Vec3::Zero());
+    s.interval = c.nonNegative("interval", "s", 0.0);
+    double estimate = static_cast<double>(s.count);
+    if (s.mass > 0) {
+      const double smallest = 4.0 / 3.0 * std::numbers::pi * std::pow(s.radius.min, 3) * scene_.materials[s.material].density;
+      estimate = s.count > 0 ? std::min<double>(estimate, s.mass / smallest) : s.mass / smallest;
+    }
+    noteParticleMaterial(s.material, stageWhere, std::max(2.0, estimate));
+    return s;
   }
 
   SwitchWallsAction parseSwitch(const TableReader& t, std::string_view action) const {
     SwitchWallsAction s;
     s.activate = action == "activate";
-    const toml::array& names = t.array(action, "an array of wall names");
+    const toml::array& names = t.array(action, "an array of wall or wall group names");
     if (names.empty()) t.fail(action, std::string(action) + " must name at least one wall");
     std::vector<std::string> known;
     std::vector<std::string_view> knownViews;
@@ -377,18 +530,37 @@ class SceneParser {
       known.push_back(w.name);
       knownViews.push_back(w.name);
     }
+    std::vector<std::string> groups;
+    for (const auto& g : scene_.wallGroups) {
+      groups.push_back(g.name);
+      knownViews.push_back(g.name);
+    }
+    // A wall named twice, alone and in a group, is switched (or summed) once.
+    std::vector<bool> named(scene_.walls.size(), false);
+    auto add = [&](int wall) {
+      if (!named[wall]) s.walls.push_back(wall);
+      named[wall] = true;
+    };
     for (std::size_t i = 0; i < names.size(); ++i) {
       const std::string name =
           detail::stringOf(src_, names[i], std::string(action) + "[" + std::to_string(i) + "]");
-      const auto it = std::find(known.begin(), known.end(), name);
-      if (it == known.end()) {
+      if (const auto it = std::find(known.begin(), known.end(), name); it != known.end()) {
+        add(static_cast<int>(it - known.begin()));
+      } else if (const auto g = std::find(groups.begin(), groups.end(), name); g != groups.end()) {
+        for (int wall : scene_.wallGroups[g - groups.begin()].walls) add(wall);
+      } else {
         std::string message = "unknown wall \"" + name + "\"";
         const std::string suggestion = detail::closestMatch(name, knownViews);
         if (!suggestion.empty()) message += "; did you mean \"" + suggestion + "\"?";
-        message += " (walls defined: " + quotedList(known, "none") + ")";
+        // A mesh brings a wall per triangle: list a few.
+        constexpr std::size_t listed = 20;
+        std::vector<std::string> shown(known.begin(), known.begin() + std::min(listed, known.size()));
+        message += " (walls defined: " + quotedList(shown, "none");
+        if (known.size() > listed) message += " and " + std::to_string(known.size() - listed) + " more";
+        if (!groups.empty()) message += "; wall groups: " + quotedList(groups);
+        message += ")";
         src_.fail(src_.at(names[i]), message);
       }
-      s.walls.push_back(static_cast<int>(it - known.begin()));
     }
     return s;
   }
@@ -568,6 +740,7 @@ class SceneParser {
   TableReader root_;
   Scene scene_;
   SourceLocation dtWhere_;
+  const toml::table* wallStressTable_ = nullptr;
   // Per material: how many particles of it the stages create, and where the first are created.
   struct ParticleUse {
     double count = 0;

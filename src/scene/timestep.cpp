@@ -56,6 +56,11 @@ TimeStepEstimate estimateTimeStep(const Scene& scene) {
     speed = std::max(speed, std::sqrt(2 * g.norm() * height));
   }
   for (const auto& stage : scene.stages) {
+    if (const auto* source = std::get_if<SourceAction>(&stage.action)) {
+      speed = std::max(speed, source->velocity.norm());
+      noteRadius(source->material, source->radius.min);
+      continue;
+    }
     const auto* create = std::get_if<CreateAction>(&stage.action);
     if (!create) continue;
     if (const auto* list = std::get_if<std::vector<ParticleInit>>(&create->what)) {

@@ -173,7 +173,12 @@ SeriesRow seriesRow(int i, std::size_t walls) {
   row.particleCount = 1000 + i;
   row.contactCount = 3 * i;
   row.kineticEnergy = 0.5 / (1.0 + i);
-  for (std::size_t w = 0; w < walls; ++w) row.wallForce.push_back(Vec3(i + 0.25 * w, -1.0 * w, 1.0e-3 * i * w));
+  for (std::size_t w = 0; w < walls; ++w) {
+    row.wallForce.push_back(Vec3(i + 0.25 * w, -1.0 * w, 1.0e-3 * i * w));
+    row.wallNormalForce.push_back(2.0 * i + w);
+    row.wallFrictionForce.push_back(Vec3(w, 0.5 * i, -1.0));
+  }
+  row.removedMass = 0.125 * i;
   row.removedCount = i / 2;
   return row;
 }
@@ -196,7 +201,12 @@ void expectSeries(hid_t file, int count, std::size_t walls) {
   const auto removed = readInt64(file, "/series/removed_count");
   const auto energy = readDoubles(file, "/series/kinetic_energy");
   const auto force = readDoubles(file, "/series/wall_force");
+  const auto removedMass = readDoubles(file, "/series/removed_mass");
+  const auto normal = readDoubles(file, "/series/wall_normal_force");
+  const auto friction = readDoubles(file, "/series/wall_friction_force");
   ASSERT_EQ(time.size(), static_cast<std::size_t>(count));
+  ASSERT_EQ(normal.size(), count * walls);
+  ASSERT_EQ(friction.size(), count * walls * 3);
   EXPECT_EQ(dimsOf(file, "/series/wall_force"), (std::vector<hsize_t>{hsize_t(count), walls, 3}));
   ASSERT_EQ(force.size(), count * walls * 3);
   for (int i = 0; i < count; ++i) {
@@ -207,6 +217,11 @@ void expectSeries(hid_t file, int count, std::size_t walls) {
     EXPECT_EQ(contacts[i], row.contactCount) << i;
     EXPECT_EQ(removed[i], row.removedCount) << i;
     EXPECT_EQ(energy[i], row.kineticEnergy) << i;
+    EXPECT_EQ(removedMass[i], row.removedMass) << i;
+    for (std::size_t w = 0; w < walls; ++w) {
+      EXPECT_EQ(normal[i * walls + w], row.wallNormalForce[w]) << i << " " << w;
+      for (int c = 0; c < 3; ++c) EXPECT_EQ(friction[(i * walls + w) * 3 + c], row.wallFrictionForce[w][c]) << i;
+    }
     for (std::size_t w = 0; w < walls; ++w)
       for (int c = 0; c < 3; ++c) EXPECT_EQ(force[(i * walls + w) * 3 + c], row.wallForce[w][c]) << i << " " << w;
   }

@@ -9,3 +9,8 @@ foreach(ranks 2 3)
   silodem_mpi_test(io_output_mpi_${ranks} RANKS ${ranks} COMMAND $<TARGET_FILE:io_output_test>)
   set_tests_properties(io_output_mpi_${ranks} PROPERTIES TIMEOUT 300)
 endforeach()
+# writeXdmf against a real output file (label unit, one rank: the XDMF file is written by one rank).
+silodem_test(io_xdmf_test LABEL unit SOURCES ${CMAKE_CURRENT_LIST_DIR}/xdmf_test.cpp DEPS silodem_io MPI)
+target_include_directories(io_xdmf_test PRIVATE ${HDF5_C_INCLUDE_DIRS})
+target_compile_definitions(io_xdmf_test PRIVATE ${HDF5_C_DEFINITIONS})
+target_link_libraries(io_xdmf_test PRIVATE ${HDF5_C_LIBRARIES})

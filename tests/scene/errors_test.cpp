@@ -53,7 +53,7 @@ TEST(SceneErrors, UnknownKeyAtEveryLevelSuggestsTheNearest) {
                       13, 85, "unknown key 'velocty' in particle; did you mean 'velocity'?"));
   // Nothing close: no suggestion, but the allowed keys.
   EXPECT_TRUE(failsAt(kHead + "[[stage]]\nrun = 1\nbanana = 2\n", 14, 1,
-                      "unknown key 'banana' in [[stage]] (allowed: create, remove, activate, deactivate, run)"));
+                      "unknown key 'banana' in [[stage]] (allowed: create, source, remove, activate, deactivate, run)"));
   // A key of another create form.
   EXPECT_TRUE(failsAt(stage("create = { random = { min = [0, 0, 0], max = [1, 1, 1], count = 5 }, radius = 0.01, "
                             "material = \"glass\", jitter = 0.001 }"),
@@ -179,7 +179,20 @@ TEST(SceneErrors, StageNeedsExactlyOneAction) {
   EXPECT_TRUE(failsAt(stage("create = { lattice = { min = [0, 0, 0], max = [1, 1, 1], spacing = 0.1 }, particles = [] }"),
                       13, 75, "create has both lattice and particles"));
   EXPECT_TRUE(failsAt(stage("create = { radius = 0.01 }"), 13, 10, "create needs one of particles, lattice or random"));
-  EXPECT_TRUE(failsAt(stage("source = { name = \"hopper\" }"), 13, 1, "stage action 'source' is not supported yet"));
+  EXPECT_TRUE(failsAt(stage("source = { name = \"hopper\" }"), 13, 10, "source is missing required key 'region'"));
+}
+
+TEST(SceneErrors, SourceKeys) {
+  const std::string region = "region = { min = [0.1, 0.1, 0.1], max = [0.9, 0.9, 0.9] }";
+  EXPECT_TRUE(failsAt(stage("source = { " + region + ", count = 10, radius = 0.01, material = \"glass\" }"), 13, 10,
+                      "source needs exactly one of rate (particles/s) or mass_rate (kg/s)"));
+  EXPECT_TRUE(failsAt(stage("source = { " + region + ", rate = 10, radius = 0.01, material = \"glass\" }"), 13, 10,
+                      "source needs a limit: count (particles) or mass (kg)"));
+  EXPECT_TRUE(failsAt(stage("source = { " + region + ", rate = 10, count = 5, radius = { sizes = [0.01, 0.02], fractions = [1] }, material = \"glass\" }"),
+                      13, 138, "radius.fractions has 1 entries but radius.sizes has 2"));
+  EXPECT_TRUE(failsAt(stage("source = { " + region + ", rate = 10, count = 5, radius = 0.5, material = \"glass\" }"),
+                      13, 52, "not wider than the largest diameter"));
+  EXPECT_TRUE(failsAt(stage("run = { until_settled = 1e-6 }"), 13, 7, "missing required key 'max_time'"));
 }
 
 TEST(SceneErrors, TomlSyntaxError) {

@@ -417,7 +417,7 @@ TEST(SceneParse, ErrorCarriesItsLocation) {
     EXPECT_EQ(e.where().file, "scene.toml");
     EXPECT_EQ(e.where().line, 13);
     EXPECT_EQ(e.where().column, 7);
-    EXPECT_STREQ(e.what(), "scene.toml:13:7: run must be a number (s), got a string");
+    EXPECT_STREQ(e.what(), "scene.toml:13:7: run must be a time in s or a table { until_settled = J per particle, max_time = s }, got a string");
   }
 }
 

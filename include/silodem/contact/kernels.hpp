@@ -7,6 +7,7 @@
 #include "silodem/contact/contact_lists.hpp"
 #include "silodem/core/exact_sum.hpp"
 #include "silodem/contact/laws.hpp"
+#include "silodem/contact/wall_stress.hpp"
 #include "silodem/geometry/wall.hpp"
 #include "silodem/particles/store.hpp"
 
@@ -107,11 +108,13 @@ void computePairForces(const particles::ParticleStore& s, PairList& pairs, const
 // Pass 2, per particle: the sum of its pair forces in partner-id order, then its wall contacts in wall
 // order (the canonical order: the same bits whatever the traversal). A sphere touching an edge or
 // vertex that several walls share gets one contact: a contact is dropped when its point lies on another
-// touching wall that is nearer (or as near and earlier in the list).
+// touching wall that is nearer (or as near and earlier in the list). With `stress`, each wall contact's
+// force is also binned by height (a step of the wall-stress average).
 template <class Law>
 void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& walls,
                   const std::vector<geometry::Wall>& geometry, const ParamTable& wallTable, double springDt,
-                  std::vector<std::array<ExactSum, 3>>& wallForce, ForceReport& report) {
+                  std::vector<std::array<ExactSum, 3>>& wallForce, ForceReport& report,
+                  WallStressSums* stress = nullptr) {
   using Normal = typename Law::Normal;
   using Tangential = typename Law::Tangential;
   constexpr int maxWallContacts = 32;
@@ -191,6 +194,7 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
         }
         f += fw;
         for (int axis = 0; axis < 3; ++axis) wallForce[w][axis].add(-fw[axis]);
+        if (stress) stress->add(w, c.closest.point.z(), -fw);
         ++report.wallContacts;
         if (overlap > r) [[unlikely]] {
           const double ratio = overlap / r;

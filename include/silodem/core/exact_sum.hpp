@@ -3,7 +3,8 @@
 // particles (kinetic energy, wall forces) are bitwise the same whatever the memory order or the number
 // of ranks. The sum is kept as a fixed-point number in 32-bit digits held in int64 limbs (headroom for
 // 2^30 additions between normalisations), as in the "superaccumulator" of Kulisch; it rounds once, at
-// the end.
+// the end. A narrower accumulator (fewer limbs, a higher lowest bit) drops each term's bits below its
+// range, which is still order-independent: wall-stress bins use one to keep thousands of sums small.
 #include <array>
 #include <bit>
 #include <cmath>
@@ -12,10 +13,11 @@
 
 namespace silodem {
 
-class ExactSum {
+template <int Limbs, int LowestBit>
+class BasicExactSum {
  public:
-  static constexpr int limbs = 70;       // 70 × 32 bits from 2^-1130: every double and sums far beyond
-  static constexpr int lowestBit = -1130;
+  static constexpr int limbs = Limbs;
+  static constexpr int lowestBit = LowestBit;
 
   void add(double x) {
     // x = ±m · 2^e read off its bits (IEEE 754 binary64), without a library call: this runs per contact.
@@ -24,7 +26,12 @@ class ExactSum {
     std::uint64_t m = bits & ((std::uint64_t{1} << 52) - 1);
     if (biased == 0 && m == 0) return;
     if (biased != 0) m |= std::uint64_t{1} << 52;                  // normal: the hidden bit
-    const int shift = (biased == 0 ? 1 : biased) - 1075 - lowestBit;  // bit position of m's lowest bit
+    int shift = (biased == 0 ? 1 : biased) - 1075 - lowestBit;  // bit position of m's lowest bit
+    if (shift < 0) {
+      if (shift <= -53) return;
+      m >>= -shift;  // below the range: dropped the same way whatever the order
+      shift = 0;
+    }
     const bool negative = (bits >> 63) != 0;
     const int limb = shift / 32, offset = shift % 32;
     // Split m · 2^offset (up to 85 bits) into three 32-bit digits, keeping the sign on each.
@@ -37,7 +44,7 @@ class ExactSum {
   }
 
   // Adds another sum's limbs (exact; used to combine ranks).
-  void merge(const ExactSum& other) {
+  void merge(const BasicExactSum& other) {
     for (int k = 0; k < limbs; ++k) limb_[k] += other.limb_[k];
     normalise();
   }
@@ -58,7 +65,7 @@ class ExactSum {
     // Negative: a borrow runs up to the top limb; the negated sum has only non-negative digits.
     std::array<std::int64_t, limbs> negated;
     for (int k = 0; k < limbs; ++k) negated[k] = -limb_[k];
-    ExactSum positive;
+    BasicExactSum positive;
     positive.limb_ = negated;
     positive.normalise();
     return -magnitude(positive.limb_);
@@ -78,5 +85,10 @@ class ExactSum {
   std::array<std::int64_t, limbs> limb_{};
   std::int64_t pending_ = 0;
 };
+
+// 70 × 32 bits from 2^-1130: every double and sums far beyond.
+using ExactSum = BasicExactSum<70, -1130>;
+// 6 × 32 bits from 2^-96: forces from about 1e-29 N to 1e28 N.
+using ForceSum = BasicExactSum<6, -96>;
 
 }  // namespace silodem

@@ -35,6 +35,8 @@ class Wall {
   ClosestPoint closestPoint(const Vec3& p) const;
   // True when q lies on the polygon (within tol of its plane and inside all edges).
   bool contains(const Vec3& q, double tol) const;
+  // Area of the part of the polygon with z0 <= z <= z1.
+  double areaBetweenHeights(double z0, double z1) const;
 
  private:
   std::vector<Vec3> vertices_;

@@ -1,5 +1,6 @@
 #pragma once
 // The run's HDF5 file (layout in INTERFACES.md and the README), written collectively by all ranks.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -32,12 +33,26 @@ struct SeriesRow {
   double kineticEnergy = 0.0;
   std::vector<Vec3> wallForce;            // one per wall, N
   std::int64_t removedCount = 0;
+  double removedMass = 0.0;               // kg
+  std::vector<double> wallNormalForce;    // one per wall, N, pressing into it
+  std::vector<Vec3> wallFrictionForce;    // one per wall, N, in its plane
+  // With wall stress: (wall, bin) and (bin), Pa, means over the window ending at this row.
+  std::vector<double> wallPressure, wallShear, siloPressure, siloShear;
 };
 
 struct FileHeader {
   std::vector<std::string> materialNames;
+  std::vector<double> materialDensity;          // kg/m³
   std::vector<std::string> wallNames;
   std::vector<std::vector<Vec3>> wallVertices;  // 3 or 4 each
+  std::vector<std::int32_t> wallMaterial;
+  std::vector<std::array<std::int32_t, 2>> contactBetween;  // material pairs with a contact law
+  std::vector<double> contactFriction;          // Coulomb μ of each
+  // Wall stress (empty edges: none): bin edges in z (m), (wall, bin) areas (m²), the profile's walls.
+  std::vector<double> stressBinEdges;
+  std::vector<double> stressWallArea;
+  std::vector<std::int32_t> stressProfileWalls;
+  double stressWindow = 0.0;                    // s
 };
 
 class OutputFile {
@@ -48,6 +63,13 @@ class OutputFile {
   // Collective. Creates (or truncates) the file and its parent folders; throws std::runtime_error naming
   // the path when it cannot.
   OutputFile(const std::string& path, const FileHeader& header);
+  // Collective. Reopens the file of a run to continue it after a restart: the series is cut back to
+  // `seriesRows` rows and snapshots from `snapshotCount` on are deleted, as they were at the checkpoint.
+  struct Resume {
+    std::uint64_t seriesRows = 0;
+    int snapshotCount = 0;
+  };
+  OutputFile(const std::string& path, const FileHeader& header, Resume resume);
   ~OutputFile();  // collective: closes the file
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;
@@ -57,6 +79,8 @@ class OutputFile {
   void flush();                                  // collective
   const std::string& path() const;
   int snapshotCount() const;                     // snapshots written so far; the next is /snapshots/NNNNNN
+  std::uint64_t seriesRows() const;              // rows appended so far (written or buffered)
+  const std::string& xdmfPath() const;           // the ParaView description beside the file
 
  private:
   struct Impl;

@@ -49,12 +49,14 @@ struct World {
   // any order), and their values.
   std::vector<std::array<ExactSum, 3>> wallForceSums;
   std::vector<Vec3> wallForce;
+  contact::WallStressSums wallStress;  // only when the scene asks for wall stress
   std::int64_t contactCount = 0;   // pair + wall contacts at the last force evaluation (this rank's)
   std::int64_t pairContactCount = 0;
   // Set by the Stepper: fills the pairs' law-specific constants after a rebuild.
   void (*preparePairs)(World&) = nullptr;
   std::int64_t step = 0;
   std::int64_t removedCount = 0;   // this rank's
+  ExactSum removedMass;            // kg, this rank's
   std::int64_t rebuildCount = 0;
   std::int64_t rebalanceCount = 0;
   double imbalance = 1.0;          // max/mean work per rank after the last rebuild (and rebalancing)
@@ -63,6 +65,8 @@ struct World {
   bool needsRebuild = true;        // particles or walls changed: lists are stale
   bool forcesStale = true;         // forces do not match the current state
   std::optional<std::string> trouble;  // numerical trouble seen on this rank, not yet reported
+  // The step reduction's result when a checkpoint had to wait for it (the next step uses it).
+  std::optional<std::array<double, 3>> decidedAhead;
   PhaseTimes times;
 
   bool parallel() const { return domains != nullptr; }
@@ -76,7 +80,12 @@ struct World {
   // is out of balance), sorts them by cell for locality, refreshes the ghosts, rebuilds the cell grid
   // and the contact lists, and carries the tangential springs over by particle id.
   void rebuild();
+  // After a restart: the particles (owned by position at their last rebuild), their forces and reference
+  // positions are in the store; builds the lists as they were and puts the springs on them.
+  void rebuildAfterRestore(contact::SavedSprings springs);
   void noteRadius(double radius);
+  // Counts the owned particles not in `keep` (increasing slots) as removed, with their mass.
+  void noteRemoved(const std::vector<std::uint32_t>& keep);
   // Removes the owned particles for which `doomed` is true; returns how many.
   template <class Predicate>
   std::int64_t removeIf(Predicate doomed) {
@@ -86,7 +95,10 @@ struct World {
     for (std::uint32_t i = 0; i < store.owned; ++i)
       if (!doomed(i)) keep.push_back(i);
     const auto removed = static_cast<std::int64_t>(store.owned - keep.size());
-    if (removed > 0) store.permute(keep);
+    if (removed > 0) {
+      noteRemoved(keep);
+      store.permute(keep);
+    }
     return removed;
   }
   ExactSum kineticEnergySum() const;  // translational + rotational, this rank's particles
@@ -97,6 +109,7 @@ struct World {
   void reportTrouble();
 
  private:
+  void rebuild(bool restoring);
   void rebalanceIfNeeded();
   contact::SavedSprings savedSprings_;
   bool haveSaved_ = false;

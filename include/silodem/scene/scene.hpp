@@ -27,10 +27,22 @@ struct Simulation {
   SourceLocation where;
 };
 
+// Wall pressure and shear binned by height, averaged over a window of series intervals.
+struct WallStress {
+  int bins = 0;                     // 0: not sampled
+  double zMin = 0.0, zMax = 0.0;    // m, the binned height range
+  double window = 0.0;              // s, a whole number of series intervals
+  std::vector<int> profileWalls;    // summed into the silo profile
+  SourceLocation where;
+};
+
 struct Output {
   std::string file;                 // empty: no output file
   double snapshotEvery = 0.0;       // s of simulated time; 0: only at start and end
   double seriesEvery = 0.0;         // s of simulated time; 0: only at start and end
+  WallStress wallStress;
+  double checkpointEvery = 0.0;     // s of simulated time; 0: only at the end and on a signal
+  std::string checkpointFile;       // empty: file with ".h5" replaced by ".checkpoint.h5"
   SourceLocation where;
 };
 
@@ -65,6 +77,13 @@ struct Wall {
   SourceLocation where;
 };
 
+// Walls named together (a generated silo's "bin", an STL mesh): stages and outputs may name the group.
+struct WallGroup {
+  std::string name;
+  std::vector<int> walls;            // indices into Scene::walls
+  SourceLocation where;
+};
+
 struct ParticleInit {
   Vec3 position = Vec3::Zero();
   Vec3 velocity = Vec3::Zero();
@@ -96,6 +115,31 @@ struct RandomFill {
   SourceLocation where;              // the create table in the scene file
 };
 
+// Radii drawn per particle: fixed, uniform in [min, max], normal (mean, std) clipped to [min, max], or
+// a table of sizes with number fractions.
+struct RadiusDistribution {
+  enum class Kind { Fixed, Uniform, Normal, Table } kind = Kind::Fixed;
+  double min = 0.0, max = 0.0;      // m; Fixed: min = max
+  double mean = 0.0, stddev = 0.0;  // m, Normal only
+  std::vector<double> sizes;        // m, Table only
+  std::vector<double> cumulative;   // number fractions summed, last = 1; Table only
+};
+
+// Pours particles into a region while later run stages advance time.
+struct SourceAction {
+  std::string name;
+  Box region;                       // whole spheres inside it
+  double rate = 0.0;                // particles/s, or kg/s when rateIsMass
+  bool rateIsMass = false;
+  std::int64_t count = 0;           // stop after this many; 0: no count limit
+  double mass = 0.0;                // kg, stop after this much; 0: no mass limit
+  RadiusDistribution radius;
+  int material = 0;
+  Vec3 velocity = Vec3::Zero();
+  double interval = 0.0;            // s between insertions; 0: the time to fall one largest diameter
+  SourceLocation where;
+};
+
 struct CreateAction {
   std::variant<std::vector<ParticleInit>, LatticeFill, RandomFill> what;
 };
@@ -107,11 +151,12 @@ struct SwitchWallsAction {
   bool activate = true;
 };
 struct RunAction {
-  double duration = 0.0;             // s
+  double duration = 0.0;             // s; with settledEnergy, the time limit
+  double settledEnergy = 0.0;        // J per particle: end early once below it (0: run the full duration)
 };
 
 struct Stage {
-  std::variant<CreateAction, RemoveAction, SwitchWallsAction, RunAction> action;
+  std::variant<CreateAction, RemoveAction, SwitchWallsAction, RunAction, SourceAction> action;
   SourceLocation where;
 };
 
@@ -122,7 +167,9 @@ struct Scene {
   std::vector<Material> materials;
   std::vector<Contact> contacts;
   std::vector<Wall> walls;
+  std::vector<WallGroup> wallGroups;
   std::vector<Stage> stages;
+  std::vector<std::string> warnings;  // "FILE:LINE:COL: warning: ..."; the command line prints them once
 
   // The contact law for a pair of materials, or nullptr when the scene defines none.
   const Contact* contactBetween(int a, int b) const {

@@ -1,0 +1,70 @@
+#pragma once
+// Internal to the io module: HDF5 ids that close themselves, and HDF5's own reason for a failure.
+#include <hdf5.h>
+
+#include <algorithm>
+#include <string>
+#include <utility>
+
+namespace silodem::io {
+
+// Owns one HDF5 id and closes it with the matching H5?close.
+class Handle {
+ public:
+  using Closer = herr_t (*)(hid_t);
+  Handle() = default;
+  Handle(hid_t id, Closer close) : id_(id), close_(close) {}
+  Handle(Handle&& other) noexcept : id_(std::exchange(other.id_, H5I_INVALID_HID)), close_(other.close_) {}
+  Handle& operator=(Handle&& other) noexcept {
+    if (this != &other) {
+      reset();
+      id_ = std::exchange(other.id_, H5I_INVALID_HID);
+      close_ = other.close_;
+    }
+    return *this;
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  ~Handle() { reset(); }
+
+  hid_t get() const { return id_; }
+  // Returns the close call's status so the file's own close can be checked.
+  herr_t reset() {
+    herr_t status = 0;
+    if (id_ >= 0) status = close_(id_);
+    id_ = H5I_INVALID_HID;
+    return status;
+  }
+
+ private:
+  hid_t id_ = H5I_INVALID_HID;
+  Closer close_ = nullptr;
+};
+
+// The innermost message of HDF5's error stack: the most specific reason (e.g. the MPI-IO error).
+inline std::string hdf5Reason() {
+  std::string reason;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_UPWARD,
+      [](unsigned n, const H5E_error2_t* error, void* data) -> herr_t {
+        auto* text = static_cast<std::string*>(data);
+        if (n == 0 && error->desc != nullptr) *text = error->desc;
+        if (n == 0 && text->empty() && error->func_name != nullptr) *text = std::string(error->func_name) + "() failed";
+        return 0;
+      },
+      &reason);
+  H5Eclear2(H5E_DEFAULT);
+  return reason;
+}
+
+// A fixed-length, null-padded UTF-8 string type: parallel HDF5 cannot write variable-length data
+// collectively, and h5py reads these as bytes (.asstr() for str).
+inline Handle makeStringType(std::size_t length) {
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  if (type.get() < 0 || H5Tset_size(type.get(), std::max<std::size_t>(length, 1)) < 0 ||
+      H5Tset_strpad(type.get(), H5T_STR_NULLPAD) < 0 || H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0)
+    return Handle();
+  return type;
+}
+
+}  // namespace silodem::io

@@ -1,0 +1,276 @@
+// Checkpoint and restart: everything the timeline needs to go on bit for bit as if uninterrupted, on
+// any rank count. Written at chunk boundaries, which fall on the same steps in both runs.
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "silodem/io/checkpoint.hpp"
+#include "silodem/run/simulation.hpp"
+
+namespace silodem::run {
+
+namespace {
+
+volatile std::sig_atomic_t stopSignal = 0;
+
+extern "C" void onStopSignal(int signal) { stopSignal = signal; }
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+constexpr std::size_t particleChunk = 65536;
+
+}  // namespace
+
+void Simulation::checkpointIfDue() {
+  if (checkpointPath_.empty()) return;
+  static bool handlersInstalled = false;
+  if (!handlersInstalled) {
+    // What Slurm sends before a time limit (SIGTERM, or SIGUSR1 with --signal), and what mpirun forwards.
+    std::signal(SIGTERM, onStopSignal);
+    std::signal(SIGUSR1, onStopSignal);
+    handlersInstalled = true;
+  }
+  const bool signalled = context_.max(stopSignal != 0 ? 1.0 : 0.0) > 0.0;
+  const bool due = checkpointInterval_ > 0 && world_.step % checkpointInterval_ == 0;
+  if ((signalled || due) && lastCheckpointStep_ != world_.step) writeCheckpoint();
+  if (signalled)
+    throw Interrupted("stopped by a signal at t = " + std::to_string(world_.time()) + " s (step " +
+                      std::to_string(world_.step) + "); checkpoint written to " + checkpointPath_ +
+                      "; continue with: silodem run " + scene_.path + " --restart " + checkpointPath_);
+}
+
+void Simulation::writeCheckpoint() {
+  // The lists and forces must be current, as the next step would make them (the same state either way).
+  refreshForces();
+  if (world_.stepReduction && world_.stepReduction->running()) {
+    const auto result = world_.stepReduction->finish();
+    world_.decidedAhead = std::array<double, 3>{result[0], result[1], result[2]};
+  }
+  if (output_) output_->flush();
+  const auto& st = world_.store;
+  io::CheckpointWriter out(checkpointPath_);
+  out.attribute("scene_text", readText(scene_.path));
+  out.attribute("step", world_.step);
+  out.attribute("next_id", static_cast<std::int64_t>(nextId_));
+  out.attribute("stage", static_cast<std::int64_t>(currentStage_));
+  out.attribute("stage_target", stageTarget_);
+  out.attribute("series_rows", output_ ? static_cast<std::int64_t>(output_->seriesRows()) : 0);
+  out.attribute("snapshot_count", output_ ? output_->snapshotCount() : 0);
+  out.attribute("last_series_step", lastSeriesStep_);
+  out.attribute("last_snapshot_step", lastSnapshotStep_);
+  out.attribute("done_steps", doneSteps_);
+  out.attribute("ranks", context_.size());
+
+  std::vector<std::int64_t> active;
+  for (const auto& wall : world_.walls) active.push_back(wall.active() ? 1 : 0);
+  out.global("walls_active", active);
+  std::int64_t removed = context_.sum(world_.removedCount);
+  out.global("removed_count", std::span<const std::int64_t>(&removed, 1));
+  ExactSum removedMass = world_.removedMass;
+  context_.sumExact({&removedMass, 1});
+  removedMass.normalise();
+  out.global("removed_mass_limbs", std::span<const std::int64_t>(removedMass.raw()));
+  std::vector<double> decision;
+  if (world_.decidedAhead) decision.assign(world_.decidedAhead->begin(), world_.decidedAhead->end());
+  out.global("decided_ahead", decision);
+
+  std::vector<std::int64_t> pours;
+  std::vector<double> pourMass;
+  for (const Pour& p : pours_) {
+    pours.insert(pours.end(), {static_cast<std::int64_t>(p.stage), p.startStep, p.nextStep, p.intervalSteps, p.inserted,
+                               static_cast<std::int64_t>(p.attempts), p.done ? 1 : 0, p.warnedBehind ? 1 : 0});
+    pourMass.push_back(p.insertedMass);
+  }
+  out.global("pours", pours);
+  out.global("pour_mass", pourMass);
+
+  // Wall stress: the window's intervals and the sums since the last row, over all ranks.
+  std::vector<double> window;
+  std::vector<std::int64_t> windowSteps;
+  for (const auto& part : stressWindow_) {
+    window.insert(window.end(), part.sums.begin(), part.sums.end());
+    windowSteps.push_back(part.steps);
+  }
+  out.global("stress_window", window);
+  out.global("stress_window_steps", windowSteps);
+  std::vector<std::int64_t> limbs;
+  for (auto& sum : world_.wallStress.sums) {
+    sum.normalise();
+    limbs.insert(limbs.end(), sum.raw().begin(), sum.raw().end());
+  }
+  context_.sumInPlace(limbs);
+  out.global("stress_current_limbs", limbs);
+  out.attribute("stress_current_steps", world_.wallStress.steps);
+
+  const std::size_t n = st.owned;
+  auto vectors = [&](const std::vector<Vec3>& v) { return std::span<const double>(v.data()->data(), 3 * n); };
+  out.rows("id", std::span<const std::uint64_t>(st.id.data(), n), 1);
+  out.rows("position", n ? vectors(st.position) : std::span<const double>(), 3);
+  out.rows("velocity", n ? vectors(st.velocity) : std::span<const double>(), 3);
+  out.rows("force", n ? vectors(st.force) : std::span<const double>(), 3);
+  out.rows("position_at_rebuild", n ? vectors(st.positionAtRebuild) : std::span<const double>(), 3);
+  out.rows("radius", std::span<const double>(st.radius.data(), n), 1);
+  out.rows("material", std::span<const std::int32_t>(st.material.data(), n), 1);
+  if (st.rotates) {
+    out.rows("angular_velocity", n ? vectors(st.angularVelocity) : std::span<const double>(), 3);
+    out.rows("torque", n ? vectors(st.torque) : std::span<const double>(), 3);
+  }
+
+  // Springs: each pair once, from the rank that owns its lower-id particle.
+  std::vector<std::uint64_t> pairIds, wallIds;
+  std::vector<double> pairSprings, wallSprings;
+  if (world_.hasHistory) {
+    const auto& pairs = world_.pairs;
+    for (std::size_t p = 0; p < pairs.size(); ++p)
+      if (pairs.a[p] < n && !pairs.spring[p].isZero(0.0)) {
+        pairIds.insert(pairIds.end(), {st.id[pairs.a[p]], st.id[pairs.b[p]]});
+        pairSprings.insert(pairSprings.end(), pairs.spring[p].data(), pairs.spring[p].data() + 3);
+      }
+    const auto& walls = world_.wallContacts;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t k = walls.start[i]; k < walls.start[i + 1]; ++k)
+        if (!walls.spring[k].isZero(0.0)) {
+          wallIds.insert(wallIds.end(), {st.id[i], walls.wall[k]});
+          wallSprings.insert(wallSprings.end(), walls.spring[k].data(), walls.spring[k].data() + 3);
+        }
+  }
+  out.rows("pair_spring_ids", pairIds, 2);
+  out.rows("pair_springs", pairSprings, 3);
+  out.rows("wall_spring_ids", wallIds, 2);
+  out.rows("wall_springs", wallSprings, 3);
+  out.commit();
+  lastCheckpointStep_ = world_.step;
+}
+
+void Simulation::restore(const std::string& checkpointPath) {
+  const io::CheckpointReader in(checkpointPath);
+  auto mismatch = [&](const std::string& what) {
+    throw InputError(SourceLocation{scene_.path, 1, 1},
+                     "checkpoint '" + checkpointPath + "' does not belong to this scene: " + what +
+                         "; restart with the scene file it was written for (stages may be appended at its end)");
+  };
+  const std::string written = in.stringAttribute("scene_text");
+  const std::string now = readText(scene_.path);
+  if (now.compare(0, written.size(), written) != 0) mismatch("the scene file has changed since the checkpoint");
+
+  world_.beginChange();
+  world_.store = particles::ParticleStore{};
+  world_.store.rotates = world_.hasHistory;
+  world_.step = in.integerAttribute("step");
+  nextId_ = static_cast<ParticleId>(in.integerAttribute("next_id"));
+  currentStage_ = static_cast<std::size_t>(in.integerAttribute("stage"));
+  stageTarget_ = in.integerAttribute("stage_target");
+  if (currentStage_ > scene_.stages.size()) mismatch("it is at stage " + std::to_string(currentStage_ + 1));
+  lastSeriesStep_ = in.integerAttribute("last_series_step");
+  lastSnapshotStep_ = in.integerAttribute("last_snapshot_step");
+  lastCheckpointStep_ = world_.step;
+  doneSteps_ = in.integerAttribute("done_steps");
+  resume_ = io::OutputFile::Resume{static_cast<std::uint64_t>(in.integerAttribute("series_rows")),
+                                   static_cast<int>(in.integerAttribute("snapshot_count"))};
+
+  const auto active = in.integers("walls_active");
+  if (active.size() != world_.walls.size()) mismatch("it has " + std::to_string(active.size()) + " walls");
+  for (std::size_t w = 0; w < active.size(); ++w) world_.walls[w].setActive(active[w] != 0);
+  world_.removedCount = 0;
+  world_.removedMass = ExactSum{};
+  if (context_.isRoot()) {
+    world_.removedCount = in.integers("removed_count").at(0);
+    const auto limbs = in.integers("removed_mass_limbs");
+    if (limbs.size() != ExactSum::limbs) mismatch("its removed mass has another width");
+    std::copy(limbs.begin(), limbs.end(), world_.removedMass.raw().begin());
+  }
+  const auto decision = in.doubles("decided_ahead");
+  world_.decidedAhead.reset();
+  if (decision.size() == 3) world_.decidedAhead = std::array<double, 3>{decision[0], decision[1], decision[2]};
+
+  const auto pours = in.integers("pours");
+  const auto pourMass = in.doubles("pour_mass");
+  pours_.clear();
+  for (std::size_t k = 0; k < pourMass.size(); ++k) {
+    const std::int64_t* v = &pours[8 * k];
+    Pour p;
+    p.stage = static_cast<std::size_t>(v[0]);
+    p.startStep = v[1];
+    p.nextStep = v[2];
+    p.intervalSteps = v[3];
+    p.inserted = v[4];
+    p.attempts = static_cast<std::uint64_t>(v[5]);
+    p.done = v[6] != 0;
+    p.warnedBehind = v[7] != 0;
+    p.insertedMass = pourMass[k];
+    if (p.stage >= scene_.stages.size() || !std::holds_alternative<scene::SourceAction>(scene_.stages[p.stage].action))
+      mismatch("its source at stage " + std::to_string(p.stage + 1) + " is not a source here");
+    pours_.push_back(p);
+  }
+
+  auto& stress = world_.wallStress;
+  const auto window = in.doubles("stress_window");
+  const auto windowSteps = in.integers("stress_window_steps");
+  const auto limbs = in.integers("stress_current_limbs");
+  if (limbs.size() != stress.sums.size() * ForceSum::limbs) mismatch("its wall-stress bins differ");
+  stressWindow_.clear();
+  const std::size_t width = stress.sums.size();
+  for (std::size_t k = 0; k < windowSteps.size(); ++k)
+    stressWindow_.push_back({std::vector<double>(window.begin() + k * width, window.begin() + (k + 1) * width), windowSteps[k]});
+  stress.clear();
+  if (context_.isRoot())
+    for (std::size_t k = 0; k < stress.sums.size(); ++k)
+      std::copy_n(limbs.begin() + k * ForceSum::limbs, ForceSum::limbs, stress.sums[k].raw().begin());
+  stress.steps = in.integerAttribute("stress_current_steps");
+
+  // Every rank reads all rows in chunks and keeps those in its domain at their last rebuild.
+  auto& st = world_.store;
+  const std::uint64_t total = in.rowCount("id");
+  for (std::uint64_t first = 0; first < total; first += particleChunk) {
+    const auto id = in.unsignedIntegers("id", first, particleChunk);
+    const auto position = in.doubles("position", first, particleChunk);
+    const auto velocity = in.doubles("velocity", first, particleChunk);
+    const auto force = in.doubles("force", first, particleChunk);
+    const auto reference = in.doubles("position_at_rebuild", first, particleChunk);
+    const auto radius = in.doubles("radius", first, particleChunk);
+    const auto material = in.smallIntegers("material", first, particleChunk);
+    std::vector<double> omega, torque;
+    if (st.rotates) {
+      omega = in.doubles("angular_velocity", first, particleChunk);
+      torque = in.doubles("torque", first, particleChunk);
+    }
+    auto vec = [](const std::vector<double>& v, std::size_t i) { return Vec3(v[3 * i], v[3 * i + 1], v[3 * i + 2]); };
+    for (std::size_t i = 0; i < id.size(); ++i) {
+      const Vec3 atRebuild = vec(reference, i);
+      if (!world_.owns(atRebuild)) continue;
+      if (material[i] < 0 || static_cast<std::size_t>(material[i]) >= scene_.materials.size())
+        mismatch("particle " + std::to_string(id[i]) + " has material " + std::to_string(material[i]));
+      st.add(id[i], vec(position, i), vec(velocity, i), st.rotates ? vec(omega, i) : Vec3::Zero(), radius[i],
+             scene_.materials[material[i]].density, material[i]);
+      const std::size_t k = st.owned - 1;
+      st.force[k] = vec(force, i);
+      st.positionAtRebuild[k] = atRebuild;
+      if (st.rotates) st.torque[k] = vec(torque, i);
+    }
+  }
+  contact::SavedSprings springs;
+  if (world_.hasHistory) {
+    const auto pairIds = in.unsignedIntegers("pair_spring_ids");
+    const auto pairSprings = in.doubles("pair_springs");
+    for (std::size_t k = 0; 2 * k < pairIds.size(); ++k)
+      springs.pairs.push_back({pairIds[2 * k], pairIds[2 * k + 1],
+                               Vec3(pairSprings[3 * k], pairSprings[3 * k + 1], pairSprings[3 * k + 2])});
+    const auto wallIds = in.unsignedIntegers("wall_spring_ids");
+    const auto wallSprings = in.doubles("wall_springs");
+    for (std::size_t k = 0; 2 * k < wallIds.size(); ++k)
+      springs.walls.push_back({wallIds[2 * k], static_cast<std::uint32_t>(wallIds[2 * k + 1]),
+                               Vec3(wallSprings[3 * k], wallSprings[3 * k + 1], wallSprings[3 * k + 2])});
+    contact::sortSprings(springs);
+  }
+  world_.rebuildAfterRestore(std::move(springs));
+  // The forces at the last step came with the checkpoint; the wall totals for the next sample are
+  // made by the next step.
+}
+
+}  // namespace silodem::run

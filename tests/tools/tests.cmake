@@ -1,0 +1,6 @@
+# The analysis tools (tools/plot-janssen, tools/plot-discharge) on synthetic output files with known
+# answers. Debian's python3 is the one with numpy, h5py and matplotlib.
+foreach(tool janssen discharge)
+  add_test(NAME tools_plot_${tool} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/plot_tools_test.py -k ${tool})
+  set_tests_properties(tools_plot_${tool} PROPERTIES LABELS unit TIMEOUT 60)
+endforeach()
