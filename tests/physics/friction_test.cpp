@@ -91,5 +91,47 @@ TEST(Incline, RollsBelowAndSlidesAboveTheFrictionLimit) {
   }
 }
 
+// Rounding in the slip can leave a spring exactly along the contact normal. Turning it into the tangent
+// plane must drop it (there is no tangential part to keep), not scale 0 by infinity.
+TEST(CundallSpring, ASpringAlongTheNormalIsDroppedNotBlownUp) {
+  contact::PairParams params;
+  params.tangentialStiffness = 4e3;
+  params.friction = 0.5;
+  Vec3 spring(0.0, 0.0, 1e-12);
+  const Vec3 f = contact::CundallTangential::force(params, Vec3(0, 0, 1), Vec3::Zero(), 1.0, 1e-5, spring);
+  EXPECT_TRUE(f.allFinite());
+  EXPECT_TRUE(spring.allFinite());
+  EXPECT_EQ(f, Vec3::Zero());
+}
+
+// Columns of spheres stacked exactly above each other fall onto a floor with friction: head-on contacts
+// (the case above) happen by the hundred. Every sphere must stay in the box, with finite state.
+TEST(CundallSpring, AlignedColumnsLandOnAFloorWithFriction) {
+  auto s = testing::emptyScene(2.5e-5, Vec3(-0.03, -0.03, -0.05), Vec3(0.03, 0.03, 0.1), Vec3(0, 0, -g));
+  const int glass = testing::addMaterial(s, "glass", 2500, 5e6, 0.25);
+  auto& c = testing::addContact(s, glass, glass, NormalLaw::Hkk, 10.0);
+  testing::addFriction(c, 4e3, 0.0, 0.5);
+  testing::addBox(s, glass, Vec3(-0.02, -0.02, 0.0), Vec3(0.02, 0.02, 0.09));
+  scene::LatticeFill lattice;
+  lattice.box = {Vec3(-0.02, -0.02, 0.002), Vec3(0.02, 0.02, 0.03)};
+  lattice.spacing = 0.0045;
+  lattice.radius = 0.002;
+  lattice.material = glass;
+  scene::Stage create;
+  create.action = scene::CreateAction{lattice};
+  s.stages.insert(s.stages.begin(), create);
+  parallel::Context context;
+  run::Simulation sim(s, context, {.quiet = true});
+  sim.executeStage(0);
+  const std::int64_t created = sim.globalParticleCount();
+  ASSERT_EQ(created, 8 * 8 * 6);
+  sim.advanceSteps(4000);  // 0.1 s: every layer has landed
+  EXPECT_EQ(sim.globalParticleCount(), created);
+  for (std::size_t i = 0; i < sim.world().store.owned; ++i) {
+    ASSERT_TRUE(sim.world().store.position[i].allFinite()) << "particle " << sim.world().store.id[i];
+    EXPECT_GT(sim.world().store.position[i].z(), 0.0) << "particle " << sim.world().store.id[i];
+  }
+}
+
 }  // namespace
 }  // namespace silodem

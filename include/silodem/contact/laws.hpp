@@ -86,7 +86,9 @@ struct CundallTangential {
     Vec3 turned = spring - along * normal;
     if (along != 0.0) {
       const double x = along * along / length2;
-      turned *= x < 1e-8 ? 1.0 + 0.5 * x : std::sqrt(length2 / turned.squaredNorm());
+      // A spring along the normal (rounding in the slip can leave one) has no tangential part to keep.
+      const double turned2 = turned.squaredNorm();
+      turned *= x < 1e-8 ? 1.0 + 0.5 * x : turned2 > 0.0 ? std::sqrt(length2 / turned2) : 0.0;
     }
     spring = turned + slip * springDt;
     Vec3 f = p.tangentialStiffness * spring + p.tangentialDamping * slip;

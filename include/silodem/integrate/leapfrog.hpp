@@ -29,8 +29,8 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
     const Vec3 step = dt * s.velocity[i];
     s.position[i] += step;
     const double step2 = step.squaredNorm();
-    // Written so that a NaN also counts as the largest step.
-    if (!(step2 <= report.largestStep2)) {
+    // Written so that a NaN counts as the largest step and stays so (nothing compares above a NaN).
+    if (!(step2 <= report.largestStep2) && report.largestStep2 == report.largestStep2) {
       report.largestStep2 = step2;
       report.largestStepParticle = static_cast<std::uint32_t>(i);
     }
