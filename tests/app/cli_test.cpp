@@ -35,6 +35,12 @@ Result silodem(const std::string& args, const fs::path& dir) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
 }
 
+std::string replacedFirst(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -184,3 +190,39 @@ run = 1.0e-2
 }
 
 }  // namespace
+
+// A checkpoint that is cut short, not a checkpoint, or from another scene is refused with a message
+// naming it, before the output file is touched; a scene with stages appended may continue.
+TEST_F(Cli, RestartRefusesBadCheckpointsAndAcceptsAppendedStages) {
+  write("scene.toml", header + goodStages);
+  ASSERT_EQ(silodem("run scene.toml --quiet", dir_).exitCode, 0);
+  const fs::path checkpoint = dir_ / "out/run.checkpoint.h5";
+  ASSERT_TRUE(fs::exists(checkpoint)) << "a checkpoint at the end of the timeline";
+  EXPECT_FALSE(fs::exists(dir_ / "out/run.checkpoint.h5.tmp")) << "the temporary file is renamed";
+  const std::string output = slurp(dir_ / "out/run.h5");
+
+  fs::copy_file(checkpoint, dir_ / "half.h5");
+  fs::resize_file(dir_ / "half.h5", fs::file_size(checkpoint) / 2);
+  const auto truncated = silodem("run scene.toml --restart half.h5", dir_);
+  EXPECT_NE(truncated.exitCode, 0);
+  EXPECT_NE(truncated.err.find("checkpoint 'half.h5'"), std::string::npos) << truncated.err;
+  EXPECT_NE(truncated.err.find("damaged, truncated or not a silodem checkpoint"), std::string::npos) << truncated.err;
+
+  const auto foreign = silodem("run scene.toml --restart out/run.h5", dir_);
+  EXPECT_NE(foreign.exitCode, 0);
+  EXPECT_NE(foreign.err.find("not a silodem checkpoint"), std::string::npos) << foreign.err;
+
+  const auto missing = silodem("run scene.toml --restart nothing.h5", dir_);
+  EXPECT_NE(missing.exitCode, 0);
+  EXPECT_NE(missing.err.find("checkpoint 'nothing.h5': no such file"), std::string::npos) << missing.err;
+
+  write("other.toml", replacedFirst(header, "dt = 1.0e-5", "dt = 2.0e-5") + goodStages);
+  const auto other = silodem("run other.toml --restart out/run.checkpoint.h5", dir_);
+  EXPECT_EQ(other.exitCode, 2);
+  EXPECT_NE(other.err.find("does not belong to this scene"), std::string::npos) << other.err;
+  EXPECT_EQ(slurp(dir_ / "out/run.h5"), output) << "a refused restart leaves the output file alone";
+
+  write("scene.toml", header + goodStages + "\n[[stage]]\nrun = 1.0e-3\n");
+  const auto longer = silodem("run scene.toml --quiet --restart out/run.checkpoint.h5", dir_);
+  EXPECT_EQ(longer.exitCode, 0) << longer.err;
+}

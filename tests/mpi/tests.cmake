@@ -14,3 +14,6 @@ set_tests_properties(mpi_sliding_contact_migrates_with_history mpi_rebalance_aft
 add_test(NAME mpi_more_ranks_than_blocks
          COMMAND ${CMAKE_CURRENT_LIST_DIR}/run-and-compare.sh $<TARGET_FILE:silodem> tiny.toml 3)
 set_tests_properties(mpi_more_ranks_than_blocks PROPERTIES LABELS mpi PROCESSORS 3 TIMEOUT 600)
+add_test(NAME mpi_restart_is_bitwise_the_same
+         COMMAND ${CMAKE_CURRENT_LIST_DIR}/restart.sh $<TARGET_FILE:silodem> restart.toml)
+set_tests_properties(mpi_restart_is_bitwise_the_same PROPERTIES LABELS mpi PROCESSORS 3 TIMEOUT 900)
