@@ -24,18 +24,20 @@ std::string readText(const std::string& path) {
 }
 
 constexpr std::size_t particleChunk = 65536;
+constexpr std::size_t pourFields = 10;  // integers per source in "pours"
 
 }  // namespace
 
+void Simulation::catchStopSignals() {
+  if (checkpointPath_.empty()) return;
+  // What Slurm sends before a time limit (SIGTERM, or SIGUSR1 with --signal), and what mpirun forwards;
+  // the run stops at the next chunk of a run stage.
+  std::signal(SIGTERM, onStopSignal);
+  std::signal(SIGUSR1, onStopSignal);
+}
+
 void Simulation::checkpointIfDue() {
   if (checkpointPath_.empty()) return;
-  static bool handlersInstalled = false;
-  if (!handlersInstalled) {
-    // What Slurm sends before a time limit (SIGTERM, or SIGUSR1 with --signal), and what mpirun forwards.
-    std::signal(SIGTERM, onStopSignal);
-    std::signal(SIGUSR1, onStopSignal);
-    handlersInstalled = true;
-  }
   const bool signalled = context_.max(stopSignal != 0 ? 1.0 : 0.0) > 0.0;
   const bool due = checkpointInterval_ > 0 && world_.step % checkpointInterval_ == 0;
   if ((signalled || due) && lastCheckpointStep_ != world_.step) writeCheckpoint();
@@ -80,15 +82,18 @@ void Simulation::writeCheckpoint() {
   if (world_.decidedAhead) decision.assign(world_.decidedAhead->begin(), world_.decidedAhead->end());
   out.global("decided_ahead", decision);
 
-  std::vector<std::int64_t> pours;
+  std::vector<std::int64_t> pours, pending;
   std::vector<double> pourMass;
   for (const Pour& p : pours_) {
     pours.insert(pours.end(), {static_cast<std::int64_t>(p.stage), p.startStep, p.nextStep, p.intervalSteps, p.inserted,
-                               static_cast<std::int64_t>(p.attempts), p.done ? 1 : 0, p.warnedBehind ? 1 : 0});
-    pourMass.push_back(p.insertedMass);
+                               p.opened, p.rounds, p.done ? 1 : 0, p.warnedBehind ? 1 : 0,
+                               static_cast<std::int64_t>(p.pending.size())});
+    pourMass.insert(pourMass.end(), {p.insertedMass, p.openedMass});
+    pending.insert(pending.end(), p.pending.begin(), p.pending.end());
   }
   out.global("pours", pours);
   out.global("pour_mass", pourMass);
+  out.global("pour_pending", pending);
 
   // Wall stress: the window's intervals and the sums since the last row, over all ranks.
   std::vector<double> window;
@@ -191,19 +196,26 @@ void Simulation::restore(const std::string& checkpointPath) {
 
   const auto pours = in.integers("pours");
   const auto pourMass = in.doubles("pour_mass");
+  const auto pending = in.integers("pour_pending");
   pours_.clear();
-  for (std::size_t k = 0; k < pourMass.size(); ++k) {
-    const std::int64_t* v = &pours[8 * k];
+  std::size_t nextPending = 0;
+  for (std::size_t k = 0; 2 * k < pourMass.size(); ++k) {
+    const std::int64_t* v = &pours[pourFields * k];
     Pour p;
     p.stage = static_cast<std::size_t>(v[0]);
     p.startStep = v[1];
     p.nextStep = v[2];
     p.intervalSteps = v[3];
     p.inserted = v[4];
-    p.attempts = static_cast<std::uint64_t>(v[5]);
-    p.done = v[6] != 0;
-    p.warnedBehind = v[7] != 0;
-    p.insertedMass = pourMass[k];
+    p.opened = v[5];
+    p.rounds = v[6];
+    p.done = v[7] != 0;
+    p.warnedBehind = v[8] != 0;
+    p.pending.assign(pending.begin() + static_cast<std::ptrdiff_t>(nextPending),
+                     pending.begin() + static_cast<std::ptrdiff_t>(nextPending + v[9]));
+    nextPending += static_cast<std::size_t>(v[9]);
+    p.insertedMass = pourMass[2 * k];
+    p.openedMass = pourMass[2 * k + 1];
     if (p.stage >= scene_.stages.size() || !std::holds_alternative<scene::SourceAction>(scene_.stages[p.stage].action))
       mismatch("its source at stage " + std::to_string(p.stage + 1) + " is not a source here");
     pours_.push_back(p);

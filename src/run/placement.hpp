@@ -14,6 +14,7 @@ namespace silodem::run {
 struct Candidate {
   Vec3 x = Vec3::Zero();
   double r = 0.0;
+  std::int64_t tag = 0;  // the caller's: which particle this is a try for
 };
 
 // Examines candidates draw(0), draw(1), ... (centres inside `box`) in order and accepts those that

@@ -101,6 +101,7 @@ Simulation::Simulation(const scene::Scene& scene, const parallel::Context& conte
     checkpointPath_ = scene_.output.checkpointFile;
   else if (!scene_.output.file.empty())
     checkpointPath_ = std::filesystem::path(scene_.output.file).replace_extension(".checkpoint.h5").string();
+  catchStopSignals();
   snapshotInterval_ = stepsFor(scene_.output.snapshotEvery, w.dt);
   for (const auto& stage : scene_.stages)
     if (const auto* r = std::get_if<scene::RunAction>(&stage.action)) plannedSteps_ += stepsFor(r->duration, w.dt);
@@ -228,49 +229,76 @@ bool Simulation::poursDone() const {
   return std::all_of(pours_.begin(), pours_.end(), [](const Pour& p) { return p.done; });
 }
 
-// Each insertion places what the rate asks for up to the next one: rate × (t − t0 + interval).
+// Each insertion opens what the rate asks for up to the next one, rate × (t − t0 + interval) particles
+// or kg, then places the waiting particles in rounds: a new position each round for each particle not
+// placed yet. Who waits is carried to the next insertion.
 void Simulation::pourDue() {
+  constexpr int roundsPerInsertion = 40;
   const std::uint64_t seed = scene_.simulation.seed;
   for (Pour& pour : pours_) {
     if (pour.done || world_.step < pour.nextStep) continue;
     const auto& source = std::get<scene::SourceAction>(scene_.stages[pour.stage].action);
     const double density = scene_.materials[source.material].density;
-    const double dueAmount = source.rate * (static_cast<double>(world_.step - pour.startStep + pour.intervalSteps) * world_.dt);
-    auto wanted = [&] {
-      if (source.count > 0 && pour.inserted >= source.count) return false;
-      if (source.mass > 0.0 && pour.insertedMass >= source.mass) return false;
-      return source.rateIsMass ? pour.insertedMass < dueAmount : static_cast<double>(pour.inserted) < dueAmount;
+    auto serialIndex = [&](std::int64_t serial) {
+      return (static_cast<std::uint64_t>(pour.stage) << 40) | static_cast<std::uint64_t>(serial);
     };
-    if (wanted()) {
-      const double meanMass = density * 4.0 / 3.0 * std::numbers::pi * std::pow(0.5 * (source.radius.min + source.radius.max), 3);
-      const double missing = source.rateIsMass ? (dueAmount - pour.insertedMass) / meanMass : dueAmount - static_cast<double>(pour.inserted);
-      const auto attempts = static_cast<std::int64_t>(std::min(1.0e6, 50.0 * std::ceil(missing) + 1000.0));
+    auto radiusOf = [&](std::int64_t serial) {
+      return drawRadius(source.radius, [&](std::uint64_t draw) {
+        return randomUniform(seed, RandomPurpose::Source, serialIndex(serial), draw);
+      });
+    };
+    auto massOf = [&](double r) { return density * 4.0 / 3.0 * std::numbers::pi * r * r * r; };
+    const double dueAmount =
+        source.rate * (static_cast<double>(world_.step - pour.startStep + pour.intervalSteps) * world_.dt);
+    auto withinLimits = [&] {
+      return !(source.count > 0 && pour.opened >= source.count) && !(source.mass > 0.0 && pour.openedMass >= source.mass);
+    };
+    // A whole number of particles due comes out of rate × time a rounding error above it (100/s ×
+    // 3000 × 1e-5 s = 3.0000000000000004): that is not one more particle due.
+    const double dueCount = dueAmount * (1.0 - 1e-12);
+    while (withinLimits() && (source.rateIsMass ? pour.openedMass < dueAmount : static_cast<double>(pour.opened) < dueCount)) {
+      pour.pending.push_back(pour.opened);
+      pour.openedMass += massOf(radiusOf(pour.opened));
+      ++pour.opened;
+    }
+    if (!pour.pending.empty()) {
       world_.beginChange();
-      std::vector<Candidate> accepted;
-      const std::int64_t examined = placeWithoutOverlap(
-          world_, context_, source.region, source.radius.max, attempts,
-          [&](std::int64_t k) {
-            const std::uint64_t index = (static_cast<std::uint64_t>(pour.stage) << 40) | (pour.attempts + static_cast<std::uint64_t>(k));
-            auto u = [&](std::uint64_t draw) { return randomUniform(seed, RandomPurpose::Source, index, draw); };
-            Candidate c;
-            c.r = drawRadius(source.radius, [&](std::uint64_t draw) { return u(3 + draw); });
-            for (int axis = 0; axis < 3; ++axis) {
-              const double low = source.region.min[axis] + c.r, high = source.region.max[axis] - c.r;
-              c.x[axis] = low + (high - low) * u(axis);
-            }
-            return c;
-          },
-          [&](const Candidate& c) {
-            accepted.push_back(c);
-            ++pour.inserted;
-            pour.insertedMass += density * 4.0 / 3.0 * std::numbers::pi * c.r * c.r * c.r;
-            return wanted();
-          });
-      pour.attempts += static_cast<std::uint64_t>(examined);
-      for (const auto& c : accepted) addParticle(c.x, source.velocity, Vec3::Zero(), c.r, source.material);
+      std::vector<Candidate> placed;
+      for (int round = 0; round < roundsPerInsertion && !pour.pending.empty(); ++round, ++pour.rounds) {
+        std::vector<char> taken(pour.pending.size(), 0);
+        placeWithoutOverlap(
+            world_, context_, source.region, source.radius.max, static_cast<std::int64_t>(pour.pending.size()),
+            [&](std::int64_t k) {
+              const std::int64_t serial = pour.pending[static_cast<std::size_t>(k)];
+              Candidate c;
+              c.tag = k;
+              c.r = radiusOf(serial);
+              // Positions take draws far above the radius's, one set per round.
+              const std::uint64_t first = 1000 + 3 * static_cast<std::uint64_t>(pour.rounds);
+              for (int axis = 0; axis < 3; ++axis) {
+                const double low = source.region.min[axis] + c.r, high = source.region.max[axis] - c.r;
+                c.x[axis] = low + (high - low) * randomUniform(seed, RandomPurpose::Source, serialIndex(serial), first + axis);
+              }
+              return c;
+            },
+            [&](const Candidate& c) {
+              placed.push_back(c);
+              taken[static_cast<std::size_t>(c.tag)] = 1;
+              ++pour.inserted;
+              pour.insertedMass += massOf(c.r);
+              return true;
+            });
+        std::vector<std::int64_t> waiting;
+        for (std::size_t k = 0; k < pour.pending.size(); ++k)
+          if (!taken[k]) waiting.push_back(pour.pending[k]);
+        pour.pending = std::move(waiting);
+        // Placed this round: stay in the way of the next round's tries.
+        for (const auto& c : placed) addParticle(c.x, source.velocity, Vec3::Zero(), c.r, source.material);
+        placed.clear();
+      }
       world_.needsRebuild = true;
       world_.forcesStale = true;
-      if (wanted() && !pour.warnedBehind && context_.isRoot()) {
+      if (!pour.pending.empty() && !pour.warnedBehind && context_.isRoot()) {
         std::fprintf(stderr,
                      "silodem: warning: t = %.6g s: source '%s' (stage %zu) is behind its rate: its region is full, the "
                      "particles due wait for room; enlarge the region or lower the rate\n",
@@ -278,7 +306,7 @@ void Simulation::pourDue() {
         pour.warnedBehind = true;
       }
     }
-    pour.done = (source.count > 0 && pour.inserted >= source.count) || (source.mass > 0.0 && pour.insertedMass >= source.mass);
+    pour.done = !withinLimits() && pour.pending.empty();
     pour.nextStep = world_.step + pour.intervalSteps;
   }
 }

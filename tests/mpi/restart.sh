@@ -24,8 +24,8 @@ where_stopped() {
   /usr/bin/python3 - "$1" <<'PY'
 import sys, h5py
 f = h5py.File(sys.argv[1])
-pours = f["pours"][:].reshape(-1, 8)
-pouring = len(pours) > 0 and pours[0, 6] == 0
+pours = f["pours"][:].reshape(-1, 10)
+pouring = len(pours) > 0 and pours[0, 7] == 0
 print(int(f.attrs["stage"]) + 1, "pouring" if pouring else "poured", f.attrs["step"])
 PY
 }
@@ -49,8 +49,13 @@ interrupt() {
     local status=$?
     set -e
     if ! grep -q "stopped by a signal" "$work/$label/stderr.txt"; then
-      echo "$label: attempt $attempt: exit status $status, the run ended before the signal; sooner"
-      fraction=$(/usr/bin/python3 -c "print($fraction * 0.6)")
+      if [[ $status -eq 0 ]]; then
+        echo "$label: attempt $attempt: the run ended before the signal; sooner"
+        fraction=$(/usr/bin/python3 -c "print($fraction * 0.6)")
+      else
+        echo "$label: attempt $attempt: exit status $status, the signal came before the run; later"
+        fraction=$(/usr/bin/python3 -c "print($fraction + 0.05)")
+      fi
       continue
     fi
     (( ranks > 1 )) || [[ $status -eq 4 ]] || { echo "$label: exit status $status after a signal, not 4"; return 1; }

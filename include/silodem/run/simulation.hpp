@@ -48,12 +48,17 @@ class Simulation {
 
  private:
   // A source's progress: what it has poured and when it pours next.
+  // Each particle a source pours has a serial number that fixes its radius; it waits (pending) until a
+  // place is found for it, so a crowded region does not favour the small sizes.
   struct Pour {
     std::size_t stage = 0;
     std::int64_t startStep = 0, nextStep = 0, intervalSteps = 1;
     std::int64_t inserted = 0;
     double insertedMass = 0.0;     // kg, summed in insertion order (the same on every rank)
-    std::uint64_t attempts = 0;    // candidates drawn so far: the next draw's index
+    std::int64_t opened = 0;       // serials drawn so far
+    double openedMass = 0.0;       // kg, their mass
+    std::vector<std::int64_t> pending;  // serials drawn but not placed yet
+    std::int64_t rounds = 0;       // placement rounds so far: each draws new positions
     bool done = false;
     bool warnedBehind = false;
   };
@@ -75,6 +80,7 @@ class Simulation {
   void sampleIfDue(bool force);
   void setUpWallStress();
   void wallStressRow(io::SeriesRow& row);
+  void catchStopSignals();
   void checkpointIfDue();
   void writeCheckpoint();
   io::FileHeader fileHeader() const;
