@@ -67,6 +67,8 @@ void Simulation::writeCheckpoint() {
   out.attribute("last_series_step", lastSeriesStep_);
   out.attribute("last_snapshot_step", lastSnapshotStep_);
   out.attribute("done_steps", doneSteps_);
+  const double previousCheck = previousCheckEnergy_;
+  out.global("previous_check_energy", std::span<const double>(&previousCheck, 1));
   out.attribute("ranks", context_.size());
 
   std::vector<std::int64_t> active;
@@ -176,6 +178,7 @@ void Simulation::restore(const std::string& checkpointPath) {
   lastSnapshotStep_ = in.integerAttribute("last_snapshot_step");
   lastCheckpointStep_ = world_.step;
   doneSteps_ = in.integerAttribute("done_steps");
+  previousCheckEnergy_ = in.doubles("previous_check_energy").at(0);
   resume_ = io::OutputFile::Resume{static_cast<std::uint64_t>(in.integerAttribute("series_rows")),
                                    static_cast<int>(in.integerAttribute("snapshot_count"))};
 

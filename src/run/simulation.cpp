@@ -397,10 +397,19 @@ void Simulation::setUpWallStress() {
   world_.wallStress.setUp(config.bins, config.zMin, config.zMax, std::move(normals));
   const double height = (config.zMax - config.zMin) / config.bins;
   stressArea_.assign(world_.walls.size() * config.bins, 0.0);
-  for (std::size_t w = 0; w < world_.walls.size(); ++w)
+  for (std::size_t w = 0; w < world_.walls.size(); ++w) {
+    const geometry::Wall& wall = world_.walls[w];
+    const double z = wall.boundsMin().z();
+    if (z == wall.boundsMax().z()) {
+      // A horizontal wall on a bin edge would lie in both bins (or, at z_max, in the last one): its area
+      // goes to the one bin its contacts are binned in, as WallStressSums::add bins them.
+      const double u = (z - config.zMin) * world_.wallStress.binsPerMetre;
+      if (u >= 0.0 && u < config.bins) stressArea_[w * config.bins + static_cast<int>(u)] = wall.areaBetweenHeights(z, z);
+      continue;
+    }
     for (int b = 0; b < config.bins; ++b)
-      stressArea_[w * config.bins + b] =
-          world_.walls[w].areaBetweenHeights(config.zMin + b * height, config.zMin + (b + 1) * height);
+      stressArea_[w * config.bins + b] = wall.areaBetweenHeights(config.zMin + b * height, config.zMin + (b + 1) * height);
+  }
   stressWindowRows_ = seriesInterval_ > 0 ? std::max<std::int64_t>(1, std::llround(config.window / (seriesInterval_ * world_.dt))) : 1;
 }
 
@@ -501,16 +510,25 @@ void Simulation::progress(bool final) {
   std::fflush(stdout);
 }
 
-bool Simulation::settled(double threshold) const {
-  if (!poursDone()) return false;
+// Settled: every source done, and the kinetic energy per particle below the threshold and not rising
+// since the previous check of this stage (particles created at rest and starting to fall have little
+// energy, but more at each check).
+bool Simulation::settled(double threshold) {
   const std::int64_t particles = globalParticleCount();
-  return particles > 0 && globalKineticEnergy() < threshold * static_cast<double>(particles);
+  const double perParticle = particles > 0 ? globalKineticEnergy() / static_cast<double>(particles) : 0.0;
+  const double previous = previousCheckEnergy_;
+  previousCheckEnergy_ = perParticle;
+  return poursDone() && particles > 0 && perParticle < threshold && perParticle <= previous;
 }
 
 void Simulation::runFor(const scene::RunAction& run, std::size_t stageIndex) {
   const std::int64_t steps = std::max<std::int64_t>(1, std::llround(run.duration / world_.dt));
-  if (stageTarget_ < 0) stageTarget_ = world_.step + steps;  // a restart resumes with the saved target
+  if (stageTarget_ < 0) {  // a restart resumes with the saved target and check
+    stageTarget_ = world_.step + steps;
+    previousCheckEnergy_ = std::numeric_limits<double>::quiet_NaN();  // the first check cannot pass
+  }
   const std::int64_t target = stageTarget_;
+  const std::int64_t firstStep = world_.step;
   const PhaseTimes before = world_.times;
   const std::int64_t rebuildsBefore = world_.rebuildCount;
   const auto begin = Clock::now();
@@ -568,7 +586,7 @@ void Simulation::runFor(const scene::RunAction& run, std::size_t stageIndex) {
           "timing stage=%zu steps=%lld particles=%lld seconds=%.4f us_per_particle_step=%.5f contacts_per_particle=%.3f "
           "force_us=%.5f integrate_us=%.5f neighbour_us=%.5f other_us=%.5f comm_us=%.5f rebuilds=%lld ranks=%d "
           "imbalance=%.3f peak_imbalance=%.3f rebalances=%lld migrations=%lld\n",
-          stageIndex, static_cast<long long>(steps), static_cast<long long>(particles), total, total * perStep,
+          stageIndex, static_cast<long long>(world_.step - firstStep), static_cast<long long>(particles), total, total * perStep,
           particles > 0 ? static_cast<double>(contacts) / particles : 0.0, force * perStep, integrate * perStep,
           neighbour * perStep, std::max(0.0, wall - force - integrate - neighbour - communication) * perStep,
           communication * perStep, static_cast<long long>(world_.rebuildCount - rebuildsBefore), context_.size(),

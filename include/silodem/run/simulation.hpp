@@ -75,7 +75,7 @@ class Simulation {
   void startSource(const scene::SourceAction& source, std::size_t stageIndex);
   void pourDue();
   bool poursDone() const;
-  bool settled(double threshold) const;
+  bool settled(double threshold);
   void runFor(const scene::RunAction& run, std::size_t stageIndex);
   void sampleIfDue(bool force);
   void setUpWallStress();
@@ -97,6 +97,7 @@ class Simulation {
   ParticleId nextId_ = 0;
   std::vector<Pour> pours_;
   std::int64_t stageTarget_ = -1;  // the running stage's last step; -1 outside a run stage
+  double previousCheckEnergy_ = 0.0;  // J per particle at the last settling check of the running stage
   std::int64_t seriesInterval_ = 0, snapshotInterval_ = 0, checkpointInterval_ = 0;  // steps; 0: start and end only
   std::int64_t lastSeriesStep_ = -1, lastSnapshotStep_ = -1;
   std::vector<double> stressArea_;          // m², (wall, bin)
