@@ -99,27 +99,31 @@ class LawStepper final : public Stepper {
     if (report.deepestRatio > 1.0 && !w.trouble) w.trouble = w.describeDeepOverlap(report);
   }
 
-  static inline const std::string nameString_ = std::string(Law::Normal::name) + "+" + Law::Tangential::name;
+  static inline const std::string nameString_ =
+      std::string(Law::Normal::name) + "+" + Law::Tangential::name + Law::Rolling::name;
   const char* name_ = nameString_.c_str();
 };
 
 }  // namespace
 
-std::unique_ptr<Stepper> makeStepper(scene::NormalLaw normal, scene::TangentialLaw tangential) {
+std::unique_ptr<Stepper> makeStepper(scene::NormalLaw normal, scene::TangentialLaw tangential, bool rolling) {
   using namespace contact;
   using N = scene::NormalLaw;
   using T = scene::TangentialLaw;
   const bool friction = tangential == T::Cundall;
+  // Each normal law without friction, with friction, and with friction and rolling resistance.
+  auto pick = [&]<class Normal>() -> std::unique_ptr<Stepper> {
+    if (!friction) return std::make_unique<LawStepper<Law<Normal, NoTangential>>>();
+    if (!rolling) return std::make_unique<LawStepper<Law<Normal, CundallTangential>>>();
+    return std::make_unique<LawStepper<Law<Normal, CundallTangential, SpinFrictionRolling>>>();
+  };
   switch (normal) {
     case N::Hkk:
-      return friction ? std::unique_ptr<Stepper>(new LawStepper<Law<HkkNormal, CundallTangential>>)
-                      : std::unique_ptr<Stepper>(new LawStepper<Law<HkkNormal, NoTangential>>);
+      return pick.template operator()<HkkNormal>();
     case N::Hertz:
-      return friction ? std::unique_ptr<Stepper>(new LawStepper<Law<HertzNormal, CundallTangential>>)
-                      : std::unique_ptr<Stepper>(new LawStepper<Law<HertzNormal, NoTangential>>);
+      return pick.template operator()<HertzNormal>();
     case N::Linear:
-      return friction ? std::unique_ptr<Stepper>(new LawStepper<Law<LinearNormal, CundallTangential>>)
-                      : std::unique_ptr<Stepper>(new LawStepper<Law<LinearNormal, NoTangential>>);
+      return pick.template operator()<LinearNormal>();
   }
   throw std::logic_error("unknown contact law composition");
 }

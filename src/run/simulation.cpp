@@ -45,10 +45,18 @@ scene::TangentialLaw sceneTangentialLaw(const scene::Scene& s) {
   return scene::TangentialLaw::None;
 }
 
+// Rolling resistance is compiled in only when some contact asks for it.
+bool sceneRolls(const scene::Scene& s) {
+  for (const auto& c : s.contacts)
+    if (c.tangential == scene::TangentialLaw::Cundall && c.rollingFriction > 0.0) return true;
+  return false;
+}
+
 contact::ParamTable paramTable(const scene::Scene& s) {
   const int m = static_cast<int>(s.materials.size());
   contact::ParamTable table;
   table.columns = m;
+  table.timeStep = s.simulation.dt;
   table.entries.resize(static_cast<std::size_t>(m) * m);
   for (int a = 0; a < m; ++a)
     for (int b = 0; b < m; ++b) {
@@ -62,6 +70,7 @@ contact::ParamTable paramTable(const scene::Scene& s) {
         p.tangentialStiffness = c->tangentialStiffness;
         p.tangentialDamping = c->tangentialDamping;
         p.friction = c->friction;
+        p.rollingFriction = c->rollingFriction;
       }
     }
   return table;
@@ -82,7 +91,7 @@ Simulation::Simulation(const scene::Scene& scene, const parallel::Context& conte
   w.gravity = sim.gravity;
   w.domainMin = sim.domain.min;
   w.domainMax = sim.domain.max;
-  stepper_ = makeStepper(sceneNormalLaw(scene_), sceneTangentialLaw(scene_));
+  stepper_ = makeStepper(sceneNormalLaw(scene_), sceneTangentialLaw(scene_), sceneRolls(scene_));
   stepper_->attach(w);
   const bool friction = sceneTangentialLaw(scene_) == scene::TangentialLaw::Cundall;
   w.store.rotates = friction;

@@ -277,7 +277,7 @@ class SceneParser {
 
   void parseContact(const TableReader& t) {
     t.allowOnly({"between", "normal", "normal_damping", "normal_stiffness", "tangential", "tangential_stiffness",
-                 "tangential_damping", "friction"});
+                 "tangential_damping", "friction", "rolling_friction"});
     Contact c;
     c.where = t.where();
     const toml::array& between = t.array("between", "an array of 2 material names");
@@ -318,9 +318,10 @@ class SceneParser {
       c.tangentialDamping = t.nonNegative("tangential_damping", "kg/s", 0.0);
       if (!t.has("friction")) t.missing("friction", "Coulomb coefficient, needed with tangential = \"cundall\"");
       c.friction = t.nonNegative("friction", "", 0.0);
+      c.rollingFriction = t.nonNegative("rolling_friction", "", 0.0);
     } else {
       c.tangential = TangentialLaw::None;
-      for (const char* key : {"tangential_stiffness", "tangential_damping", "friction"})
+      for (const char* key : {"tangential_stiffness", "tangential_damping", "friction", "rolling_friction"})
         if (t.has(key))
           src_.fail(t.whereKey(key), std::string(key) + " needs tangential = \"cundall\"; this contact has "
                                                         "tangential = \"none\" (the default), which has no "

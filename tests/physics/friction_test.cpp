@@ -91,6 +91,61 @@ TEST(Incline, RollsBelowAndSlidesAboveTheFrictionLimit) {
   }
 }
 
+// Rolling resistance (constant directional torque M = μr R Fn against the spin): a sphere rolling on a
+// level plane slows at a = 5/7 μr g (from m a = F, I α = −F R − M, v = ω R), stops, and stays stopped;
+// on an incline it stays put while tan θ <= μr and rolls at a = 5/7 g (sin θ − μr cos θ) above.
+// Tolerances: 1 % on the rates (the contact's own compliance and damping), 1e-9 m/s at rest.
+scene::Scene rollingOnPlane(double muRolling, double tiltDegrees, double u0) {
+  auto s = onPlane(0.5, tiltDegrees, Vec3(u0, 0, 0), 1e-5);
+  s.contacts[0].rollingFriction = muRolling;
+  auto& list = std::get<std::vector<scene::ParticleInit>>(std::get<scene::CreateAction>(s.stages[0].action).what);
+  list[0].angularVelocity = Vec3(0, u0 / radius, 0);
+  const double theta = tiltDegrees * M_PI / 180;
+  list[0].velocity = u0 * Vec3(std::cos(theta), 0, -std::sin(theta));
+  return s;
+}
+
+TEST(RollingResistance, SlowsARollingSphereAt5Over7MuRollingG) {
+  const double muRolling = 0.05, u0 = 0.5;
+  parallel::Context context;
+  run::Simulation sim(rollingOnPlane(muRolling, 0.0, u0), context, {.quiet = true});
+  EXPECT_STREQ(sim.lawName(), "hkk+cundall+rolling");
+  sim.executeStage(0);
+  auto& st = sim.world().store;
+  sim.advanceSteps(50000);  // 0.5 s
+  const double expected = u0 - 5.0 / 7.0 * muRolling * g * 0.5;
+  EXPECT_NEAR(st.velocity[0].x() / expected, 1.0, 0.01);
+  EXPECT_NEAR(st.angularVelocity[0].y() * radius / st.velocity[0].x(), 1.0, 1e-3) << "it rolls, it does not slide";
+  sim.advanceSteps(150000);  // stopped at 1.43 s; 0.57 s at rest
+  EXPECT_LT(st.velocity[0].norm(), 1e-9);
+  EXPECT_LT(st.angularVelocity[0].norm() * radius, 1e-9);
+}
+
+TEST(RollingResistance, HoldsASphereOnAnInclineBelowTanThetaEqualsMuRolling) {
+  const double muRolling = 0.1;
+  for (const double tanTheta : {0.8 * muRolling, 1.2 * muRolling}) {
+    SCOPED_TRACE(tanTheta);
+    const double theta = std::atan(tanTheta);
+    parallel::Context context;
+    run::Simulation sim(rollingOnPlane(muRolling, theta * 180 / M_PI, 0.0), context, {.quiet = true});
+    sim.executeStage(0);
+    auto& st = sim.world().store;
+    // Downhill; the sphere still bounces a little along the normal on its lightly damped contact.
+    const Vec3 along(std::cos(theta), 0, -std::sin(theta));
+    sim.advanceSteps(10000);  // 0.1 s to take up the load
+    const double x1 = st.position[0].dot(along), v1 = st.velocity[0].dot(along);
+    sim.advanceSteps(10000);
+    const double x2 = st.position[0].dot(along), v2 = st.velocity[0].dot(along);
+    if (tanTheta < muRolling) {
+      EXPECT_LT(std::abs(x2 - x1), 1e-9) << "held: no creep downhill over 0.1 s";
+      EXPECT_LT(std::abs(v2), 1e-9);
+    } else {
+      const double a = (v2 - v1) / 0.1;
+      EXPECT_NEAR(a / (5.0 / 7.0 * g * (std::sin(theta) - muRolling * std::cos(theta))), 1.0, 0.01);
+    }
+  }
+}
+
 // Rounding in the slip can leave a spring exactly along the contact normal. Turning it into the tangent
 // plane must drop it (there is no tangential part to keep), not scale 0 by infinity.
 TEST(CundallSpring, ASpringAlongTheNormalIsDroppedNotBlownUp) {

@@ -29,6 +29,7 @@ struct PairList {
     Vec3 force, torqueA, torqueB;
   };
   std::vector<Action> action;
+  std::vector<double> rollingLimit;   // μr R* Fn of the pair this step; laws with rolling resistance only
   // Per particle, its pairs in partner-id order (the canonical summation order): pair << 1 | (is b).
   std::vector<std::uint32_t> start, entries;
   std::size_t size() const { return a.size(); }

@@ -17,6 +17,7 @@ namespace silodem::contact {
 struct ParamTable {
   int columns = 0;
   std::vector<PairParams> entries;
+  double timeStep = 0.0;  // s: the rolling torque is cut to what stops a spin within one step
   const PairParams& of(std::int32_t first, std::int32_t second) const {
     return entries[static_cast<std::size_t>(first) * columns + second];
   }
@@ -36,6 +37,7 @@ struct ForceReport {
 template <class Law>
 void computePairStiffness(const particles::ParticleStore& s, PairList& pairs, const ParamTable& table) {
   pairs.stiffness.resize(pairs.size());
+  if constexpr (Law::Rolling::active) pairs.rollingLimit.assign(pairs.size(), 0.0);
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     const std::uint32_t i = pairs.a[p], j = pairs.b[p];
     const double ri = s.radius[i], rj = s.radius[j];
@@ -68,6 +70,7 @@ void computePairForces(const particles::ParticleStore& s, PairList& pairs, const
           pairs.force[p].setZero();
         }
         if constexpr (Law::hasHistory) pairs.spring[p].setZero();  // the contact ended: drop its spring
+        if constexpr (Law::Rolling::active) pairs.rollingLimit[p] = 0.0;
         pairs.touching[p] = 0;
       }
       continue;
@@ -89,6 +92,7 @@ void computePairForces(const particles::ParticleStore& s, PairList& pairs, const
       const Vec3 ft = Tangential::force(params, n, slip, normalForce, springDt, pairs.spring[p]);
       const Vec3 arm = n.cross(ft);
       pairs.action[p] = {ft - normalForce * n, la * arm, lb * arm};
+      if constexpr (Law::Rolling::active) pairs.rollingLimit[p] = Law::Rolling::capacity(params, ri * rj / sumR, normalForce);
     } else {
       pairs.force[p] = -normalForce * n;
     }
@@ -129,9 +133,11 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
   for (std::size_t i = 0; i < count; ++i) {
     Vec3 f = Vec3::Zero();
     Vec3 torque = Vec3::Zero();
+    double rollingCapacity = 0.0;
     for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1]; ++k) {
       const std::uint32_t e = pairs.entries[k];
       const std::uint32_t p = e >> 1;
+      if constexpr (Law::Rolling::active) rollingCapacity += pairs.rollingLimit[p];
       if constexpr (Law::needsRotation) {
         const auto& action = pairs.action[p];
         if (e & 1u) {
@@ -191,6 +197,7 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
           const Vec3 ft = Tangential::force(params, n, slip, normalForce, springDt, walls.spring[c.slot]);
           fw += ft;
           torque += c.distance * n.cross(ft);
+          if constexpr (Law::Rolling::active) rollingCapacity += Law::Rolling::capacity(params, r, normalForce);
         }
         f += fw;
         for (int axis = 0; axis < 3; ++axis) wallForce[w][axis].add(-fw[axis]);
@@ -207,6 +214,8 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
       }
     }
     s.force[i] = f;
+    if constexpr (Law::Rolling::active)
+      torque += Law::Rolling::torque(s.angularVelocity[i], torque, rollingCapacity, wallTable.timeStep * s.inverseInertia[i]);
     if constexpr (Law::needsRotation) s.torque[i] = torque;
   }
 }

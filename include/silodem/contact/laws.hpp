@@ -17,6 +17,7 @@ struct PairParams {
   double tangentialStiffness = 0.0;  // kt [N/m]
   double tangentialDamping = 0.0;    // γt [kg/s]
   double friction = 0.0;             // μ
+  double rollingFriction = 0.0;      // μr, rolling resistance torque μr R* Fn
 };
 
 // Normal parts: the magnitude of the repulsive normal force, never attractive. `stiffness` is the pair's
@@ -102,10 +103,46 @@ struct CundallTangential {
   }
 };
 
-template <NormalPart N, TangentialPart T>
+// Rolling parts: a torque against the relative rotation of the two bodies.
+struct NoRolling {
+  static constexpr const char* name = "";
+  static constexpr bool active = false;
+};
+
+// Rolling resistance as static and kinetic friction on a particle's spin (the torque opposes the
+// particle's own spin, as EDEM's standard rolling friction does): each contact can resist with up to
+// μr R* Fn. If the capacity suffices, the particle's spin stops at the next half step (a sphere on a
+// slope with tan θ <= μr stays put, no rocking); otherwise the full capacity acts against the spin
+// (a rolling sphere slows at 5/7 μr g).
+struct SpinFrictionRolling {
+  static constexpr const char* name = "+rolling";
+  static constexpr bool active = true;
+  static double capacity(const PairParams& p, double reducedRadius, double normalForce) {
+    return p.rollingFriction * reducedRadius * normalForce;
+  }
+  // `spin` ω at the half step, `torque` the other torques, `spinPerTorque` dt / I.
+  static Vec3 torque(const Vec3& spin, const Vec3& torque, double capacity, double spinPerTorque) {
+    const Vec3 stopping = -(spin / spinPerTorque + torque);
+    const double needed2 = stopping.squaredNorm();
+    if (needed2 <= capacity * capacity) return stopping;
+    const Vec3 coming = spin + spinPerTorque * torque;  // the spin without resistance
+    const double coming2 = coming.squaredNorm();
+    if (!(coming2 > 0.0)) return Vec3::Zero();
+    return coming * (-capacity / std::sqrt(coming2));
+  }
+};
+
+template <class R>
+concept RollingPart = requires {
+  { R::active } -> std::convertible_to<bool>;
+};
+
+template <NormalPart N, TangentialPart T, RollingPart R = NoRolling>
 struct Law {
   using Normal = N;
   using Tangential = T;
+  using Rolling = R;
+  static_assert(!R::active || T::needsRotation, "rolling resistance needs a tangential law that turns the bodies");
   static constexpr bool hasHistory = T::hasHistory;
   static constexpr bool needsRotation = T::needsRotation;
 };

@@ -66,6 +66,7 @@ struct Contact {
   double tangentialStiffness = 0.0;  // kt [N/m]
   double tangentialDamping = 0.0;    // γt [kg/s]
   double friction = 0.0;             // Coulomb μ
+  double rollingFriction = 0.0;      // μr: rolling resistance torque μr R* Fn (needs cundall)
   SourceLocation where;
 };
 
