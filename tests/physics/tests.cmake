@@ -1,3 +1,7 @@
 silodem_test(test_physics LABEL physics MPI
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/impact_test.cpp ${CMAKE_CURRENT_LIST_DIR}/friction_test.cpp ${CMAKE_CURRENT_LIST_DIR}/conservation_test.cpp ${CMAKE_CURRENT_LIST_DIR}/settling_test.cpp
   DEPS silodem_run)
+# The hourglass effect: the discharge rate does not depend on the fill height (about a minute).
+add_test(NAME physics_discharge_rate_does_not_depend_on_fill_height
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/discharge_test.py $<TARGET_FILE:silodem>)
+set_tests_properties(physics_discharge_rate_does_not_depend_on_fill_height PROPERTIES LABELS physics TIMEOUT 900)
