@@ -199,6 +199,8 @@ TEST_F(Cli, RestartRefusesBadCheckpointsAndAcceptsAppendedStages) {
   const fs::path checkpoint = dir_ / "out/run.checkpoint.h5";
   ASSERT_TRUE(fs::exists(checkpoint)) << "a checkpoint at the end of the timeline";
   EXPECT_FALSE(fs::exists(dir_ / "out/run.checkpoint.h5.tmp")) << "the temporary file is renamed";
+  EXPECT_NE(slurp(dir_ / "out/run.xdmf").find("/snapshots/000000/position"), std::string::npos)
+      << "the XDMF file for ParaView lies beside the output";
   const std::string output = slurp(dir_ / "out/run.h5");
 
   fs::copy_file(checkpoint, dir_ / "half.h5");
