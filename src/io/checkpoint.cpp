@@ -39,15 +39,6 @@ hid_t fileType<std::uint64_t>() { return H5T_STD_U64LE; }
 template <>
 hid_t fileType<std::int32_t>() { return H5T_STD_I32LE; }
 
-Handle fileAccess() {
-  Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
-  H5Pset_fapl_mpio(access.get(), MPI_COMM_WORLD, MPI_INFO_NULL);
-  H5Pset_all_coll_metadata_ops(access.get(), true);
-  H5Pset_coll_metadata_write(access.get(), true);
-  H5Pset_fclose_degree(access.get(), H5F_CLOSE_SEMI);
-  return access;
-}
-
 int worldRank() {
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -82,7 +73,8 @@ struct CheckpointWriter::Impl {
     }
     MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD);
     if (!ok) throw std::runtime_error("checkpoint '" + path + "': cannot create its folder");
-    Handle access = fileAccess();
+    const Handle access = collectiveFileAccess();
+    check(access.get(), "creating the file access list");
     file = Handle(check(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()), "creating the file"),
                   H5Fclose);
     collective = Handle(check(H5Pcreate(H5P_DATASET_XFER), "creating the transfer list"), H5Pclose);
@@ -205,7 +197,7 @@ struct CheckpointReader::Impl {
     int exists = std::filesystem::exists(path) ? 1 : 0;
     MPI_Allreduce(MPI_IN_PLACE, &exists, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
     if (!exists) throw std::runtime_error("checkpoint '" + path + "': no such file");
-    Handle access = fileAccess();
+    const Handle access = collectiveFileAccess();
     const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, access.get());
     if (id < 0) fail("cannot be opened as HDF5");
     file = Handle(id, H5Fclose);

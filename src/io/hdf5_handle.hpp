@@ -1,6 +1,7 @@
 #pragma once
 // Internal to the io module: HDF5 ids that close themselves, and HDF5's own reason for a failure.
 #include <hdf5.h>
+#include <mpi.h>
 
 #include <algorithm>
 #include <string>
@@ -65,6 +66,18 @@ inline Handle makeStringType(std::size_t length) {
       H5Tset_strpad(type.get(), H5T_STR_NULLPAD) < 0 || H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0)
     return Handle();
   return type;
+}
+
+// A file access list for parallel HDF5 on all ranks (invalid when HDF5 refuses any setting).
+inline Handle collectiveFileAccess() {
+  Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  const bool ok = access.get() >= 0 && H5Pset_fapl_mpio(access.get(), MPI_COMM_WORLD, MPI_INFO_NULL) >= 0 &&
+                  // Metadata is read and written collectively too, not by whichever rank the cache picks.
+                  H5Pset_all_coll_metadata_ops(access.get(), true) >= 0 &&
+                  H5Pset_coll_metadata_write(access.get(), true) >= 0 &&
+                  // Closing the file fails if anything inside is still open: a leaked id cannot go unnoticed.
+                  H5Pset_fclose_degree(access.get(), H5F_CLOSE_SEMI) >= 0;
+  return ok ? std::move(access) : Handle();
 }
 
 }  // namespace silodem::io

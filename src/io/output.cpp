@@ -115,13 +115,8 @@ struct OutputFile::Impl {
 
     createParentFolders();
 
-    Handle access(check(H5Pcreate(H5P_FILE_ACCESS), "creating the file access list"), H5Pclose);
-    check(H5Pset_fapl_mpio(access.get(), MPI_COMM_WORLD, MPI_INFO_NULL), "selecting MPI-IO");
-    // Metadata is written collectively too, instead of by whichever rank the cache picks.
-    check(H5Pset_all_coll_metadata_ops(access.get(), true), "selecting collective metadata reads");
-    check(H5Pset_coll_metadata_write(access.get(), true), "selecting collective metadata writes");
-    // Closing the file fails if anything inside is still open, so a leaked id cannot go unnoticed.
-    check(H5Pset_fclose_degree(access.get(), H5F_CLOSE_SEMI), "setting the close degree");
+    const Handle access = collectiveFileAccess();
+    check(access.get(), "creating the file access list");
     file = Handle(check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()), "creating the file"),
                   H5Fclose);
 
@@ -147,11 +142,8 @@ struct OutputFile::Impl {
     if (!exists)
       throw std::runtime_error("output file '" + path + "': missing; a restart continues the run's output file, so "
                                "keep it next to the checkpoint");
-    Handle access(check(H5Pcreate(H5P_FILE_ACCESS), "creating the file access list"), H5Pclose);
-    check(H5Pset_fapl_mpio(access.get(), MPI_COMM_WORLD, MPI_INFO_NULL), "selecting MPI-IO");
-    check(H5Pset_all_coll_metadata_ops(access.get(), true), "selecting collective metadata reads");
-    check(H5Pset_coll_metadata_write(access.get(), true), "selecting collective metadata writes");
-    check(H5Pset_fclose_degree(access.get(), H5F_CLOSE_SEMI), "setting the close degree");
+    const Handle access = collectiveFileAccess();
+    check(access.get(), "creating the file access list");
     file = Handle(check(H5Fopen(path.c_str(), H5F_ACC_RDWR, access.get()), "opening the file to continue it"), H5Fclose);
     collective = Handle(check(H5Pcreate(H5P_DATASET_XFER), "creating the transfer list"), H5Pclose);
     check(H5Pset_dxpl_mpio(collective.get(), H5FD_MPIO_COLLECTIVE), "selecting collective transfers");

@@ -11,6 +11,8 @@
 namespace silodem::geometry {
 namespace {
 
+using silodem::testing::kFacet;
+
 using silodem::testing::binaryStl;
 using silodem::testing::stlDataFile;
 using silodem::testing::writeTempFile;
@@ -25,14 +27,6 @@ std::string errorOf(const std::string& bytes, const std::string& name = "part.st
   return "";
 }
 
-const std::string kFacet = R"(  facet normal 0 0 1
-    outer loop
-      vertex 0 0 0
-      vertex 1 0 0
-      vertex 0 1 0
-    endloop
-  endfacet
-)";
 
 TEST(StlRead, AsciiFile) {
   const auto t = readStl(stlDataFile("square_fan.stl"));

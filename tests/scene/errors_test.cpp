@@ -13,12 +13,7 @@ namespace {
 using testing::failsAt;
 using testing::kHead;
 
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
+using testing::replaced;
 
 // A valid wall (lines 12-15) for the head's material.
 const std::string kFloor = R"([[wall]]

@@ -11,15 +11,12 @@
 namespace silodem::scene {
 namespace {
 
+using silodem::testing::kFacet;
+
 using testing::failsAt;
 using testing::kHead;
 
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
+using testing::replaced;
 
 // Lines 12-18.
 const std::string kSilo = R"([silo]
@@ -92,14 +89,6 @@ std::string mesh(const std::string& file, const std::string& name = "funnel") {
   return kHead + "[[mesh]]\nname = \"" + name + "\"\nfile = \"" + file + "\"\nmaterial = \"glass\"\n";
 }
 
-const std::string kFacet = R"(  facet normal 0 0 1
-    outer loop
-      vertex 0 0 0
-      vertex 1 0 0
-      vertex 0 1 0
-    endloop
-  endfacet
-)";
 
 TEST(MeshErrors, MissingFile) {
   EXPECT_TRUE(failsAt(mesh("no/such/funnel.stl"), 14, 8,

@@ -27,18 +27,10 @@ Vec3 rightHandNormal(const Wall& w) {
   return (w.vertices[1] - w.vertices[0]).cross(w.vertices[2] - w.vertices[0]).normalized();
 }
 
-const std::string kFacetTemplate = R"(  facet normal NORMAL
-    outer loop
-      vertex 0 0 0
-      vertex 1 0 0
-      vertex 0 1 0
-    endloop
-  endfacet
-)";
 
 std::string facet(const std::string& normal, const std::string& vertices = "") {
-  std::string f = kFacetTemplate;
-  f.replace(f.find("NORMAL"), 6, normal);
+  std::string f = silodem::testing::kFacet;
+  f.replace(f.find("0 0 1"), 5, normal);
   if (!vertices.empty()) {
     const auto begin = f.find("      vertex"), end = f.find("    endloop");
     f.replace(begin, end - begin, vertices);

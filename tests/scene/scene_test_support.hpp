@@ -23,6 +23,14 @@ between = ["glass", "glass"]
 normal = "hertz"
 )";
 
+// `text` with the first `from` replaced by `to` (a failure when there is none).
+inline std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
 // Succeeds when parsing fails with what() = "scene.toml:LINE:COL: ..." containing `fragment`.
 inline ::testing::AssertionResult failsAt(const std::string& text, int line, int column, const std::string& fragment) {
   const std::string prefix = "scene.toml:" + std::to_string(line) + ":" + std::to_string(column) + ": ";

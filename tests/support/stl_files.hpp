@@ -12,6 +12,16 @@
 
 namespace silodem::testing {
 
+// One ASCII facet: the unit right triangle in the xy plane, normal +z.
+inline const std::string kFacet = R"(  facet normal 0 0 1
+    outer loop
+      vertex 0 0 0
+      vertex 1 0 0
+      vertex 0 1 0
+    endloop
+  endfacet
+)";
+
 inline std::string stlDataFile(const std::string& name) {
   return std::string(SILODEM_SOURCE_DIR) + "/tests/data/" + name;
 }
