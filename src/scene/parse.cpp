@@ -667,21 +667,12 @@ class SceneParser {
     requireInsideDomain(f.box, c.whereValue("random"), "the random box");
     f.count = box.integer("count");
     if (f.count <= 0) box.fail("count", "random.count must be > 0, got " + std::to_string(f.count));
-    const toml::node& radius = c.require("radius", "a number in m, or { min, max }");
-    if (const auto* range = radius.as_table()) {
-      const TableReader r(src_, *range, "radius", "radius.");
-      r.allowOnly({"min", "max"});
-      f.radiusMin = r.positive("min", "m");
-      f.radiusMax = r.positive("max", "m");
-      if (f.radiusMin > f.radiusMax)
-        r.fail("min", "radius.min = " + formatNumber(f.radiusMin, 6) + " m is larger than radius.max = " +
-                          formatNumber(f.radiusMax, 6) + " m");
-    } else {
-      if (!radius.is_number())
-        src_.fail(src_.at(radius), "radius must be a number (m) or a range { min, max }, got " +
-                                       detail::typeName(radius));
-      f.radiusMin = f.radiusMax = c.positive("radius", "m");
-    }
+    // The random fill draws its radius uniformly: the fixed and { min, max } forms of a source's radius.
+    if (const auto* range = c.find("radius"); range && range->as_table())
+      TableReader(src_, *range->as_table(), "radius", "radius.").allowOnly({"min", "max"});
+    const RadiusDistribution radius = parseRadiusDistribution(c);
+    f.radiusMin = radius.min;
+    f.radiusMax = radius.max;
     f.material = materialOf(c, "material");
     f.velocity = c.vec3("velocity", "m/s", Vec3::Zero());
     noteParticleMaterial(f.material, stageWhere, static_cast<double>(f.count));
