@@ -27,6 +27,8 @@ template <>
 hid_t nativeType<std::uint64_t>() { return H5T_NATIVE_UINT64; }
 template <>
 hid_t nativeType<std::int32_t>() { return H5T_NATIVE_INT32; }
+template <>
+hid_t nativeType<char>() { return H5T_NATIVE_CHAR; }
 
 template <class T>
 hid_t fileType();
@@ -38,6 +40,8 @@ template <>
 hid_t fileType<std::uint64_t>() { return H5T_STD_U64LE; }
 template <>
 hid_t fileType<std::int32_t>() { return H5T_STD_I32LE; }
+template <>
+hid_t fileType<char>() { return H5T_STD_I8LE; }
 
 int worldRank() {
   int rank = 0;
@@ -156,6 +160,9 @@ CheckpointWriter::~CheckpointWriter() {
 void CheckpointWriter::attribute(const std::string& name, std::int64_t value) { impl_->writeInteger(name, value); }
 void CheckpointWriter::attribute(const std::string& name, const std::string& value) { impl_->writeString(name, value); }
 void CheckpointWriter::global(const std::string& name, std::span<const double> values) { impl_->global(name, values); }
+void CheckpointWriter::text(const std::string& name, const std::string& value) {
+  impl_->global(name, std::span<const char>(value.data(), value.size()));
+}
 void CheckpointWriter::global(const std::string& name, std::span<const std::int64_t> values) { impl_->global(name, values); }
 void CheckpointWriter::rows(const std::string& name, std::span<const double> mine, int columns) { impl_->rows(name, mine, columns); }
 void CheckpointWriter::rows(const std::string& name, std::span<const std::int64_t> mine, int columns) { impl_->rows(name, mine, columns); }
@@ -280,6 +287,10 @@ std::vector<std::int64_t> CheckpointReader::integers(const std::string& name, st
 std::vector<std::uint64_t> CheckpointReader::unsignedIntegers(const std::string& name, std::uint64_t first,
                                                               std::uint64_t count) const {
   return impl_->read<std::uint64_t>(name, first, count);
+}
+std::string CheckpointReader::text(const std::string& name) const {
+  const std::vector<char> bytes = impl_->read<char>(name, 0, ~0ull);
+  return std::string(bytes.begin(), bytes.end());
 }
 std::vector<std::int32_t> CheckpointReader::smallIntegers(const std::string& name, std::uint64_t first,
                                                           std::uint64_t count) const {

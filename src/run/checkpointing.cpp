@@ -57,7 +57,7 @@ void Simulation::writeCheckpoint() {
   if (output_) output_->flush();
   const auto& st = world_.store;
   io::CheckpointWriter out(checkpointPath_);
-  out.attribute("scene_text", readText(scene_.path));
+  out.text("scene_text", readText(scene_.path));
   out.attribute("step", world_.step);
   out.attribute("next_id", static_cast<std::int64_t>(nextId_));
   out.attribute("stage", static_cast<std::int64_t>(currentStage_));
@@ -162,7 +162,7 @@ void Simulation::restore(const std::string& checkpointPath) {
                      "checkpoint '" + checkpointPath + "' does not belong to this scene: " + what +
                          "; restart with the scene file it was written for (stages may be appended at its end)");
   };
-  const std::string written = in.stringAttribute("scene_text");
+  const std::string written = in.text("scene_text");
   const std::string now = readText(scene_.path);
   if (now.compare(0, written.size(), written) != 0) mismatch("the scene file has changed since the checkpoint");
 

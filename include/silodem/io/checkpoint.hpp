@@ -22,6 +22,7 @@ class CheckpointWriter {
   void attribute(const std::string& name, const std::string& value);
   void global(const std::string& name, std::span<const double> values);
   void global(const std::string& name, std::span<const std::int64_t> values);
+  void text(const std::string& name, const std::string& value);  // any length (attributes stop at 64 KB)
   // Each rank's rows of `columns` values, concatenated in rank order. Collective.
   void rows(const std::string& name, std::span<const double> mine, int columns);
   void rows(const std::string& name, std::span<const std::int64_t> mine, int columns);
@@ -46,6 +47,7 @@ class CheckpointReader {
   std::int64_t integerAttribute(const std::string& name) const;
   std::string stringAttribute(const std::string& name) const;
   std::uint64_t rowCount(const std::string& name) const;
+  std::string text(const std::string& name) const;
   // Rows [first, first + count) (whole dataset by default), flattened.
   std::vector<double> doubles(const std::string& name, std::uint64_t first = 0, std::uint64_t count = ~0ull) const;
   std::vector<std::int64_t> integers(const std::string& name, std::uint64_t first = 0, std::uint64_t count = ~0ull) const;
