@@ -87,10 +87,14 @@ class LawStepper final : public Stepper {
     } else {
       contact::computePairForces<Law>(w.store, w.pairs, w.pairParams, springDt, report);
     }
-    contact::WallStressSums* stress = isStep && w.wallStress.bins > 0 ? &w.wallStress : nullptr;
-    contact::gatherForces<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.wallParams, springDt, w.wallForceSums, report,
-                               stress);
-    if (stress) ++stress->steps;
+    if (isStep && w.wallStress.bins > 0) {
+      contact::gatherForces<Law, true>(w.store, w.pairs, w.wallContacts, w.walls, w.wallParams, springDt,
+                                       w.wallForceSums, report, &w.wallStress);
+      ++w.wallStress.steps;
+    } else {
+      contact::gatherForces<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.wallParams, springDt, w.wallForceSums,
+                                 report);
+    }
     for (std::size_t k = 0; k < w.walls.size(); ++k)
       for (int axis = 0; axis < 3; ++axis) w.wallForce[k][axis] = w.wallForceSums[k][axis].value();
     w.contactCount = report.pairContacts + report.wallContacts;

@@ -48,8 +48,10 @@ void computePairStiffness(const particles::ParticleStore& s, PairList& pairs, co
 // Pass 1: each candidate pair's force on its lower-id particle (and torques), spring advanced by
 // springDt (0 re-evaluates forces without advancing the history, e.g. after a stage action); pairs
 // [first, last) only, so that interior pairs can go while the ghosts are on their way.
+// Flattened: the contact law and the vector algebra inline into the loop whatever the compiler's
+// per-file inlining budget, which the nine compositions in one file would otherwise exhaust.
 template <class Law>
-void computePairForces(const particles::ParticleStore& s, PairList& pairs, const ParamTable& table,
+[[gnu::flatten]] void computePairForces(const particles::ParticleStore& s, PairList& pairs, const ParamTable& table,
                        double springDt, ForceReport& report, std::size_t first = 0,
                        std::size_t last = static_cast<std::size_t>(-1)) {
   using Normal = typename Law::Normal;
@@ -113,9 +115,10 @@ void computePairForces(const particles::ParticleStore& s, PairList& pairs, const
 // order (the canonical order: the same bits whatever the traversal). A sphere touching an edge or
 // vertex that several walls share gets one contact: a contact is dropped when its point lies on another
 // touching wall that is nearer (or as near and earlier in the list). With `stress`, each wall contact's
-// force is also binned by height (a step of the wall-stress average).
-template <class Law>
-void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& walls,
+// force is also binned by height (a step of the wall-stress average); a separate instantiation, so
+// the loop without it stays as lean as before.
+template <class Law, bool sampleStress = false>
+[[gnu::flatten]] void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& walls,
                   const std::vector<geometry::Wall>& geometry, const ParamTable& wallTable, double springDt,
                   std::vector<std::array<ExactSum, 3>>& wallForce, ForceReport& report,
                   WallStressSums* stress = nullptr) {
@@ -201,7 +204,7 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
         }
         f += fw;
         for (int axis = 0; axis < 3; ++axis) wallForce[w][axis].add(-fw[axis]);
-        if (stress) stress->add(w, c.closest.point.z(), -fw);
+        if constexpr (sampleStress) stress->add(w, c.closest.point.z(), -fw);
         ++report.wallContacts;
         if (overlap > r) [[unlikely]] {
           const double ratio = overlap / r;

@@ -87,9 +87,13 @@ struct CundallTangential {
     Vec3 turned = spring - along * normal;
     if (along != 0.0) {
       const double x = along * along / length2;
-      // A spring along the normal (rounding in the slip can leave one) has no tangential part to keep.
-      const double turned2 = turned.squaredNorm();
-      turned *= x < 1e-8 ? 1.0 + 0.5 * x : turned2 > 0.0 ? std::sqrt(length2 / turned2) : 0.0;
+      if (x < 1e-8) {
+        turned *= 1.0 + 0.5 * x;
+      } else {
+        // A spring along the normal (rounding in the slip can leave one) has no tangential part to keep.
+        const double turned2 = turned.squaredNorm();
+        turned *= turned2 > 0.0 ? std::sqrt(length2 / turned2) : 0.0;
+      }
     }
     spring = turned + slip * springDt;
     Vec3 f = p.tangentialStiffness * spring + p.tangentialDamping * slip;

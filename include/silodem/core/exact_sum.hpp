@@ -27,10 +27,12 @@ class BasicExactSum {
     if (biased == 0 && m == 0) return;
     if (biased != 0) m |= std::uint64_t{1} << 52;                  // normal: the hidden bit
     int shift = (biased == 0 ? 1 : biased) - 1075 - lowestBit;  // bit position of m's lowest bit
-    if (shift < 0) {
-      if (shift <= -53) return;
-      m >>= -shift;  // below the range: dropped the same way whatever the order
-      shift = 0;
+    if constexpr (lowestBit > -1074) {  // a narrow sum: the lowest doubles fall below its range
+      if (shift < 0) {
+        if (shift <= -53) return;
+        m >>= -shift;  // below the range: dropped the same way whatever the order
+        shift = 0;
+      }
     }
     const bool negative = (bits >> 63) != 0;
     const int limb = shift / 32, offset = shift % 32;
