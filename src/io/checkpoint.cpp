@@ -57,10 +57,7 @@ struct CheckpointWriter::Impl {
   Handle file, collective;
   bool committed = false;
 
-  [[noreturn]] void fail(const std::string& what) const {
-    const std::string reason = hdf5Reason();
-    throw std::runtime_error("checkpoint '" + temporary + "': " + what + " failed" + (reason.empty() ? "" : ": " + reason));
-  }
+  [[noreturn]] void fail(const std::string& what) const { throwHdf5Failure("checkpoint '" + temporary + "'", what); }
   hid_t check(hid_t id, const std::string& what) const {
     if (id < 0) fail(what);
     return id;

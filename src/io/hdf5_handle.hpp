@@ -4,6 +4,7 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -66,6 +67,12 @@ inline Handle makeStringType(std::size_t length) {
       H5Tset_strpad(type.get(), H5T_STR_NULLPAD) < 0 || H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0)
     return Handle();
   return type;
+}
+
+// Throws "SUBJECT: WHAT failed: HDF5's reason".
+[[noreturn]] inline void throwHdf5Failure(const std::string& subject, const std::string& what) {
+  const std::string reason = hdf5Reason();
+  throw std::runtime_error(subject + ": " + what + " failed" + (reason.empty() ? "" : ": " + reason));
 }
 
 // A file access list for parallel HDF5 on all ranks (invalid when HDF5 refuses any setting).

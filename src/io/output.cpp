@@ -89,10 +89,7 @@ struct OutputFile::Impl {
   std::vector<SeriesColumn> columns;
   std::size_t stressBins = 0;
 
-  [[noreturn]] void fail(const std::string& what) const {
-    const std::string reason = hdf5Reason();
-    throw std::runtime_error("output file '" + path + "': " + what + " failed" + (reason.empty() ? "" : ": " + reason));
-  }
+  [[noreturn]] void fail(const std::string& what) const { throwHdf5Failure("output file '" + path + "'", what); }
   hid_t check(hid_t id, const std::string& what) const {
     if (id < 0) fail(what);
     return id;
