@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # usage: restart.sh SILODEM SCENE
 # A run stopped by a signal and restarted from its checkpoint must end with the same bits as an
-# uninterrupted run, also on another rank count. Two interruptions: SIGTERM to a 1-rank run while the
-# source pours (stage 2), restarted on 2 ranks; SIGUSR1 to mpirun's 2-rank run while the silo
-# discharges (stage 4), restarted on 3 ranks. The signal lands wherever the run is; the checkpoint
+# uninterrupted run, also on another rank count. Three interruptions: SIGTERM to a 1-rank run while
+# the source pours (stage 2), restarted on 2 ranks; SIGTERM to a 1-rank run while the silo discharges
+# (stage 4), restarted on 3 ranks; SIGUSR1 to mpirun's 2-rank run while it discharges, restarted on 1. The signal lands wherever the run is; the checkpoint
 # says where, and the delay is adjusted until it lands in the wanted stage.
 set -euo pipefail
 silodem=$1 scene=$2
@@ -74,4 +74,5 @@ interrupt() {
 }
 
 interrupt mid-pour TERM 1 2 2 pouring 0.08
-interrupt mid-discharge USR1 2 3 4 poured 0.75
+interrupt mid-discharge TERM 1 3 4 poured 0.75
+interrupt mid-discharge-mpirun USR1 2 1 4 poured 0.75
