@@ -17,3 +17,7 @@ set_tests_properties(mpi_more_ranks_than_blocks PROPERTIES LABELS mpi PROCESSORS
 add_test(NAME mpi_restart_is_bitwise_the_same
          COMMAND ${CMAKE_CURRENT_LIST_DIR}/restart.sh $<TARGET_FILE:silodem> restart.toml)
 set_tests_properties(mpi_restart_is_bitwise_the_same PROPERTIES LABELS mpi PROCESSORS 3 TIMEOUT 900)
+# A source pouring into a silo, wall stress by height, the outlet opened: the same bits on 1 and 3 ranks.
+add_test(NAME mpi_silo_pour_and_discharge_same_answer_3
+         COMMAND ${CMAKE_CURRENT_LIST_DIR}/run-and-compare.sh $<TARGET_FILE:silodem> restart.toml 3)
+set_tests_properties(mpi_silo_pour_and_discharge_same_answer_3 PROPERTIES LABELS mpi PROCESSORS 3 TIMEOUT 600)
