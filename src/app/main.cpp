@@ -39,6 +39,15 @@ int check(const silodem::scene::Scene& scene) {
   std::printf("scene            %s\n", scene.path.c_str());
   std::printf("particles        %lld (created by the timeline)\n", static_cast<long long>(particles));
   std::printf("walls            %zu\n", scene.walls.size());
+  for (const auto& group : scene.wallGroups)
+    std::printf("  group %-10s %zu walls (activate/deactivate by this name)\n", group.name.c_str(), group.walls.size());
+  for (const auto& stage : scene.stages)
+    if (const auto* source = std::get_if<scene::SourceAction>(&stage.action)) {
+      std::string limit = source->count > 0 ? std::to_string(source->count) + " particles" : "";
+      if (source->mass > 0) limit += (limit.empty() ? "" : " or ") + std::to_string(source->mass) + " kg";
+      std::printf("source           '%s': %.6g %s, up to %s\n", source->name.c_str(), source->rate,
+                  source->rateIsMass ? "kg/s" : "particles/s", limit.c_str());
+    }
   std::printf("impact speed     %.4g m/s (for the Hertz contact time)\n", estimate.characteristicSpeed);
   std::printf("contact time     %.4g s   dt = contact time / %.1f\n", estimate.contactTime, estimate.contactTime / dt);
   std::printf("Rayleigh step    %.4g s   dt = %.3f of it\n", estimate.rayleighStep, dt / estimate.rayleighStep);
