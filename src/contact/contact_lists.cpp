@@ -147,11 +147,14 @@ void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& 
   for (std::size_t i = 0; i < n; ++i) list.start[i + 1] += list.start[i];
 }
 
-SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pairs, const WallList& walls) {
+SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pairs, const WallList& walls,
+                         bool ownedOnly) {
   SavedSprings saved;
   for (std::size_t p = 0; p < pairs.spring.size(); ++p)
-    if (!pairs.spring[p].isZero(0.0)) saved.pairs.push_back({s.id[pairs.a[p]], s.id[pairs.b[p]], pairs.spring[p]});
-  for (std::size_t i = 0; i + 1 < walls.start.size(); ++i)
+    if (!pairs.spring[p].isZero(0.0) && (!ownedOnly || pairs.a[p] < s.owned))
+      saved.pairs.push_back({s.id[pairs.a[p]], s.id[pairs.b[p]], pairs.spring[p]});
+  const std::size_t particles = ownedOnly ? std::min(s.owned + 1, walls.start.size()) : walls.start.size();
+  for (std::size_t i = 0; i + 1 < particles; ++i)
     for (std::uint32_t k = walls.start[i]; k < walls.start[i + 1]; ++k)
       if (k < walls.spring.size() && !walls.spring[k].isZero(0.0))
         saved.walls.push_back({s.id[i], walls.wall[k], walls.spring[k]});

@@ -78,8 +78,8 @@ struct CheckpointWriter::Impl {
     check(access.get(), "creating the file access list");
     file = Handle(check(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()), "creating the file"),
                   H5Fclose);
-    collective = Handle(check(H5Pcreate(H5P_DATASET_XFER), "creating the transfer list"), H5Pclose);
-    check(H5Pset_dxpl_mpio(collective.get(), H5FD_MPIO_COLLECTIVE), "selecting collective transfers");
+    collective = collectiveTransfer();
+    check(collective.get(), "creating the collective transfer list");
     writeString("format", kFormat);
     writeInteger("format_version", kFormatVersion);
   }
@@ -113,20 +113,7 @@ struct CheckpointWriter::Impl {
                          what),
                    H5Dclose);
     if (total == 0 || width == 0) return;  // the same on every rank: nothing to transfer
-    Handle memorySpace;
-    static const T nothing{};
-    if (mine == 0) {
-      const hsize_t one = 1;
-      memorySpace = Handle(check(H5Screate_simple(1, &one, nullptr), what), H5Sclose);
-      check(H5Sselect_none(memorySpace.get()), what);
-      check(H5Sselect_none(fileSpace.get()), what);
-      data = &nothing;
-    } else {
-      const std::array<hsize_t, 2> start{offset, 0}, count{mine, width};
-      memorySpace = Handle(check(H5Screate_simple(2, count.data(), nullptr), what), H5Sclose);
-      check(H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), what);
-    }
-    check(H5Dwrite(dataset.get(), nativeType<T>(), memorySpace.get(), fileSpace.get(), collective.get(), data), what);
+    if (!writeRowSlab(dataset.get(), nativeType<T>(), data, offset, mine, collective.get())) fail(what);
   }
 
   template <class T>

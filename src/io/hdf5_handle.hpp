@@ -4,6 +4,7 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <array>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -85,6 +86,47 @@ inline Handle collectiveFileAccess() {
                   // Closing the file fails if anything inside is still open: a leaked id cannot go unnoticed.
                   H5Pset_fclose_degree(access.get(), H5F_CLOSE_SEMI) >= 0;
   return ok ? std::move(access) : Handle();
+}
+
+// A dataset transfer list for collective MPI-IO (invalid when HDF5 refuses).
+inline Handle collectiveTransfer() {
+  Handle transfer(H5Pcreate(H5P_DATASET_XFER), H5Pclose);
+  const bool ok = transfer.get() >= 0 && H5Pset_dxpl_mpio(transfer.get(), H5FD_MPIO_COLLECTIVE) >= 0;
+  return ok ? std::move(transfer) : Handle();
+}
+
+// Writes `rows` rows from `data` at row `offset` of `dataset` (of rank 1 to 3; each row the dataset's
+// whole extent in its other dimensions), with the transfer list `transfer`. Collective: a rank with
+// nothing to write selects none and still takes part. Returns false when HDF5 refuses a step.
+inline bool writeRowSlab(hid_t dataset, hid_t memoryType, const void* data, hsize_t offset, hsize_t rows,
+                         hid_t transfer) {
+  Handle fileSpace(H5Dget_space(dataset), H5Sclose);
+  const int rankCount = fileSpace.get() < 0 ? -1 : H5Sget_simple_extent_ndims(fileSpace.get());
+  if (rankCount < 1 || rankCount > 3) return false;
+  std::array<hsize_t, 3> dims{}, start{}, count{};
+  if (H5Sget_simple_extent_dims(fileSpace.get(), dims.data(), nullptr) < 0) return false;
+  start[0] = offset;
+  count[0] = rows;
+  hsize_t elements = rows;
+  for (int d = 1; d < rankCount; ++d) {
+    count[d] = dims[d];
+    elements *= dims[d];
+  }
+  Handle memorySpace;
+  static const double nothing = 0.0;  // HDF5 wants a buffer even for an empty selection
+  if (elements == 0) {
+    const hsize_t one = 1;
+    memorySpace = Handle(H5Screate_simple(1, &one, nullptr), H5Sclose);
+    if (memorySpace.get() < 0 || H5Sselect_none(memorySpace.get()) < 0 || H5Sselect_none(fileSpace.get()) < 0)
+      return false;
+    data = &nothing;
+  } else {
+    memorySpace = Handle(H5Screate_simple(rankCount, count.data(), nullptr), H5Sclose);
+    if (memorySpace.get() < 0 ||
+        H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr) < 0)
+      return false;
+  }
+  return H5Dwrite(dataset, memoryType, memorySpace.get(), fileSpace.get(), transfer, data) >= 0;
 }
 
 }  // namespace silodem::io

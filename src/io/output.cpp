@@ -117,8 +117,8 @@ struct OutputFile::Impl {
     file = Handle(check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()), "creating the file"),
                   H5Fclose);
 
-    collective = Handle(check(H5Pcreate(H5P_DATASET_XFER), "creating the transfer list"), H5Pclose);
-    check(H5Pset_dxpl_mpio(collective.get(), H5FD_MPIO_COLLECTIVE), "selecting collective transfers");
+    collective = collectiveTransfer();
+    check(collective.get(), "creating the collective transfer list");
 
     writeHeader(header);
     snapshots = Handle(check(H5Gcreate2(file.get(), "snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
@@ -142,8 +142,8 @@ struct OutputFile::Impl {
     const Handle access = collectiveFileAccess();
     check(access.get(), "creating the file access list");
     file = Handle(check(H5Fopen(path.c_str(), H5F_ACC_RDWR, access.get()), "opening the file to continue it"), H5Fclose);
-    collective = Handle(check(H5Pcreate(H5P_DATASET_XFER), "creating the transfer list"), H5Pclose);
-    check(H5Pset_dxpl_mpio(collective.get(), H5FD_MPIO_COLLECTIVE), "selecting collective transfers");
+    collective = collectiveTransfer();
+    check(collective.get(), "creating the collective transfer list");
     snapshots = Handle(check(H5Gopen2(file.get(), "snapshots", H5P_DEFAULT), "opening /snapshots"), H5Gclose);
     defineSeries(header);
     for (auto& c : columns) {
@@ -226,35 +226,10 @@ struct OutputFile::Impl {
                   H5Dclose);
   }
 
-  // Writes `rows` rows starting at row `offset` from `data`; the rest of each row is the dataset's full
-  // extent. Collective: a rank with nothing to write selects none and still takes part.
+  // Collective; see writeRowSlab.
   void writeRows(hid_t dataset, hid_t memoryType, const void* data, hsize_t offset, hsize_t rows,
                  const std::string& what) {
-    Handle fileSpace(check(H5Dget_space(dataset), what), H5Sclose);
-    const int rankCount = H5Sget_simple_extent_ndims(fileSpace.get());
-    if (rankCount < 1 || rankCount > 3) fail(what);
-    std::array<hsize_t, 3> dims{}, start{}, count{};
-    check(H5Sget_simple_extent_dims(fileSpace.get(), dims.data(), nullptr), what);
-    start[0] = offset;
-    count[0] = rows;
-    hsize_t elements = rows;
-    for (int d = 1; d < rankCount; ++d) {
-      count[d] = dims[d];
-      elements *= dims[d];
-    }
-    Handle memorySpace;
-    static const double nothing = 0.0;  // HDF5 wants a buffer even for an empty selection
-    if (elements == 0) {
-      const hsize_t one = 1;
-      memorySpace = Handle(check(H5Screate_simple(1, &one, nullptr), what), H5Sclose);
-      check(H5Sselect_none(memorySpace.get()), what);
-      check(H5Sselect_none(fileSpace.get()), what);
-      data = &nothing;
-    } else {
-      memorySpace = Handle(check(H5Screate_simple(rankCount, count.data(), nullptr), what), H5Sclose);
-      check(H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), what);
-    }
-    check(H5Dwrite(dataset, memoryType, memorySpace.get(), fileSpace.get(), collective.get(), data), what);
+    if (!writeRowSlab(dataset, memoryType, data, offset, rows, collective.get())) fail(what);
   }
 
   void writeAttribute(hid_t object, const char* name, hid_t fileType, hid_t memoryType, const void* value) {

@@ -36,21 +36,6 @@ double Context::max(double value) const {
   return result;
 }
 
-void Context::sumExact(std::span<ExactSum> sums) const {
-  if (sums.empty()) return;
-  for (auto& s : sums) s.normalise();
-  if (size_ > 1) {
-    std::vector<std::int64_t> limbs(sums.size() * ExactSum::limbs);
-    for (std::size_t k = 0; k < sums.size(); ++k)
-      std::copy(sums[k].raw().begin(), sums[k].raw().end(), limbs.begin() + k * ExactSum::limbs);
-    MPI_Allreduce(MPI_IN_PLACE, limbs.data(), static_cast<int>(limbs.size()), MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
-    for (std::size_t k = 0; k < sums.size(); ++k) {
-      std::copy(limbs.begin() + k * ExactSum::limbs, limbs.begin() + (k + 1) * ExactSum::limbs, sums[k].raw().begin());
-      sums[k].normalise();
-    }
-  }
-}
-
 void Context::sumInPlace(std::span<std::int64_t> values) const {
   if (size_ > 1 && !values.empty())
     MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);

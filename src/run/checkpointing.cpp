@@ -2,8 +2,6 @@
 // any rank count. Written at chunk boundaries, which fall on the same steps in both runs.
 #include <csignal>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 
 #include "silodem/io/checkpoint.hpp"
 #include "silodem/run/simulation.hpp"
@@ -15,13 +13,6 @@ namespace {
 volatile std::sig_atomic_t stopSignal = 0;
 
 extern "C" void onStopSignal(int signal) { stopSignal = signal; }
-
-std::string readText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 constexpr std::size_t particleChunk = 65536;
 constexpr std::size_t pourFields = 10;  // integers per source in "pours"
@@ -57,7 +48,7 @@ void Simulation::writeCheckpoint() {
   if (output_) output_->flush();
   const auto& st = world_.store;
   io::CheckpointWriter out(checkpointPath_);
-  out.text("scene_text", readText(scene_.path));
+  out.text("scene_text", scene_.text);
   out.attribute("step", world_.step);
   out.attribute("next_id", static_cast<std::int64_t>(nextId_));
   out.attribute("stage", static_cast<std::int64_t>(currentStage_));
@@ -78,7 +69,6 @@ void Simulation::writeCheckpoint() {
   out.global("removed_count", std::span<const std::int64_t>(&removed, 1));
   ExactSum removedMass = world_.removedMass;
   context_.sumExact({&removedMass, 1});
-  removedMass.normalise();
   out.global("removed_mass_limbs", std::span<const std::int64_t>(removedMass.raw()));
   std::vector<double> decision;
   if (world_.decidedAhead) decision.assign(world_.decidedAhead->begin(), world_.decidedAhead->end());
@@ -106,12 +96,10 @@ void Simulation::writeCheckpoint() {
   }
   out.global("stress_window", window);
   out.global("stress_window_steps", windowSteps);
+  std::vector<ForceSum> current = world_.wallStress.sums;
+  context_.sumExact(current);
   std::vector<std::int64_t> limbs;
-  for (auto& sum : world_.wallStress.sums) {
-    sum.normalise();
-    limbs.insert(limbs.end(), sum.raw().begin(), sum.raw().end());
-  }
-  context_.sumInPlace(limbs);
+  for (auto& sum : current) limbs.insert(limbs.end(), sum.raw().begin(), sum.raw().end());
   out.global("stress_current_limbs", limbs);
   out.attribute("stress_current_steps", world_.wallStress.steps);
 
@@ -129,23 +117,19 @@ void Simulation::writeCheckpoint() {
     out.rows("torque", n ? vectors(st.torque) : std::span<const double>(), 3);
   }
 
-  // Springs: each pair once, from the rank that owns its lower-id particle.
+  // Springs: each once, from the rank that owns its lower-id particle.
   std::vector<std::uint64_t> pairIds, wallIds;
   std::vector<double> pairSprings, wallSprings;
   if (world_.hasHistory) {
-    const auto& pairs = world_.pairs;
-    for (std::size_t p = 0; p < pairs.size(); ++p)
-      if (pairs.a[p] < n && !pairs.spring[p].isZero(0.0)) {
-        pairIds.insert(pairIds.end(), {st.id[pairs.a[p]], st.id[pairs.b[p]]});
-        pairSprings.insert(pairSprings.end(), pairs.spring[p].data(), pairs.spring[p].data() + 3);
-      }
-    const auto& walls = world_.wallContacts;
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::uint32_t k = walls.start[i]; k < walls.start[i + 1]; ++k)
-        if (!walls.spring[k].isZero(0.0)) {
-          wallIds.insert(wallIds.end(), {st.id[i], walls.wall[k]});
-          wallSprings.insert(wallSprings.end(), walls.spring[k].data(), walls.spring[k].data() + 3);
-        }
+    const auto springs = contact::saveSprings(st, world_.pairs, world_.wallContacts, true);
+    for (const auto& p : springs.pairs) {
+      pairIds.insert(pairIds.end(), {p.a, p.b});
+      pairSprings.insert(pairSprings.end(), p.spring.data(), p.spring.data() + 3);
+    }
+    for (const auto& w : springs.walls) {
+      wallIds.insert(wallIds.end(), {w.particle, w.wall});
+      wallSprings.insert(wallSprings.end(), w.spring.data(), w.spring.data() + 3);
+    }
   }
   out.rows("pair_spring_ids", pairIds, 2);
   out.rows("pair_springs", pairSprings, 3);
@@ -163,8 +147,7 @@ void Simulation::restore(const std::string& checkpointPath) {
                          "; restart with the scene file it was written for (stages may be appended at its end)");
   };
   const std::string written = in.text("scene_text");
-  const std::string now = readText(scene_.path);
-  if (now.compare(0, written.size(), written) != 0) mismatch("the scene file has changed since the checkpoint");
+  if (scene_.text.compare(0, written.size(), written) != 0) mismatch("the scene file has changed since the checkpoint");
 
   world_.beginChange();
   world_.store = particles::ParticleStore{};

@@ -95,8 +95,6 @@ class LawStepper final : public Stepper {
       contact::gatherForces<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.wallParams, springDt, w.wallForceSums,
                                  report);
     }
-    for (std::size_t k = 0; k < w.walls.size(); ++k)
-      for (int axis = 0; axis < 3; ++axis) w.wallForce[k][axis] = w.wallForceSums[k][axis].value();
     w.contactCount = report.pairContacts + report.wallContacts;
     w.pairContactCount = report.pairContacts;
     w.forcesStale = false;

@@ -6,44 +6,47 @@
 
 namespace silodem::run {
 
-std::int64_t placeWithoutOverlap(const World& world, const parallel::Context& context, const scene::Box& box,
-                                 double largestNewRadius, std::int64_t attempts,
-                                 const std::function<Candidate(std::int64_t)>& draw,
-                                 const std::function<bool(const Candidate&)>& take) {
+Placement::Placement(const World& world, const parallel::Context& context, const scene::Box& box,
+                     double largestNewRadius)
+    : world_(world), context_(context) {
   const double rmax = std::max(largestNewRadius, world.largestRadius);
-  geometry::CellGrid grid(box.min, box.max, 2.0 * rmax);
+  grid_ = geometry::CellGrid(box.min, box.max, 2.0 * rmax);
+  existing_.resize(grid_.cellCount());
+  acceptedCells_.resize(grid_.cellCount());
   const auto& st = world.store;
-  std::vector<std::vector<std::uint32_t>> existing(grid.cellCount());
   for (std::uint32_t i = 0; i < st.owned; ++i) {
     // Only particles that can reach into the box matter.
     const Vec3& x = st.position[i];
     if (((x.array() < box.min.array() - 2.0 * rmax) || (x.array() > box.max.array() + 2.0 * rmax)).any()) continue;
-    existing[grid.cellOf(x)].push_back(i);
+    existing_[grid_.cellOf(x)].push_back(i);
   }
-  std::vector<Candidate> accepted;
-  std::vector<std::vector<std::uint32_t>> acceptedCells(grid.cellCount());
-  auto overlapsIn = [&](const Candidate& c, const std::vector<std::vector<std::uint32_t>>& cells, auto position,
-                        auto radius) {
-    const auto centre = grid.cellCoordinates(c.x);
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const std::array<int, 3> cell{centre[0] + dx, centre[1] + dy, centre[2] + dz};
-          if (cell[0] < 0 || cell[1] < 0 || cell[2] < 0 || cell[0] >= grid.dims()[0] || cell[1] >= grid.dims()[1] ||
-              cell[2] >= grid.dims()[2])
-            continue;
-          for (std::uint32_t k : cells[grid.cellIndex(cell)]) {
-            const double reach = c.r + radius(k);
-            if ((position(k) - c.x).squaredNorm() < reach * reach) return true;
-          }
+}
+
+template <class Position, class Radius>
+bool Placement::overlapsIn(const Candidate& c, const Cells& cells, Position position, Radius radius) const {
+  const auto centre = grid_.cellCoordinates(c.x);
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const std::array<int, 3> cell{centre[0] + dx, centre[1] + dy, centre[2] + dz};
+        if (cell[0] < 0 || cell[1] < 0 || cell[2] < 0 || cell[0] >= grid_.dims()[0] || cell[1] >= grid_.dims()[1] ||
+            cell[2] >= grid_.dims()[2])
+          continue;
+        for (std::uint32_t k : cells[grid_.cellIndex(cell)]) {
+          const double reach = c.r + radius(k);
+          if ((position(k) - c.x).squaredNorm() < reach * reach) return true;
         }
-    return false;
-  };
+      }
+  return false;
+}
+
+void Placement::place(std::int64_t attempts, const std::function<Candidate(std::int64_t)>& draw,
+                      const std::function<bool(const Candidate&)>& take) {
+  const auto& st = world_.store;
   const std::int64_t batch = 4096;
   std::vector<Candidate> candidates;
   std::vector<std::int64_t> blocked;
   bool wanted = true;
-  std::int64_t examined = 0;
   for (std::int64_t first = 0; first < attempts && wanted; first += batch) {
     const std::int64_t count = std::min(batch, attempts - first);
     candidates.clear();
@@ -51,29 +54,27 @@ std::int64_t placeWithoutOverlap(const World& world, const parallel::Context& co
     for (std::int64_t k = 0; k < count; ++k) {
       const Candidate c = draw(first + k);
       candidates.push_back(c);
-      bool hit = overlapsIn(c, existing, [&](std::uint32_t i) { return st.position[i]; },
+      bool hit = overlapsIn(c, existing_, [&](std::uint32_t i) { return st.position[i]; },
                             [&](std::uint32_t i) { return st.radius[i]; });
-      for (const auto& wall : world.walls)
+      for (const auto& wall : world_.walls)
         if (!hit && wall.active()) {
           const auto closest = wall.closestPoint(c.x);
           hit = closest.signedHeight > 0.0 && (closest.point - c.x).squaredNorm() < c.r * c.r;
         }
       blocked[static_cast<std::size_t>(k)] = hit ? 1 : 0;
     }
-    context.sumInPlace(blocked);
+    context_.sumInPlace(blocked);
     for (std::int64_t k = 0; k < count && wanted; ++k) {
-      ++examined;
       const Candidate& c = candidates[static_cast<std::size_t>(k)];
       if (blocked[static_cast<std::size_t>(k)] ||
-          overlapsIn(c, acceptedCells, [&](std::uint32_t i) { return accepted[i].x; },
-                     [&](std::uint32_t i) { return accepted[i].r; }))
+          overlapsIn(c, acceptedCells_, [&](std::uint32_t i) { return accepted_[i].x; },
+                     [&](std::uint32_t i) { return accepted_[i].r; }))
         continue;
-      acceptedCells[grid.cellOf(c.x)].push_back(static_cast<std::uint32_t>(accepted.size()));
-      accepted.push_back(c);
+      acceptedCells_[grid_.cellOf(c.x)].push_back(static_cast<std::uint32_t>(accepted_.size()));
+      accepted_.push_back(c);
       wanted = take(c);
     }
   }
-  return examined;
 }
 
 double drawRadius(const scene::RadiusDistribution& d, const std::function<double(std::uint64_t)>& uniform) {

@@ -17,14 +17,34 @@ struct Candidate {
   std::int64_t tag = 0;  // the caller's: which particle this is a try for
 };
 
-// Examines candidates draw(0), draw(1), ... (centres inside `box`) in order and accepts those that
-// overlap no particle on any rank, no active wall and no candidate accepted before; `take` gets each
-// accepted one and returns whether more are wanted. Every rank examines the same candidates and gets
-// the same answers (one reduction per batch). Returns how many candidates were examined.
-std::int64_t placeWithoutOverlap(const World& world, const parallel::Context& context, const scene::Box& box,
-                                 double largestNewRadius, std::int64_t attempts,
-                                 const std::function<Candidate(std::int64_t)>& draw,
-                                 const std::function<bool(const Candidate&)>& take);
+// New particles placed in `box` without overlap, the same on any rank count. This rank's particles that
+// can reach into the box are binned once; place() may then be called several times (rounds of tries),
+// and every candidate accepted so far, in any call, stays in the way of the later ones.
+class Placement {
+ public:
+  Placement(const World& world, const parallel::Context& context, const scene::Box& box, double largestNewRadius);
+
+  // Examines candidates draw(0) .. draw(attempts − 1) in order and accepts those that overlap no
+  // particle on any rank, no active wall and no candidate accepted before; `take` gets each accepted
+  // one and returns whether more are wanted. Every rank examines the same candidates and gets the same
+  // answers (one reduction per batch).
+  void place(std::int64_t attempts, const std::function<Candidate(std::int64_t)>& draw,
+             const std::function<bool(const Candidate&)>& take);
+  // In the order accepted.
+  const std::vector<Candidate>& accepted() const { return accepted_; }
+
+ private:
+  using Cells = std::vector<std::vector<std::uint32_t>>;
+  template <class Position, class Radius>
+  bool overlapsIn(const Candidate& c, const Cells& cells, Position position, Radius radius) const;
+
+  const World& world_;
+  const parallel::Context& context_;
+  geometry::CellGrid grid_;
+  Cells existing_;          // this rank's particles by cell
+  std::vector<Candidate> accepted_;
+  Cells acceptedCells_;
+};
 
 // A radius from the distribution; `uniform(k)` is the k-th uniform draw in [0, 1) for this particle.
 double drawRadius(const scene::RadiusDistribution& d, const std::function<double(std::uint64_t)>& uniform);

@@ -102,7 +102,6 @@ Simulation::Simulation(const scene::Scene& scene, const parallel::Context& conte
     w.walls.emplace_back(wall.vertices, wall.material, wall.active);
     w.wallNames.push_back(wall.name);
   }
-  w.wallForce.assign(w.walls.size(), Vec3::Zero());
   w.wallForceSums.resize(w.walls.size());
   seriesInterval_ = stepsFor(scene_.output.seriesEvery, w.dt);
   checkpointInterval_ = stepsFor(scene_.output.checkpointEvery, w.dt);
@@ -186,14 +185,14 @@ void Simulation::create(const scene::CreateAction& action, std::size_t stageInde
   world_.forcesStale = true;
 }
 
-// Candidates come from the counter-based generator; placeWithoutOverlap accepts the same ones on any
-// rank count, so the particles and their ids do not depend on it.
+// Candidates come from the counter-based generator; Placement accepts the same ones on any rank count,
+// so the particles and their ids do not depend on it.
 void Simulation::createRandom(const scene::RandomFill& fill, std::size_t stageIndex) {
   const std::uint64_t seed = scene_.simulation.seed;
   const std::int64_t maxAttempts = 200 * fill.count + 10000;
-  std::vector<Candidate> accepted;
-  placeWithoutOverlap(
-      world_, context_, fill.box, fill.radiusMax, maxAttempts,
+  Placement placement(world_, context_, fill.box, fill.radiusMax);
+  placement.place(
+      maxAttempts,
       [&](std::int64_t k) {
         const std::uint64_t index = (static_cast<std::uint64_t>(stageIndex) << 40) | static_cast<std::uint64_t>(k);
         auto u = [&](std::uint64_t draw) { return randomUniform(seed, RandomPurpose::RandomFill, index, draw); };
@@ -202,10 +201,8 @@ void Simulation::createRandom(const scene::RandomFill& fill, std::size_t stageIn
         for (int axis = 0; axis < 3; ++axis) c.x[axis] = fill.box.min[axis] + (fill.box.max[axis] - fill.box.min[axis]) * u(axis);
         return c;
       },
-      [&](const Candidate& c) {
-        accepted.push_back(c);
-        return static_cast<std::int64_t>(accepted.size()) < fill.count;
-      });
+      [&](const Candidate&) { return static_cast<std::int64_t>(placement.accepted().size()) < fill.count; });
+  const auto& accepted = placement.accepted();
   if (static_cast<std::int64_t>(accepted.size()) < fill.count)
     throw InputError(scene_.stages[stageIndex].where,
                      "random fill placed only " + std::to_string(accepted.size()) + " of " + std::to_string(fill.count) +
@@ -272,11 +269,11 @@ void Simulation::pourDue() {
     }
     if (!pour.pending.empty()) {
       world_.beginChange();
-      std::vector<Candidate> placed;
+      Placement placement(world_, context_, source.region, source.radius.max);
       for (int round = 0; round < roundsPerInsertion && !pour.pending.empty(); ++round, ++pour.rounds) {
         std::vector<char> taken(pour.pending.size(), 0);
-        placeWithoutOverlap(
-            world_, context_, source.region, source.radius.max, static_cast<std::int64_t>(pour.pending.size()),
+        placement.place(
+            static_cast<std::int64_t>(pour.pending.size()),
             [&](std::int64_t k) {
               const std::int64_t serial = pour.pending[static_cast<std::size_t>(k)];
               Candidate c;
@@ -291,7 +288,6 @@ void Simulation::pourDue() {
               return c;
             },
             [&](const Candidate& c) {
-              placed.push_back(c);
               taken[static_cast<std::size_t>(c.tag)] = 1;
               ++pour.inserted;
               pour.insertedMass += massOf(c.r);
@@ -301,10 +297,8 @@ void Simulation::pourDue() {
         for (std::size_t k = 0; k < pour.pending.size(); ++k)
           if (!taken[k]) waiting.push_back(pour.pending[k]);
         pour.pending = std::move(waiting);
-        // Placed this round: stay in the way of the next round's tries.
-        for (const auto& c : placed) addParticle(c.x, source.velocity, Vec3::Zero(), c.r, source.material);
-        placed.clear();
       }
+      for (const auto& c : placement.accepted()) addParticle(c.x, source.velocity, Vec3::Zero(), c.r, source.material);
       world_.needsRebuild = true;
       world_.forcesStale = true;
       if (!pour.pending.empty() && !pour.warnedBehind && context_.isRoot()) {
@@ -425,24 +419,10 @@ void Simulation::setUpWallStress() {
 // The sums since the last row, over all ranks, join the window; the row gets the window's means.
 void Simulation::wallStressRow(io::SeriesRow& row) {
   auto& sums = world_.wallStress;
-  std::vector<std::int64_t> limbs;
-  limbs.reserve(sums.sums.size() * ForceSum::limbs + 1);
-  for (auto& sum : sums.sums) {
-    sum.normalise();
-    limbs.insert(limbs.end(), sum.raw().begin(), sum.raw().end());
-  }
-  limbs.push_back(sums.steps);
-  context_.sumInPlace(limbs);
+  context_.sumExact(sums.sums);
   StressPart part;
-  part.steps = limbs.back();
-  part.sums.resize(sums.sums.size());
-  for (std::size_t k = 0; k < sums.sums.size(); ++k) {
-    ForceSum total;
-    std::copy_n(limbs.begin() + static_cast<std::ptrdiff_t>(k * ForceSum::limbs), ForceSum::limbs, total.raw().begin());
-    part.sums[k] = total.value();
-  }
-  // Every rank's step count is the same; the reduction summed it once per rank.
-  part.steps /= context_.size();
+  part.steps = sums.steps;  // the same on every rank
+  for (auto& sum : sums.sums) part.sums.push_back(sum.value());
   sums.clear();
   stressWindow_.push_back(std::move(part));
   while (static_cast<std::int64_t>(stressWindow_.size()) > stressWindowRows_) stressWindow_.erase(stressWindow_.begin());

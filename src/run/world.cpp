@@ -38,7 +38,7 @@ void World::noteRemoved(const std::vector<std::uint32_t>& keep) {
       ++next;
       continue;
     }
-    removedMass.add(1.0 / store.inverseMass[i]);
+    removedMass.add(store.mass(i));
   }
 }
 
@@ -159,6 +159,12 @@ void World::rebuild(bool restoring) {
   const double communication = std::chrono::duration<double>(communicationEnd - communicationBegin).count();
   times.communication += communication;
   times.neighbour += std::chrono::duration<double>(Clock::now() - begin).count() - communication;
+}
+
+std::vector<Vec3> World::wallForces() const {
+  std::vector<Vec3> forces;
+  for (auto sums : wallForceSums) forces.emplace_back(sums[0].value(), sums[1].value(), sums[2].value());
+  return forces;
 }
 
 ExactSum World::kineticEnergySum() const {

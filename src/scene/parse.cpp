@@ -751,7 +751,9 @@ Scene parseSceneText(const std::string& text, const std::string& path) {
     SourceLocation where{path, static_cast<int>(e.source().begin.line), static_cast<int>(e.source().begin.column)};
     throw InputError(where, "TOML syntax error: " + std::string(e.description()));
   }
-  return SceneParser(root, path).parse();
+  Scene scene = SceneParser(root, path).parse();
+  scene.text = text;
+  return scene;
 }
 
 Scene parseSceneFile(const std::string& path) {

@@ -134,7 +134,7 @@ TEST(WallContacts, SharedFeaturesGiveOneContactCornersTwo) {
   sim.executeStage(0);
   sim.advanceSteps(0);
   EXPECT_EQ(sim.world().contactCount, 3);
-  const auto& wf = sim.world().wallForce;
+  const auto wf = sim.world().wallForces();
   EXPECT_GT(wf[0].norm() + wf[1].norm(), 0.0);
   EXPECT_TRUE(wf[0].isZero(0.0) || wf[1].isZero(0.0)) << "the ridge contact must count once";
   EXPECT_GT(wf[2].norm(), 0.0);
@@ -189,7 +189,7 @@ TEST(Timeline, SwitchingAWallOffEndsItsContactsAndLeaversAreCounted) {
   sim.executeStage(1);
   sim.advanceSteps(1);
   EXPECT_EQ(w.contactCount, 0);
-  EXPECT_TRUE(w.wallForce[0].isZero(0.0));
+  EXPECT_TRUE(w.wallForces()[0].isZero(0.0));
   EXPECT_TRUE(w.wallContacts.spring.empty()) << "no spring survives the wall";
   // Falling from z = 0 to below -0.05 takes about 0.1 s.
   sim.advanceSteps(15000);

@@ -16,11 +16,12 @@ from the last snapshot; mu_w from /contacts. p_J uses the measured rho_b. z0 = (
   the runs, over plot-janssen's bins (wholly deeper than 2 d below the surface: the top layer is
   left out). Every one of those bins, down to the floor, must lie within 10 % of the curve. (The
   floor's constraint lowers the pressure in the bin at the floor, to 0.89-0.98 of the curve in single
-  packings; 0.99 in the mean of seeds 7 and 8.)
+  packings.)
 Why two packings: in a silo 10 beads wide the pressure of a 4 cm bin scatters by about 5 % from one
 packing to the next (force chains frozen into the sliding bed). Of six single runs, one had a bin 11 %
-off the curve (the others 5-9 %); the mean of two stayed within 8 % in every pair tried (3 % for
-seeds 7 and 8), and each run's saturated pressure within 7 % of p_J.
+off the curve (the others 5-9 %); the mean of two stayed within 8 % in every pair tried (6.9 % for
+seeds 7 and 8 in the current build: the figures move with the compiler's rounding, as the packings
+are chaotic), and each run's saturated pressure within 7 % of p_J.
 
 usage: janssen_test.py SILODEM
 """

@@ -75,7 +75,7 @@ TEST(MeshContact, OneContactWhereTrianglesMeet) {
     const double weight = w.store.mass(0) * 9.81;
     Vec3 load = Vec3::Zero();
     int carrying = 0;
-    for (const auto& f : w.wallForce) {
+    for (const auto& f : w.wallForces()) {
       load += f;
       carrying += f != Vec3::Zero();
     }

@@ -35,7 +35,7 @@ TEST(SiloFill, ShortVersionSettlesOnItsWallsThenDischarges) {
     peak = std::max(peak, w.kineticEnergy());
     if (n >= fillSteps - windowSteps) {
       double vertical = 0;
-      for (const auto& f : w.wallForce) vertical += f.z();
+      for (const auto& f : w.wallForces()) vertical += f.z();
       wallLoad += vertical / windowSteps;
     }
   }

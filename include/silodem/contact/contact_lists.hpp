@@ -62,7 +62,10 @@ struct SavedSprings {
   std::vector<WallSpring> walls;
 };
 void sortSprings(SavedSprings& saved);  // by ids, as restoreSprings expects
-SavedSprings saveSprings(const particles::ParticleStore& store, const PairList& pairs, const WallList& walls);
+// With `ownedOnly`, each spring once over all ranks: pairs whose lower-id particle is owned here, and the
+// owned particles' wall contacts.
+SavedSprings saveSprings(const particles::ParticleStore& store, const PairList& pairs, const WallList& walls,
+                         bool ownedOnly = false);
 void restoreSprings(const particles::ParticleStore& store, const SavedSprings& saved, PairList& pairs,
                     WallList& walls);
 

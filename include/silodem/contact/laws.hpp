@@ -107,7 +107,7 @@ struct CundallTangential {
   }
 };
 
-// Rolling parts: a torque against the relative rotation of the two bodies.
+// Rolling parts: a torque against the spin of a particle.
 struct NoRolling {
   static constexpr const char* name = "";
   static constexpr bool active = false;

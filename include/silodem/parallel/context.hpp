@@ -1,5 +1,6 @@
 #pragma once
 // The one door to MPI for the rest of silodem: rank, size and the few reductions a run needs.
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -30,13 +31,29 @@ class Context {
   std::int64_t sum(std::int64_t value) const;
   double max(double value) const;
   // Exact sums across ranks: the result does not depend on the rank count or order.
-  void sumExact(std::span<ExactSum> sums) const;
+  void sumExact(std::span<ExactSum> sums) const { sumLimbs(sums); }
+  void sumExact(std::span<ForceSum> sums) const { sumLimbs(sums); }
   void sumInPlace(std::span<std::int64_t> values) const;
   bool broadcastFromRoot(bool value) const;
   // When some rank has a message, every rank gets the one of the lowest such rank.
   std::optional<std::string> firstMessage(const std::optional<std::string>& mine) const;
 
  private:
+  // The limbs of normalised sums add without carry trouble across ranks; normalised again after.
+  template <class Sum>
+  void sumLimbs(std::span<Sum> sums) const {
+    for (auto& s : sums) s.normalise();
+    if (size_ == 1 || sums.empty()) return;
+    std::vector<std::int64_t> limbs(sums.size() * Sum::limbs);
+    for (std::size_t k = 0; k < sums.size(); ++k)
+      std::copy(sums[k].raw().begin(), sums[k].raw().end(), limbs.begin() + k * Sum::limbs);
+    sumInPlace(limbs);
+    for (std::size_t k = 0; k < sums.size(); ++k) {
+      std::copy(limbs.begin() + k * Sum::limbs, limbs.begin() + (k + 1) * Sum::limbs, sums[k].raw().begin());
+      sums[k].normalise();
+    }
+  }
+
   int rank_ = 0;
   int size_ = 1;
 };

@@ -46,9 +46,8 @@ struct World {
   bool hasHistory = false;
 
   // N, on each wall by this rank's particles at the last force evaluation: exact sums (the same bits in
-  // any order), and their values.
+  // any order); wallForces() gives their values.
   std::vector<std::array<ExactSum, 3>> wallForceSums;
-  std::vector<Vec3> wallForce;
   contact::WallStressSums wallStress;  // only when the scene asks for wall stress
   std::int64_t contactCount = 0;   // pair + wall contacts at the last force evaluation (this rank's)
   std::int64_t pairContactCount = 0;
@@ -101,6 +100,7 @@ struct World {
     }
     return removed;
   }
+  std::vector<Vec3> wallForces() const;  // the values of wallForceSums, N
   ExactSum kineticEnergySum() const;  // translational + rotational, this rank's particles
   double kineticEnergy() const { return kineticEnergySum().value(); }
   std::string describeFastParticle(std::uint32_t i, double step) const;

@@ -163,6 +163,7 @@ struct Stage {
 
 struct Scene {
   std::string path;
+  std::string text;                  // the file as parsed (a checkpoint keeps it, to recognise the scene)
   Simulation simulation;
   Output output;
   std::vector<Material> materials;
