@@ -1,16 +1,24 @@
-// silodem command line: run, check.
+// silodem command line: run, check, render.
+#include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <exception>
 #include <string>
 #include <vector>
 
 #include "silodem/core/error.hpp"
+#include "silodem/io/render_snapshot.hpp"
+#include "silodem/render/render.hpp"
 #include "silodem/parallel/context.hpp"
 #include "silodem/run/simulation.hpp"
 #include "silodem/scene/lattice.hpp"
 #include "silodem/scene/parse.hpp"
 #include "silodem/scene/timestep.hpp"
+#include "silodem/scene/view_options.hpp"
 
 namespace {
 
@@ -22,8 +30,21 @@ void usage() {
   std::fprintf(stderr,
                "usage: silodem run SCENE.toml [--quiet] [--timings] [--restart CHECKPOINT]\n"
                "       silodem check SCENE.toml\n"
+               "       silodem render OUT.h5 [--snapshot K | --time T] [view options] -o PICTURE.png [--timings]\n"
                "  run     runs the scene's timeline and writes its output file\n"
                "  check   validates the scene and prints particle count, time-step estimates and memory\n"
+               "  render  draws a snapshot of an output file (default the last) into a PNG, on any rank count;\n"
+               "          view options (as in a scene's render stage, '-' for '_'):\n");
+  for (const auto& option : silodem::scene::viewOptions()) {
+    const std::string name(option.name);
+    std::string spelled = "--";
+    for (char c : name) spelled += c == '_' ? '-' : c;
+    if (option.flag)
+      std::fprintf(stderr, "            %s / --no-%s\n", spelled.c_str(), spelled.substr(2).c_str());
+    else
+      std::fprintf(stderr, "            %-17s %s\n", spelled.c_str(), std::string(option.accepts).c_str());
+  }
+  std::fprintf(stderr,
                "  --quiet    no progress lines\n"
                "  --timings  a line of cost per particle-step after each run stage\n"
                "  --restart  continue the run from a checkpoint (on any rank count), bit for bit\n"
@@ -65,6 +86,96 @@ int check(const silodem::scene::Scene& scene) {
   return 0;
 }
 
+double seconds(std::chrono::steady_clock::time_point from) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - from).count();
+}
+
+// silodem render OUT.h5 [--snapshot K | --time T] [view options] -o PICTURE.png [--timings]
+int renderCommand(const std::vector<std::string>& args, const silodem::parallel::Context& context) {
+  using namespace silodem;
+  const auto begin = std::chrono::steady_clock::now();
+  const std::string& file = args[1];
+  io::SnapshotChoice choice;
+  render::ViewOptions view;
+  std::string picture;
+  bool timings = false, quiet = false;
+  auto fail = [](const std::string& message) { throw InputError({}, message); };
+  auto number = [&](const std::string& option, const std::string& text) {
+    char* end = nullptr;
+    const double value = std::strtod(text.c_str(), &end);
+    if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(value))
+      fail(option + " must be a number, got \"" + text + "\"");
+    return value;
+  };
+  for (std::size_t k = 2; k < args.size(); ++k) {
+    const std::string& arg = args[k];
+    auto value = [&]() -> const std::string& {
+      if (k + 1 >= args.size()) fail(arg + " needs a value");
+      return args[++k];
+    };
+    if (arg == "-o" || arg == "--output") {
+      picture = value();
+    } else if (arg == "--snapshot") {
+      const std::string& text = value();
+      const double k = number(arg, text);
+      if (k != std::floor(k)) fail("--snapshot must be a whole number (0 the first, -1 the last), got \"" + text + "\"");
+      choice.index = static_cast<std::int64_t>(k);
+    } else if (arg == "--time") {
+      choice.time = number(arg, value());
+    } else if (arg == "--timings") {
+      timings = true;
+    } else if (arg == "--quiet") {
+      quiet = true;
+    } else if (arg.rfind("--", 0) == 0) {
+      std::string name;
+      for (char c : arg.substr(2)) name += c == '-' ? '_' : c;
+      bool known = false, isFlag = false, negated = false;
+      for (const auto& option : scene::viewOptions()) {
+        known = known || name == option.name;
+        if (!option.flag) continue;
+        if (name == option.name) isFlag = true;
+        if (name == "no_" + std::string(option.name)) known = isFlag = negated = true;
+      }
+      if (!known || isFlag)  // an unknown name gets its error (with the nearest known name) from the table
+        scene::applyViewOption(view, negated ? name.substr(3) : name, negated ? "false" : "true", {}, arg);
+      else
+        scene::applyViewOption(view, name, value(), {}, arg);
+    } else {
+      fail("unexpected argument '" + arg + "' (options start with --; the picture is -o PICTURE.png)");
+    }
+  }
+  if (choice.index && choice.time) fail("give --snapshot or --time, not both");
+  if (picture.empty()) fail("no picture file: give -o PICTURE.png");
+  const auto read = std::chrono::steady_clock::now();
+  const io::RenderSnapshot snapshot = io::readRenderSnapshot(file, choice, view, context);
+  const double readSeconds = context.max(seconds(read));
+  render::RenderTimes times;
+  const render::Image image = render::render(view, snapshot.frame, context, &times);
+  const auto write = std::chrono::steady_clock::now();
+  std::optional<std::string> failure;
+  if (context.isRoot()) try {
+      const auto folder = std::filesystem::path(picture).parent_path();
+      if (!folder.empty()) std::filesystem::create_directories(folder);
+      render::writePng(picture, image);
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+  if (const auto message = context.firstMessage(failure)) throw InputError({}, *message);
+  const double pngSeconds = seconds(write);
+  const double draw = context.max(times.draw), composite = context.max(times.composite);
+  const double total = context.max(seconds(begin));
+  if (context.isRoot() && !quiet)
+    std::printf("silodem: snapshot %d of %s (t = %.6g s, %llu particles) drawn into %s (%dx%d) in %.3f s\n",
+                snapshot.index, file.c_str(), snapshot.time, static_cast<unsigned long long>(snapshot.particles),
+                picture.c_str(), image.width, image.height, total);
+  if (context.isRoot() && timings)
+    std::printf("render_timing ranks=%d particles=%llu seconds=%.4f read=%.4f draw=%.4f composite=%.4f legend=%.4f "
+                "png=%.4f composite_share=%.3f\n",
+                context.size(), static_cast<unsigned long long>(snapshot.particles), total, readSeconds, draw,
+                composite, times.finish, pngSeconds, total > 0 ? composite / total : 0.0);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -72,10 +183,19 @@ int main(int argc, char** argv) {
   parallel::Environment mpi(&argc, &argv);
   parallel::Context context;
   std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.size() < 2 || (args[0] != "run" && args[0] != "check")) {
+  if (args.size() < 2 || (args[0] != "run" && args[0] != "check" && args[0] != "render")) {
     if (context.isRoot()) usage();
     return exitInputError;
   }
+  if (args[0] == "render") try {
+      return renderCommand(args, context);
+    } catch (const InputError& e) {
+      if (context.isRoot()) std::fprintf(stderr, "%s%s\n", e.where().file.empty() ? "silodem render: " : "", e.what());
+      return exitInputError;
+    } catch (const std::exception& e) {
+      if (context.isRoot()) std::fprintf(stderr, "silodem render: %s\n", e.what());
+      return 1;
+    }
   run::RunOptions options;
   std::string restartFrom;
   for (std::size_t k = 2; k < args.size(); ++k) {

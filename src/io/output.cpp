@@ -414,6 +414,18 @@ struct OutputFile::Impl {
     }
     write("radius", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, false, rows.radius.data());
     write("material", H5T_STD_I32LE, H5T_NATIVE_INT32, false, rows.material.data());
+    const std::vector<std::int32_t> owner(n, rows.rank);
+    write("rank", H5T_STD_I32LE, H5T_NATIVE_INT32, false, owner.data());
+    if (rows.contacts) {
+      if (rows.contactCount.size() != n)
+        throw std::runtime_error("output file '" + path + "': snapshot at step " + std::to_string(rows.step) +
+                                 " has a contact count span of the wrong length");
+      write("contact_count", H5T_STD_I32LE, H5T_NATIVE_INT32, false, rows.contactCount.data());
+      writeContacts(group.get(), *rows.contacts, where);
+    }
+    if (rows.domains) writeDomains(group.get(), *rows.domains, where);
+    writeGathered(group.get(), "wall_active", H5T_STD_I32LE, H5T_NATIVE_INT32, {}, rows.wallActive.data(),
+                  rank == 0 ? rows.wallActive.size() : 0, where);
     group.reset();
     ++snapshotCount;
     xdmfSnapshots.push_back({where, rows.time, static_cast<std::uint64_t>(total)});
@@ -422,6 +434,68 @@ struct OutputFile::Impl {
     writePendingSeries();
     check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flushing " + where);
     writeXdmfFile();
+  }
+
+  // Rows from every rank, each rank's after the lower ranks': `rowShape` is a row's extent (empty: a
+  // scalar per row). Collective.
+  void writeGathered(hid_t parent, const char* name, hid_t fileType, hid_t memoryType, std::vector<hsize_t> rowShape,
+                     const void* data, std::uint64_t rows, const std::string& where) {
+    std::uint64_t total = 0, offset = 0;
+    MPI_Allreduce(&rows, &total, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+    MPI_Exscan(&rows, &offset, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+    if (rank == 0) offset = 0;
+    std::vector<hsize_t> dims{total}, chunk{std::clamp<hsize_t>(total, 1, snapshotChunkRows)};
+    dims.insert(dims.end(), rowShape.begin(), rowShape.end());
+    chunk.insert(chunk.end(), rowShape.begin(), rowShape.end());
+    Handle handle = createDataset(parent, name, fileType, dims, dims, chunk);
+    writeRows(handle.get(), memoryType, data, offset, rows, "writing " + where + "/" + name);
+  }
+
+  void writeContacts(hid_t snapshot, const SnapshotContacts& c, const std::string& snapshotPath) {
+    const std::string where = snapshotPath + "/contacts";
+    Handle group(check(H5Gcreate2(snapshot, "contacts", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "creating " + where),
+                 H5Gclose);
+    const hid_t g = group.get();
+    const std::uint64_t pairs = c.pairId.size(), walls = c.wallParticleId.size();
+    writeGathered(g, "pair_id", H5T_STD_U64LE, H5T_NATIVE_UINT64, {2}, c.pairId.data(), pairs, where);
+    writeGathered(g, "pair_position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {2, 3}, c.pairPosition.data(), pairs, where);
+    writeGathered(g, "pair_radius", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {2}, c.pairRadius.data(), pairs, where);
+    writeGathered(g, "pair_normal_force", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, c.pairNormalForce.data(), pairs, where);
+    writeGathered(g, "wall_particle_id", H5T_STD_U64LE, H5T_NATIVE_UINT64, {}, c.wallParticleId.data(), walls, where);
+    writeGathered(g, "wall", H5T_STD_I32LE, H5T_NATIVE_INT32, {}, c.wall.data(), walls, where);
+    writeGathered(g, "wall_centre", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {3}, c.wallCentre.data(), walls, where);
+    writeGathered(g, "wall_radius", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, c.wallRadius.data(), walls, where);
+    writeGathered(g, "wall_point", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {3}, c.wallPoint.data(), walls, where);
+    writeGathered(g, "wall_normal_force", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, c.wallNormalForce.data(), walls, where);
+  }
+
+  void writeDomains(hid_t snapshot, const SnapshotDomains& d, const std::string& snapshotPath) {
+    const std::string where = snapshotPath + "/domains";
+    Handle group(check(H5Gcreate2(snapshot, "domains", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "creating " + where),
+                 H5Gclose);
+    const hid_t g = group.get();
+    writeVectorAttribute(g, "cell_origin", d.cellOrigin.data());
+    writeVectorAttribute(g, "cell_edge", d.cellEdge.data());
+    {
+      const hsize_t three = 3;
+      Handle space(check(H5Screate_simple(1, &three, nullptr), "writing cell_dims"), H5Sclose);
+      Handle attribute(check(H5Acreate2(g, "cell_dims", H5T_STD_I32LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                             "writing cell_dims"), H5Aclose);
+      check(H5Awrite(attribute.get(), H5T_NATIVE_INT32, d.cellDims.data()), "writing cell_dims");
+    }
+    const std::uint64_t blocks = d.rank.size();
+    writeGathered(g, "min", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {3}, d.min.data(), blocks, where);
+    writeGathered(g, "max", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {3}, d.max.data(), blocks, where);
+    writeGathered(g, "rank", H5T_STD_I32LE, H5T_NATIVE_INT32, {}, d.rank.data(), blocks, where);
+  }
+
+  void writeVectorAttribute(hid_t object, const char* name, const double* xyz) {
+    const std::string what = std::string("writing attribute ") + name;
+    const hsize_t three = 3;
+    Handle space(check(H5Screate_simple(1, &three, nullptr), what), H5Sclose);
+    Handle attribute(check(H5Acreate2(object, name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), what),
+                     H5Aclose);
+    check(H5Awrite(attribute.get(), H5T_NATIVE_DOUBLE, xyz), what);
   }
 
   void appendSeries(const SeriesRow& row) {

@@ -36,6 +36,24 @@ double Context::max(double value) const {
   return result;
 }
 
+void Context::maxInPlace(std::span<double> values) const {
+  if (size_ > 1 && !values.empty())
+    MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+}
+
+void Context::minToRoot(std::span<std::uint64_t> values) const {
+  if (size_ == 1 || values.empty()) return;
+  // In slices: MPI counts are int, and slices keep the reduction's buffers small.
+  constexpr std::size_t slice = std::size_t{1} << 20;
+  for (std::size_t begin = 0; begin < values.size(); begin += slice) {
+    const int count = static_cast<int>(std::min(slice, values.size() - begin));
+    if (rank_ == 0)
+      MPI_Reduce(MPI_IN_PLACE, values.data() + begin, count, MPI_UINT64_T, MPI_MIN, 0, MPI_COMM_WORLD);
+    else
+      MPI_Reduce(values.data() + begin, nullptr, count, MPI_UINT64_T, MPI_MIN, 0, MPI_COMM_WORLD);
+  }
+}
+
 void Context::sumInPlace(std::span<std::int64_t> values) const {
   if (size_ > 1 && !values.empty())
     MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);

@@ -71,6 +71,10 @@ class LawStepper final : public Stepper {
     w.reportTrouble();
   }
 
+  void recordContacts(const World& w, contact::ContactRecords& out) const override {
+    contact::recordContacts<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.wallParams, out);
+  }
+
  private:
   // The force passes. With `overlapHalo` the ghosts' new states are sent for while the interior pairs
   // (two owned particles) are computed, and the pairs with a ghost follow once they have arrived. A

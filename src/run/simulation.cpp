@@ -111,6 +111,7 @@ Simulation::Simulation(const scene::Scene& scene, const parallel::Context& conte
     checkpointPath_ = std::filesystem::path(scene_.output.file).replace_extension(".checkpoint.h5").string();
   catchStopSignals();
   snapshotInterval_ = stepsFor(scene_.output.snapshotEvery, w.dt);
+  renderInterval_ = stepsFor(scene_.output.renderEvery, w.dt);
   for (const auto& stage : scene_.stages)
     if (const auto* r = std::get_if<scene::RunAction>(&stage.action)) plannedSteps_ += stepsFor(r->duration, w.dt);
   // The skin is set once from the largest radius the scene creates, so the cell grid keeps its shape.
@@ -330,6 +331,12 @@ void Simulation::executeStage(std::size_t index) {
           runFor(action, index);
         } else if constexpr (std::is_same_v<A, scene::SourceAction>) {
           startSource(action, index);
+        } else if constexpr (std::is_same_v<A, scene::RenderAction>) {
+          try {
+            renderPicture(action.view, action.file);
+          } catch (const InputError& e) {
+            throw InputError(stage.where, std::string("render stage at t = ") + std::to_string(world_.time()) + " s: " + e.what());
+          }
         }
       },
       stage.action);
@@ -347,7 +354,8 @@ void Simulation::sampleIfDue(bool atEnd) {
   const bool series = lastSeriesStep_ != step && (lastSeriesStep_ < 0 || atEnd || (seriesInterval_ > 0 && step % seriesInterval_ == 0));
   const bool snapshot =
       lastSnapshotStep_ != step && (lastSnapshotStep_ < 0 || atEnd || (snapshotInterval_ > 0 && step % snapshotInterval_ == 0));
-  if (!series && !snapshot) return;
+  const bool picture = renderInterval_ > 0 && lastRenderStep_ != step && step % renderInterval_ == 0;
+  if (!series && !snapshot && !picture) return;
   refreshForces();
   if (series) {
     io::SeriesRow row;
@@ -387,8 +395,33 @@ void Simulation::sampleIfDue(bool atEnd) {
     if (s.rotates) rows.angularVelocity = {s.angularVelocity.data(), n};
     rows.radius = {s.radius.data(), n};
     rows.material = {s.material.data(), n};
+    rows.rank = context_.rank();
+    contact::ContactRecords records;
+    io::SnapshotContacts contacts;
+    if (scene_.output.contacts) {
+      stepper_->recordContacts(world_, records);
+      contacts = snapshotContacts(records);
+      rows.contactCount = records.count;
+      rows.contacts = &contacts;
+    }
+    const io::SnapshotDomains domains = snapshotDomains();
+    rows.domains = &domains;
+    std::vector<std::int32_t> wallActive;
+    for (const auto& wall : world_.walls) wallActive.push_back(wall.active() ? 1 : 0);
+    rows.wallActive = wallActive;
     output_->writeSnapshot(rows);
     lastSnapshotStep_ = step;
+  }
+  if (picture) {
+    char number[16];
+    std::snprintf(number, sizeof number, "_%06lld.png", static_cast<long long>(step / renderInterval_));
+    try {
+      renderPicture(scene_.output.renderView, scene_.output.renderFile + number);
+    } catch (const InputError& e) {
+      throw InputError(scene_.output.where, std::string("[output.render] at t = ") + std::to_string(world_.time()) +
+                                                " s: " + e.what());
+    }
+    lastRenderStep_ = step;
   }
 }
 
@@ -535,7 +568,7 @@ void Simulation::runFor(const scene::RunAction& run, std::size_t stageIndex) {
     // Chunks end at multiples of chunkSteps and at the sampling, pouring and checkpoint steps: the
     // same boundaries in an uninterrupted run and in one restarted from a checkpoint.
     std::int64_t chunk = std::min<std::int64_t>(target - world_.step, chunkSteps - world_.step % chunkSteps);
-    for (std::int64_t interval : {seriesInterval_, snapshotInterval_, checkpointInterval_})
+    for (std::int64_t interval : {seriesInterval_, snapshotInterval_, checkpointInterval_, renderInterval_})
       if (interval > 0) chunk = std::min(chunk, interval - world_.step % interval);
     for (const Pour& pour : pours_)
       if (!pour.done) chunk = std::min(chunk, pour.nextStep - world_.step);

@@ -1,4 +1,5 @@
 #include "silodem/scene/parse.hpp"
+#include "silodem/scene/view_options.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -174,7 +175,8 @@ class SceneParser {
   }
 
   void parseOutput(const TableReader& t) {
-    t.allowOnly({"file", "snapshot_every", "series_every", "checkpoint_every", "checkpoint_file", "wall_stress"});
+    t.allowOnly({"file", "snapshot_every", "series_every", "checkpoint_every", "checkpoint_file", "wall_stress",
+                 "contacts", "render_every", "render"});
     Output& o = scene_.output;
     o.where = t.where();
     o.file = t.string("file");
@@ -187,6 +189,59 @@ class SceneParser {
     if (o.checkpointFile == o.file)
       t.fail("checkpoint_file", "checkpoint_file must differ from file (\"" + o.file + "\")");
     if (t.has("wall_stress")) wallStressTable_ = &t.subTable("wall_stress", "[output.wall_stress]", "wall_stress.").table();
+    o.contacts = t.boolean("contacts", false);
+    o.renderEvery = t.nonNegative("render_every", "s", 0.0);
+    const std::string stem = o.file.size() > 3 && o.file.ends_with(".h5") ? o.file.substr(0, o.file.size() - 3) : o.file;
+    o.renderFile = stem + "_frame";
+    if (t.has("render")) {
+      const TableReader r = t.subTable("render", "[output.render]", "render.");
+      o.renderFile = readView(r, o.renderView, false).value_or(o.renderFile);
+      if (o.renderEvery == 0.0) t.fail("render", "[output.render] needs [output] render_every > 0 (s between pictures)");
+    } else if (o.renderEvery > 0.0) {
+      t.fail("render_every", "render_every needs an [output.render] table (the view: camera, color, ...; {} for the defaults)");
+    }
+  }
+
+  // View options of a render stage or [output.render], and its `file` (required for a stage).
+  std::optional<std::string> readView(const TableReader& r, render::ViewOptions& view, bool fileRequired) const {
+    std::optional<std::string> file;
+    for (const auto& [key, node] : r.table()) {
+      const std::string name(key.str());
+      if (name == "file") {
+        file = r.string("file");
+        if (file->empty()) r.fail("file", r.label("file") + " must not be empty");
+        continue;
+      }
+      applyViewOption(view, name, viewText(node), src_.at(node), r.label(name));
+    }
+    if (fileRequired && !file) r.missing("file", "the PNG file to write");
+    return file;
+  }
+
+  // A view option's TOML value as the text the command line would give.
+  static std::string viewText(const toml::node& node) {
+    auto number = [](const toml::node& n) -> std::string {
+      if (const auto i = n.value_exact<std::int64_t>()) return std::to_string(*i);
+      if (const auto d = n.value_exact<double>()) return formatNumber(*d, 17);
+      if (const auto b = n.value_exact<bool>()) return *b ? "true" : "false";
+      if (const auto s = n.value_exact<std::string>()) return *s;
+      return "?";
+    };
+    if (const auto* array = node.as_array()) {
+      std::string text;
+      for (const auto& item : *array) {
+        if (!text.empty()) text += ',';
+        text += number(item);
+      }
+      return text;
+    }
+    if (const auto* table = node.as_table()) {  // clip = { min = [...], max = [...] }
+      const toml::node* min = table->get("min");
+      const toml::node* max = table->get("max");
+      if (!min || !max || table->size() != 2) return "{...}";
+      return viewText(*min) + "," + viewText(*max);
+    }
+    return number(node);
   }
 
   // After the walls: the profile walls are named.
@@ -359,8 +414,9 @@ class SceneParser {
   // --- stages ------------------------------------------------------------------------------------
 
   void parseStage(const TableReader& t) {
-    static const std::vector<std::string_view> actions = {"create", "source", "remove", "activate", "deactivate", "run"};
-    t.allowOnly({"create", "source", "remove", "activate", "deactivate", "run"});
+    static const std::vector<std::string_view> actions = {"create", "source", "remove", "activate", "deactivate", "run",
+                                                          "render"};
+    t.allowOnly({"create", "source", "remove", "activate", "deactivate", "run", "render"});
     std::vector<std::string_view> present;
     for (auto a : actions)
       if (t.has(a)) present.push_back(a);
@@ -368,7 +424,7 @@ class SceneParser {
               [&](std::string_view a, std::string_view b) { return before(t.whereKey(a), t.whereKey(b)); });
     if (present.empty())
       src_.fail(t.where(),
-                "[[stage]] has no action; give exactly one of create, source, remove, activate, deactivate, run");
+                "[[stage]] has no action; give exactly one of create, source, remove, activate, deactivate, run, render");
     if (present.size() > 1)
       src_.fail(t.whereKey(present[1]), "[[stage]] has two actions, '" + std::string(present[0]) + "' and '" +
                                             std::string(present[1]) +
@@ -388,6 +444,10 @@ class SceneParser {
       stage.action = parseSwitch(t, action);
     } else if (action == "source") {
       stage.action = parseSource(t.subTable("source", "source", ""), stage.where);
+    } else if (action == "render") {
+      RenderAction render;
+      render.file = *readView(t.subTable("render", "render", "render."), render.view, true);
+      stage.action = std::move(render);
     } else {
       stage.action = parseRun(t);
     }

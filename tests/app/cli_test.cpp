@@ -228,3 +228,57 @@ TEST_F(Cli, RestartRefusesBadCheckpointsAndAcceptsAppendedStages) {
   const auto longer = silodem("run scene.toml --quiet --restart out/run.checkpoint.h5", dir_);
   EXPECT_EQ(longer.exitCode, 0) << longer.err;
 }
+
+namespace {
+
+// `silodem render` on the two-sphere run: spheres of radius 5 mm at x = 0 and x = 0.02 m.
+class CliRender : public Cli {
+ protected:
+  void SetUp() override {
+    Cli::SetUp();
+    write("scene.toml", header + goodStages);
+    ASSERT_EQ(silodem("run scene.toml --quiet", dir_).exitCode, 0);
+  }
+};
+
+TEST_F(CliRender, DrawsAPictureFromTheFile) {
+  const auto r = silodem("render out/run.h5 --snapshot -1 --size 64x48 --color radius -o pictures/a.png", dir_);
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "pictures/a.png")) << "the picture's folder is created";
+  EXPECT_NE(r.out.find("2 particles"), std::string::npos) << r.out;
+  const auto byTime = silodem("render out/run.h5 --time 0 --size 64x48 -o b.png", dir_);
+  EXPECT_EQ(byTime.exitCode, 0) << byTime.err;
+  EXPECT_NE(byTime.out.find("snapshot 0"), std::string::npos) << byTime.out;
+}
+
+// Bad view options: exit 2, a message naming the option, what was wrong and what is allowed, no picture.
+TEST_F(CliRender, BadViewOptionsSayWhatIsWrong) {
+  struct Case {
+    std::string args, fragment;
+  };
+  const Case cases[] = {
+      {"--color velocity", "--color must be \"speed\", \"radius\", \"material\", \"id\", \"rank\", \"contacts\" or \"grey\""},
+      {"--colour speed", "unknown view option '--colour' (did you mean 'color'?)"},
+      {"--clip 0,0,0,0.1,0.1,0", "--clip is an empty box"},
+      {"--clip 0.05,0.05,0.05,0.06,0.06,0.06", "nothing to draw"},
+      {"--snapshot 0 --projection perspective --position 0.001,0,0 --target 0.02,0,0",
+       "the camera at (0.001, 0, 0) is inside the particle at (0, 0, 0) of radius 0.005"},
+      {"--snapshot 7", "--snapshot 7 is not in the file: it has snapshots 0 to 1"},
+      {"--forces", "has no contacts, which --forces draws: set [output] contacts = true"},
+      {"--size 10x10", "--size must be width and height in pixels, 16 to 16384 each"},
+  };
+  for (const auto& c : cases) {
+    const auto r = silodem("render out/run.h5 " + c.args + " -o bad.png", dir_);
+    EXPECT_EQ(r.exitCode, 2) << c.args;
+    EXPECT_NE(r.err.find(c.fragment), std::string::npos) << c.args << "\n  got: " << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "bad.png")) << c.args;
+  }
+  const auto missing = silodem("render nowhere.h5 -o bad.png", dir_);
+  EXPECT_EQ(missing.exitCode, 2);
+  EXPECT_NE(missing.err.find("nowhere.h5: no such file"), std::string::npos) << missing.err;
+  const auto noPicture = silodem("render out/run.h5 --color speed", dir_);
+  EXPECT_EQ(noPicture.exitCode, 2);
+  EXPECT_NE(noPicture.err.find("give -o PICTURE.png"), std::string::npos) << noPicture.err;
+}
+
+}  // namespace

@@ -162,7 +162,16 @@ struct Rows {
     }
   }
   SnapshotRows at(double time, std::int64_t step) const {
-    return {time, step, id, position, velocity, angularVelocity, radius, material};
+    SnapshotRows rows;
+    rows.time = time;
+    rows.step = step;
+    rows.id = id;
+    rows.position = position;
+    rows.velocity = velocity;
+    rows.angularVelocity = angularVelocity;
+    rows.radius = radius;
+    rows.material = material;
+    return rows;
   }
 };
 

@@ -21,3 +21,7 @@ set_tests_properties(mpi_restart_is_bitwise_the_same PROPERTIES LABELS mpi PROCE
 add_test(NAME mpi_silo_pour_and_discharge_same_answer_3
          COMMAND ${CMAKE_CURRENT_LIST_DIR}/run-and-compare.sh $<TARGET_FILE:silodem> restart.toml 3)
 set_tests_properties(mpi_silo_pour_and_discharge_same_answer_3 PROPERTIES LABELS mpi PROCESSORS 3 TIMEOUT 600)
+# Pictures drawn during a run and from its file: the same bytes on 1, 2 and 3 ranks.
+add_test(NAME mpi_silo_picture_same_on_1_2_3_ranks
+         COMMAND ${CMAKE_CURRENT_LIST_DIR}/picture.sh $<TARGET_FILE:silodem> silo-picture.toml)
+set_tests_properties(mpi_silo_picture_same_on_1_2_3_ranks PROPERTIES LABELS mpi PROCESSORS 3 TIMEOUT 600)

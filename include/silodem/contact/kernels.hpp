@@ -111,6 +111,52 @@ template <class Law>
   report.pairContacts += contacts;
 }
 
+
+// A particle's wall contacts: the candidates [begin, end) it touches, less those whose contact point lies
+// on another touching wall that is nearer (or as near and earlier in the list), so that a sphere on an
+// edge or vertex several walls share gets one contact. Fills `touches` in candidate order and returns
+// how many; `apart(slot)` is called for each candidate that is not a contact (its spring goes).
+constexpr int maxWallContacts = 32;
+struct WallTouch {
+  std::uint32_t slot;
+  geometry::ClosestPoint closest;
+  double distance;
+};
+template <class Apart>
+inline int findWallTouches(const Vec3& x, double r, const WallList& walls, std::uint32_t begin, std::uint32_t end,
+                           const std::vector<geometry::Wall>& geometry, WallTouch* touches, Apart&& apart) {
+  int touching = 0;
+  for (std::uint32_t k = begin; k < end && touching < maxWallContacts; ++k) {
+    const auto closest = geometry[walls.wall[k]].closestPoint(x);
+    const double d2 = (closest.point - x).squaredNorm();
+    if (closest.signedHeight > 0.0 && d2 < r * r)
+      touches[touching++] = {k, closest, std::sqrt(d2)};
+    else
+      apart(k);
+  }
+  if (touching < 2) return touching;
+  const double tolerance = 1e-9 * r;
+  bool duplicate[maxWallContacts];
+  for (int t = 0; t < touching; ++t) {
+    const WallTouch& c = touches[t];
+    duplicate[t] = false;
+    for (int u = 0; u < touching && !duplicate[t]; ++u) {
+      if (u == t) continue;
+      const WallTouch& o = touches[u];
+      const bool nearer = o.distance < c.distance - tolerance || (o.distance <= c.distance + tolerance && u < t);
+      duplicate[t] = nearer && geometry[walls.wall[o.slot]].contains(c.closest.point, tolerance);
+    }
+  }
+  int kept = 0;
+  for (int t = 0; t < touching; ++t) {
+    if (duplicate[t])
+      apart(touches[t].slot);
+    else
+      touches[kept++] = touches[t];
+  }
+  return kept;
+}
+
 // Pass 2, per particle: the sum of its pair forces in partner-id order, then its wall contacts in wall
 // order (the canonical order: the same bits whatever the traversal). A sphere touching an edge or
 // vertex that several walls share gets one contact: a contact is dropped when its point lies on another
@@ -124,13 +170,7 @@ template <class Law, bool sampleStress = false>
                   WallStressSums* stress = nullptr) {
   using Normal = typename Law::Normal;
   using Tangential = typename Law::Tangential;
-  constexpr int maxWallContacts = 32;
-  struct Touch {
-    std::uint32_t slot;
-    geometry::ClosestPoint closest;
-    double distance;
-  };
-  Touch touches[maxWallContacts];
+  WallTouch touches[maxWallContacts];
   for (auto& w : wallForce) w = {};
   const std::size_t count = s.owned;  // ghosts' forces are their owners' business
   for (std::size_t i = 0; i < count; ++i) {
@@ -157,35 +197,15 @@ template <class Law, bool sampleStress = false>
           f += pairs.force[p];
       }
     }
-    const std::uint32_t wallBegin = walls.start[i], wallEnd = walls.start[i + 1];
-    if (wallBegin != wallEnd) {
+    if (walls.start[i] != walls.start[i + 1]) {
       const Vec3& x = s.position[i];
       const double r = s.radius[i];
-      int touching = 0;
-      for (std::uint32_t k = wallBegin; k < wallEnd && touching < maxWallContacts; ++k) {
-        const auto closest = geometry[walls.wall[k]].closestPoint(x);
-        const double d2 = (closest.point - x).squaredNorm();
-        if (closest.signedHeight > 0.0 && d2 < r * r)
-          touches[touching++] = {k, closest, std::sqrt(d2)};
-        else if constexpr (Law::hasHistory)
-          walls.spring[k].setZero();
-      }
-      const double tolerance = 1e-9 * r;
+      const int touching = findWallTouches(x, r, walls, walls.start[i], walls.start[i + 1], geometry, touches,
+                                           [&](std::uint32_t slot) {
+                                             if constexpr (Law::hasHistory) walls.spring[slot].setZero();
+                                           });
       for (int t = 0; t < touching; ++t) {
-        const Touch& c = touches[t];
-        bool duplicate = false;
-        if (touching > 1)
-          for (int u = 0; u < touching && !duplicate; ++u) {
-            if (u == t) continue;
-            const Touch& o = touches[u];
-            const bool nearer = o.distance < c.distance - tolerance ||
-                                (o.distance <= c.distance + tolerance && u < t);
-            duplicate = nearer && geometry[walls.wall[o.slot]].contains(c.closest.point, tolerance);
-          }
-        if (duplicate) {
-          if constexpr (Law::hasHistory) walls.spring[c.slot].setZero();
-          continue;
-        }
+        const WallTouch& c = touches[t];
         const std::uint32_t w = walls.wall[c.slot];
         const Vec3 n = (c.closest.point - x) / c.distance;  // from the centre towards the wall
         const double overlap = r - c.distance;
@@ -220,6 +240,62 @@ template <class Law, bool sampleStress = false>
     if constexpr (Law::Rolling::active)
       torque += Law::Rolling::torque(s.angularVelocity[i], torque, rollingCapacity, wallTable.timeStep * s.inverseInertia[i]);
     if constexpr (Law::needsRotation) s.torque[i] = torque;
+  }
+}
+
+// The contacts of the last force evaluation, for snapshots and pictures: each touching pair whose
+// lower-id particle is owned here (each pair once over all ranks) and each owned particle's wall
+// contacts, with their normal force; and every owned particle's contact count (pairs and walls).
+struct ContactRecords {
+  struct Pair {
+    std::uint32_t a, b;  // slots, a the lower id
+    double normalForce;  // N, pressing the two apart
+  };
+  struct Wall {
+    std::uint32_t particle, wall;
+    Vec3 point;          // the contact point on the wall
+    double normalForce;  // N, pressing into the wall
+  };
+  std::vector<Pair> pairs;
+  std::vector<Wall> walls;
+  std::vector<std::int32_t> count;  // per owned particle
+};
+
+template <class Law>
+void recordContacts(const particles::ParticleStore& s, const PairList& pairs, const WallList& walls,
+                    const std::vector<geometry::Wall>& geometry, const ParamTable& wallTable, ContactRecords& out) {
+  out.pairs.clear();
+  out.walls.clear();
+  out.count.assign(s.owned, 0);
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    if (!pairs.touching[p]) continue;
+    const std::uint32_t i = pairs.a[p], j = pairs.b[p];
+    const Vec3 n = (s.position[j] - s.position[i]).normalized();
+    const Vec3& force = Law::needsRotation ? pairs.action[p].force : pairs.force[p];  // on i
+    const double normalForce = -force.dot(n);
+    if (i < s.owned) {
+      ++out.count[i];
+      out.pairs.push_back({i, j, normalForce});
+    }
+    if (j < s.owned) ++out.count[j];
+  }
+  WallTouch touches[maxWallContacts];
+  for (std::uint32_t i = 0; i < s.owned; ++i) {
+    const Vec3& x = s.position[i];
+    const double r = s.radius[i];
+    const int touching = findWallTouches(x, r, walls, walls.start[i], walls.start[i + 1], geometry, touches,
+                                         [](std::uint32_t) {});
+    for (int t = 0; t < touching; ++t) {
+      const WallTouch& c = touches[t];
+      const std::uint32_t w = walls.wall[c.slot];
+      const Vec3 n = (c.closest.point - x) / c.distance;
+      const PairParams& params = wallTable.of(s.material[i], geometry[w].material());
+      const double normalSpeed = -s.velocity[i].dot(n);  // spin does not move the contact point along n
+      const double normalForce =
+          Law::Normal::force(params, Law::Normal::pairStiffness(params, r), r - c.distance, -normalSpeed);
+      out.walls.push_back({i, w, c.closest.point, normalForce});
+      ++out.count[i];
+    }
   }
 }
 

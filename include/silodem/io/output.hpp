@@ -12,6 +12,26 @@
 
 namespace silodem::io {
 
+// This rank's share of a snapshot's contacts (each contact once over all ranks).
+struct SnapshotContacts {
+  std::vector<std::array<ParticleId, 2>> pairId;      // lower id first
+  std::vector<std::array<Vec3, 2>> pairPosition;      // the two centres, m
+  std::vector<std::array<double, 2>> pairRadius;      // m
+  std::vector<double> pairNormalForce;                // N
+  std::vector<ParticleId> wallParticleId;
+  std::vector<std::int32_t> wall;                     // index into /walls
+  std::vector<Vec3> wallCentre, wallPoint;            // the particle's centre, the contact point, m
+  std::vector<double> wallRadius, wallNormalForce;    // m, N
+};
+
+// The link cells and the blocks of them each rank owns (root passes the blocks, the others none).
+struct SnapshotDomains {
+  Vec3 cellOrigin = Vec3::Zero(), cellEdge = Vec3::Zero();
+  std::array<std::int32_t, 3> cellDims{};
+  std::vector<Vec3> min, max;
+  std::vector<std::int32_t> rank;
+};
+
 // This rank's owned particles at one instant; every rank passes its own rows.
 struct SnapshotRows {
   double time = 0.0;
@@ -22,6 +42,11 @@ struct SnapshotRows {
   std::span<const Vec3> angularVelocity;  // empty: written as zeros (frictionless scenes do not rotate)
   std::span<const double> radius;
   std::span<const std::int32_t> material;
+  std::int32_t rank = 0;                           // the owner of these rows, written per particle
+  std::span<const std::int32_t> contactCount;      // with contacts
+  const SnapshotContacts* contacts = nullptr;      // nullptr: no contacts in this snapshot
+  const SnapshotDomains* domains = nullptr;        // nullptr: none
+  std::span<const std::int32_t> wallActive;        // per wall, 1 on, 0 off (the same on every rank)
 };
 
 // One row of the series; values are global (already summed over ranks), identical on every rank.

@@ -30,6 +30,9 @@ class Context {
 
   std::int64_t sum(std::int64_t value) const;
   double max(double value) const;
+  void maxInPlace(std::span<double> values) const;
+  // Element-wise minimum over ranks, into root's values (others keep theirs): depth compositing.
+  void minToRoot(std::span<std::uint64_t> values) const;
   // Exact sums across ranks: the result does not depend on the rank count or order.
   void sumExact(std::span<ExactSum> sums) const { sumLimbs(sums); }
   void sumExact(std::span<ForceSum> sums) const { sumLimbs(sums); }

@@ -2,6 +2,8 @@
 // Spatial domains: the global link-cell grid grouped into blocks of cells, the blocks assigned to ranks
 // by METIS (Karypis & Kumar 1998) on the graph of face-, edge- and corner-adjacent blocks weighted by
 // their work. A rank owns the particles whose centres lie in its blocks.
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -29,6 +31,18 @@ class Decomposition {
   // Ranks that exchange ghosts with this one (symmetric).
   const std::vector<int>& neighbours() const { return neighbours_; }
   const std::vector<int>& rankOfBlock() const { return rankOfBlock_; }
+  // Block `block`'s cells: coordinates from first (inclusive) to last (exclusive) on each axis.
+  std::array<std::array<int, 3>, 2> cellsOfBlock(std::size_t block) const {
+    const std::array<int, 3> b{static_cast<int>(block % blockDims_[0]),
+                               static_cast<int>(block / blockDims_[0] % blockDims_[1]),
+                               static_cast<int>(block / blockDims_[0] / blockDims_[1])};
+    std::array<std::array<int, 3>, 2> range;
+    for (int k = 0; k < 3; ++k) {
+      range[0][k] = b[k] * blockEdge_;
+      range[1][k] = std::min((b[k] + 1) * blockEdge_, grid_.dims()[k]);
+    }
+    return range;
+  }
 
   // Repartitions by the work in each block (summed over ranks by the caller; the same on every rank).
   void partition(std::span<const std::int64_t> blockWork);

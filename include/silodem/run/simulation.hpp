@@ -11,6 +11,7 @@
 #include "silodem/scene/scene.hpp"
 
 #include "silodem/io/output.hpp"
+#include "silodem/render/view.hpp"
 
 namespace silodem::run {
 
@@ -44,6 +45,8 @@ class Simulation {
   const World& world() const { return world_; }
   const char* lawName() const;
   double globalKineticEnergy() const;
+  // Collective: draws the current state and root writes the PNG.
+  void renderPicture(const render::ViewOptions& view, const std::string& path);
   std::int64_t globalParticleCount() const;
 
  private:
@@ -85,6 +88,8 @@ class Simulation {
   void writeCheckpoint();
   io::FileHeader fileHeader() const;
   void refreshForces();
+  io::SnapshotContacts snapshotContacts(const contact::ContactRecords& records) const;
+  io::SnapshotDomains snapshotDomains() const;
   void progress(bool final);
   void addParticle(const Vec3& x, const Vec3& v, const Vec3& omega, double radius, int material);
 
@@ -100,6 +105,7 @@ class Simulation {
   double previousCheckEnergy_ = 0.0;  // J per particle at the last settling check of the running stage
   std::int64_t seriesInterval_ = 0, snapshotInterval_ = 0, checkpointInterval_ = 0;  // steps; 0: start and end only
   std::int64_t lastSeriesStep_ = -1, lastSnapshotStep_ = -1;
+  std::int64_t renderInterval_ = 0, lastRenderStep_ = -1;  // [output] render_every; frames at its multiples
   std::vector<double> stressArea_;          // m², (wall, bin)
   std::vector<StressPart> stressWindow_;    // the last stressWindowRows_ intervals, oldest first
   std::int64_t stressWindowRows_ = 1;

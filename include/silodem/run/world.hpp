@@ -123,6 +123,8 @@ class Stepper {
   virtual void attach(World& world) const = 0;  // once, before the first rebuild
   virtual void computeForces(World& world, double springDt) const = 0;
   virtual void advance(World& world, std::int64_t steps) const = 0;
+  // The contacts of the last force evaluation (the forces must be current).
+  virtual void recordContacts(const World& world, contact::ContactRecords& out) const = 0;
 };
 
 }  // namespace silodem::run

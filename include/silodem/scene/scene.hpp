@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "silodem/core/error.hpp"
+#include "silodem/render/view.hpp"
 #include "silodem/core/vec3.hpp"
 
 namespace silodem::scene {
@@ -43,6 +44,10 @@ struct Output {
   WallStress wallStress;
   double checkpointEvery = 0.0;     // s of simulated time; 0: only at the end and on a signal
   std::string checkpointFile;       // empty: file with ".h5" replaced by ".checkpoint.h5"
+  bool contacts = false;            // snapshots store the contacts and each particle's contact count
+  double renderEvery = 0.0;         // s of simulated time; 0: no pictures during the run
+  std::string renderFile;           // numbered PNGs: renderFile + "_NNNNNN.png"
+  render::ViewOptions renderView;   // [output.render]
   SourceLocation where;
 };
 
@@ -156,8 +161,13 @@ struct RunAction {
   double settledEnergy = 0.0;        // J per particle: end early once below it (0: run the full duration)
 };
 
+struct RenderAction {
+  std::string file;                  // the PNG to write
+  render::ViewOptions view;
+};
+
 struct Stage {
-  std::variant<CreateAction, RemoveAction, SwitchWallsAction, RunAction, SourceAction> action;
+  std::variant<CreateAction, RemoveAction, SwitchWallsAction, RunAction, SourceAction, RenderAction> action;
   SourceLocation where;
 };
 
