@@ -152,15 +152,7 @@ int renderCommand(const std::vector<std::string>& args, const silodem::parallel:
   render::RenderTimes times;
   const render::Image image = render::render(view, snapshot.frame, context, &times);
   const auto write = std::chrono::steady_clock::now();
-  std::optional<std::string> failure;
-  if (context.isRoot()) try {
-      const auto folder = std::filesystem::path(picture).parent_path();
-      if (!folder.empty()) std::filesystem::create_directories(folder);
-      render::writePng(picture, image);
-    } catch (const std::exception& e) {
-      failure = e.what();
-    }
-  if (const auto message = context.firstMessage(failure)) throw InputError({}, *message);
+  render::savePicture(picture, image, context);
   const double pngSeconds = seconds(write);
   const double draw = context.max(times.draw), composite = context.max(times.composite);
   const double total = context.max(seconds(begin));

@@ -1,8 +1,5 @@
 // What the run hands to the renderer and to snapshots beyond the particle rows: contacts, cells and
 // rank domains, from this rank's World.
-#include <filesystem>
-#include <optional>
-
 #include "silodem/render/frame.hpp"
 #include "silodem/run/simulation.hpp"
 
@@ -94,16 +91,7 @@ void Simulation::renderPicture(const render::ViewOptions& view, const std::strin
     const io::SnapshotDomains d = snapshotDomains();
     for (std::size_t b = 0; b < d.rank.size(); ++b) frame.domains.push_back({{d.min[b], d.max[b]}, d.rank[b]});
   }
-  const render::Image image = render::render(view, frame, context_);
-  std::optional<std::string> failure;
-  if (context_.isRoot()) try {
-      const auto folder = std::filesystem::path(path).parent_path();
-      if (!folder.empty()) std::filesystem::create_directories(folder);
-      render::writePng(path, image);
-    } catch (const std::exception& e) {
-      failure = e.what();
-    }
-  if (const auto message = context_.firstMessage(failure)) throw InputError({}, *message);
+  render::savePicture(path, render::render(view, frame, context_), context_);
 }
 
 }  // namespace silodem::run

@@ -67,6 +67,8 @@ Image render(const ViewOptions& options, const FrameData& mine, const parallel::
 
 // PNG through stb (Debian's libstb-dev). Throws InputError naming the file when it cannot be written/read.
 void writePng(const std::string& path, const Image& image);
+// Collective: root creates the PNG's folder and writes root's image; a failure throws InputError on every rank.
+void savePicture(const std::string& path, const Image& image, const parallel::Context& context);
 Image readPng(const std::string& path);
 
 }  // namespace silodem::render
