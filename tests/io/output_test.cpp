@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "support/snapshot_rows.hpp"
 #include "silodem/io/output.hpp"
 
 namespace silodem::io {
@@ -143,13 +144,8 @@ Vec3 spinOf(ParticleId id) { return {1.0e3 + id, 0.125, -static_cast<double>(id)
 double radiusOf(ParticleId id) { return 1.0e-3 * (1.0 + static_cast<double>(id % 7)); }
 std::int32_t materialOf(ParticleId id) { return static_cast<std::int32_t>(id % 2); }
 
-// One rank's rows, owning the storage SnapshotRows points into.
-struct Rows {
-  std::vector<ParticleId> id;
-  std::vector<Vec3> position, velocity, angularVelocity;
-  std::vector<double> radius;
-  std::vector<std::int32_t> material;
-
+// One rank's rows (storage in RowStorage).
+struct Rows : testing::RowStorage {
   Rows(ParticleId first, std::size_t count, bool spinning) {
     for (std::size_t i = 0; i < count; ++i) {
       const ParticleId p = first + 3 * i;  // gaps, so ids are not row numbers
@@ -160,18 +156,6 @@ struct Rows {
       radius.push_back(radiusOf(p));
       material.push_back(materialOf(p));
     }
-  }
-  SnapshotRows at(double time, std::int64_t step) const {
-    SnapshotRows rows;
-    rows.time = time;
-    rows.step = step;
-    rows.id = id;
-    rows.position = position;
-    rows.velocity = velocity;
-    rows.angularVelocity = angularVelocity;
-    rows.radius = radius;
-    rows.material = material;
-    return rows;
   }
 };
 

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "support/snapshot_rows.hpp"
 #include "silodem/io/output.hpp"
 #include "silodem/io/xdmf.hpp"
 
@@ -36,13 +37,8 @@ std::size_t occurrences(const std::string& text, const std::string& what) {
   return n;
 }
 
-// One particle's rows, owning the storage SnapshotRows points into.
-struct Rows {
-  std::vector<ParticleId> id;
-  std::vector<Vec3> position, velocity, angularVelocity;
-  std::vector<double> radius;
-  std::vector<std::int32_t> material;
-
+// One rank's rows (storage in RowStorage).
+struct Rows : testing::RowStorage {
   explicit Rows(std::size_t count) {
     for (std::size_t i = 0; i < count; ++i) {
       id.push_back(10 + 2 * i);
@@ -52,18 +48,6 @@ struct Rows {
       radius.push_back(0.002);
       material.push_back(0);
     }
-  }
-  SnapshotRows at(double time, std::int64_t step) const {
-    SnapshotRows rows;
-    rows.time = time;
-    rows.step = step;
-    rows.id = id;
-    rows.position = position;
-    rows.velocity = velocity;
-    rows.angularVelocity = angularVelocity;
-    rows.radius = radius;
-    rows.material = material;
-    return rows;
   }
 };
 
