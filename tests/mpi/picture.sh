@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # usage: picture.sh SILODEM SCENE
 # Runs SCENE (which renders during the run) on 1, 2 and 3 ranks and requires every PNG to be the same
-# bytes; then renders the 1-rank output file with `silodem render` on 1, 2 and 3 ranks, with particles
+# bytes, and the output files (contacts included) to agree bit for bit; then renders the 1-rank output file with `silodem render` on 1, 2 and 3 ranks, with particles
 # and with force lines, and requires the same again.
 set -euo pipefail
 silodem=$1 scene=$2
@@ -22,6 +22,7 @@ for n in 2 3; do
   done
 done
 echo "run: $count pictures identical on 1, 2 and 3 ranks"
+for n in 2 3; do /usr/bin/python3 "$here/../../tools/compare-runs" "$work/1/out.h5" "$work/$n/out.h5"; done
 views=("--color speed --walls combined" "--camera front --projection parallel --no-particles --forces"
        "--color contacts --camera top --clip -0.03,-0.03,0,0.03,0.03,0.05")
 for v in "${!views[@]}"; do
