@@ -270,3 +270,39 @@ def bin_measurements(h5, particles):
     surface = bed_surface(particles, box, diameter)
     density = bulk_density(particles, box, surface, diameter)
     return walls, box, diameter, surface, density
+
+
+# ---- discharge -----------------------------------------------------------------------------------
+
+STEADY_FROM, STEADY_TO = 0.2, 0.8  # fractions of the discharged mass bounding the fitted rows
+ONSET = 0.01                       # below this fraction the outlet is taken as not yet open
+
+
+@dataclasses.dataclass
+class Discharge:
+    rows: np.ndarray  # series rows of the steady part
+    onset: int        # the last row before the flow: under ONSET of the discharged mass removed
+    start: int        # the first row at or after --start-time
+    base: float       # kg removed by then
+    mass: float       # kg removed from --start-time to the end
+    largest_jump: int  # the row with the largest single-row increase
+
+
+def steady_discharge(times, removed, start_time):
+    """The steady part by the rule in the header. Fractions of the whole discharged mass, not a time
+    window, so a stray particle lost early moves neither the onset nor the fitted rows."""
+    candidates = np.nonzero(times >= start_time)[0]
+    if len(candidates) < 2:
+        raise ToolError(f"fewer than 2 series rows at or after t = {start_time:g} s")
+    base = removed[candidates[0]]
+    mass = removed[-1] - base
+    if mass <= 0.0:
+        raise ToolError(f"nothing was removed after t = {times[candidates[0]]:g} s: removed_mass stays {base:g} kg")
+    fraction = (removed[candidates] - base) / mass
+    rows = candidates[(fraction >= STEADY_FROM) & (fraction <= STEADY_TO)]
+    if len(rows) < 2 or times[rows[-1]] <= times[rows[0]]:
+        raise ToolError(f"only {len(rows)} series row(s) between {STEADY_FROM:.0%} and {STEADY_TO:.0%} of the "
+                           "discharged mass: write the series more often ([output] series_every)")
+    onset = int(candidates[(candidates < rows[0]) & (fraction <= ONSET)][-1])
+    largest_jump = int(candidates[1:][np.argmax(np.diff(removed[candidates]))])
+    return Discharge(rows=rows, onset=onset, start=int(candidates[0]), base=base, mass=mass, largest_jump=largest_jump)

@@ -28,8 +28,8 @@ constexpr int exitInterrupted = 4;  // a signal stopped the run after a checkpoi
 
 void usage() {
   std::fprintf(stderr,
-               "usage: silodem run SCENE.toml [--quiet] [--timings] [--restart CHECKPOINT]\n"
-               "       silodem check SCENE.toml\n"
+               "usage: silodem run SCENE.toml [--set KEY=VALUE ...] [--quiet] [--timings] [--restart CHECKPOINT]\n"
+               "       silodem check SCENE.toml [--set KEY=VALUE ...]\n"
                "       silodem render OUT.h5 [--snapshot K | --time T] [view options] -o PICTURE.png [--timings]\n"
                "  run     runs the scene's timeline and writes its output file\n"
                "  check   validates the scene and prints particle count, time-step estimates and memory\n"
@@ -48,6 +48,8 @@ void usage() {
                "  --quiet    no progress lines\n"
                "  --timings  a line of cost per particle-step after each run stage\n"
                "  --restart  continue the run from a checkpoint (on any rank count), bit for bit\n"
+               "  --set      change one scene value: simulation.dt=1e-6, material[beads].youngs_modulus=5e5,\n"
+               "             contact[0].normal=linear, stage[3].run=0.2 (a TOML value; [[tables]] by index or name)\n"
                "exit status: 0 done, 2 bad input, 3 numerical trouble, 4 stopped by SIGTERM/SIGUSR1 after\n"
                "writing a checkpoint, 1 other errors\n");
 }
@@ -74,6 +76,13 @@ int check(const silodem::scene::Scene& scene) {
   std::printf("Rayleigh step    %.4g s   dt = %.3f of it\n", estimate.rayleighStep, dt / estimate.rayleighStep);
   std::printf("stability limit  %.4g s   dt = %.3f of it (%s)\n", estimate.stabilityLimit, dt / estimate.stabilityLimit,
               estimate.limitingContact.c_str());
+  // The parser refuses a dt above the limit, so a scene that gets here is inside the stable range.
+  std::printf("stable range     dt <= %.4g s: dt = %.4g s is inside it, a margin of %.2f\n", estimate.stabilityLimit,
+              dt, estimate.stabilityLimit / dt);
+  if (std::isfinite(estimate.contactTime))
+    std::printf("restitution      expected error about %.2g %% at dt = t_c/%.3g (hkk impact study: %.3g (dt/t_c)^%.2f)\n",
+                100 * scene::RestitutionErrorFit::at(dt / estimate.contactTime), estimate.contactTime / dt,
+                scene::RestitutionErrorFit::coefficient, scene::RestitutionErrorFit::exponent);
   // Per particle: state (~170 B with rotation), ~8 candidate pairs of ~60 B (pair, force, torques, spring,
   // two CSR entries), cell grid share. An estimate, stated as such.
   const bool friction = [&] {
@@ -190,8 +199,10 @@ int main(int argc, char** argv) {
     }
   run::RunOptions options;
   std::string restartFrom;
+  std::vector<std::string> overrides;
   for (std::size_t k = 2; k < args.size(); ++k) {
-    if (args[k] == "--quiet") options.quiet = true;
+    if (args[k] == "--set" && k + 1 < args.size()) overrides.push_back(args[++k]);
+    else if (args[k] == "--quiet") options.quiet = true;
     else if (args[k] == "--timings") options.timings = true;
     else if (args[k] == "--restart" && args[0] == "run" && k + 1 < args.size()) restartFrom = args[++k];
     else {
@@ -203,7 +214,7 @@ int main(int argc, char** argv) {
     }
   }
   try {
-    const scene::Scene scene = scene::parseSceneFile(args[1]);
+    const scene::Scene scene = scene::parseSceneFile(args[1], overrides);
     if (context.isRoot())
       for (const auto& warning : scene.warnings) std::fprintf(stderr, "%s\n", warning.c_str());
     if (args[0] == "check") return context.isRoot() ? check(scene) : 0;

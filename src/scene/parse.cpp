@@ -803,7 +803,73 @@ class SceneParser {
 
 }  // namespace
 
-Scene parseSceneText(const std::string& text, const std::string& path) {
+namespace {
+
+// One --set: walks the dotted path (a [[table]] array by index or by its element's `name`), creating
+// missing tables, and puts the value (TOML; a bare word is taken as a string) at its end.
+void applyOverride(toml::table& root, const std::string& spec) {
+  const std::string where = "--set " + spec;
+  auto fail = [&](const std::string& message) { throw InputError(SourceLocation{where, 0, 0}, message); };
+  const auto equals = spec.find('=');
+  if (equals == std::string::npos || equals == 0)
+    fail("expected KEY=VALUE, e.g. simulation.dt=1e-6 or material[beads].youngs_modulus=5e5");
+  const std::string path = spec.substr(0, equals), text = spec.substr(equals + 1);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + text, std::string_view(where));
+  } catch (const toml::parse_error&) {  // a bare word: the string, quoted as TOML quotes it
+    std::ostringstream quoted;
+    quoted << toml::table{{"v", text}};
+    parsed = toml::parse(quoted.str(), std::string_view(where));
+  }
+  toml::table* table = &root;
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t dot = path.find('.', begin);
+    std::string segment = path.substr(begin, dot == std::string::npos ? std::string::npos : dot - begin);
+    std::optional<std::string> select;
+    if (const auto open = segment.find('['); open != std::string::npos) {
+      if (segment.back() != ']') fail("'" + segment + "' must look like name[index] or name[element name]");
+      select = segment.substr(open + 1, segment.size() - open - 2);
+      segment.resize(open);
+    }
+    if (segment.empty()) fail("an empty key in '" + path + "'");
+    const bool last = dot == std::string::npos;
+    if (last && !select) {
+      parsed.get("v")->visit([&](auto&& node) { table->insert_or_assign(segment, std::move(node)); });
+      return;
+    }
+    if (select) {
+      toml::array* array = table->get_as<toml::array>(segment);
+      if (!array || !array->is_array_of_tables()) fail("the scene has no [[" + segment + "]] tables");
+      toml::table* chosen = nullptr;
+      std::string names;
+      const bool byIndex = !select->empty() && select->find_first_not_of("0123456789") == std::string::npos;
+      for (std::size_t k = 0; k < array->size(); ++k) {
+        toml::table* element = array->get(k)->as_table();
+        const auto name = element->get_as<std::string>("name");
+        if (name) names += (names.empty() ? "" : ", ") + name->get();
+        if (byIndex ? k == std::stoul(*select) : (name && name->get() == *select)) chosen = element;
+      }
+      if (!chosen)
+        fail(byIndex ? "[[" + segment + "]] has " + std::to_string(array->size()) + " tables (0 to " +
+                           std::to_string(array->size() - 1) + "), not " + *select
+                     : "no [[" + segment + "]] is named '" + *select + "'" + (names.empty() ? "" : " (the names: " + names + ")"));
+      if (last) fail("'" + path + "' names a whole [[" + segment + "]] table; name one of its keys after a dot");
+      table = chosen;
+    } else {
+      toml::node* next = table->get(segment);
+      if (!next) next = table->insert_or_assign(segment, toml::table{}).first->second.as_table();
+      if (!next->is_table()) fail("'" + segment + "' in '" + path + "' is a value, not a table");
+      table = next->as_table();
+    }
+    begin = dot + 1;
+  }
+}
+
+}  // namespace
+
+Scene parseSceneText(const std::string& text, const std::string& path, const std::vector<std::string>& overrides) {
   toml::table root;
   try {
     root = toml::parse(text, std::string_view(path));
@@ -811,18 +877,21 @@ Scene parseSceneText(const std::string& text, const std::string& path) {
     SourceLocation where{path, static_cast<int>(e.source().begin.line), static_cast<int>(e.source().begin.column)};
     throw InputError(where, "TOML syntax error: " + std::string(e.description()));
   }
+  for (const auto& spec : overrides) applyOverride(root, spec);
   Scene scene = SceneParser(root, path).parse();
   scene.text = text;
+  // A checkpoint recognises its scene by this text: the overrides are part of it.
+  for (const auto& spec : overrides) scene.text += "\n# --set " + spec;
   return scene;
 }
 
-Scene parseSceneFile(const std::string& path) {
+Scene parseSceneFile(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(SourceLocation{path, 0, 0}, std::string("cannot open the scene file: ") + std::strerror(errno));
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw InputError(SourceLocation{path, 0, 0}, "cannot read the scene file");
-  return parseSceneText(text.str(), path);
+  return parseSceneText(text.str(), path, overrides);
 }
 
 }  // namespace silodem::scene

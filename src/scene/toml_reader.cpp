@@ -57,6 +57,8 @@ std::string typeName(const toml::node& node) {
 
 SourceLocation Source::at(const toml::source_region& region) const {
   SourceLocation loc;
+  // A value put in by --set names the option instead of a line of the file.
+  if (region.path && *region.path != file_) return {*region.path, 0, 0};
   loc.file = file_;
   loc.line = static_cast<int>(region.begin.line);
   loc.column = static_cast<int>(region.begin.column);

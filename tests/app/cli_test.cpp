@@ -282,3 +282,35 @@ TEST_F(CliRender, BadViewOptionsSayWhatIsWrong) {
 }
 
 }  // namespace
+
+namespace {
+
+// --set changes one scene value before validation; its errors name the option.
+TEST_F(Cli, SetOverridesSceneValues) {
+  write("scene.toml", header + goodStages);
+  const auto check = silodem("check scene.toml --set simulation.dt=2e-5 --set 'material[glass].density=5000'", dir_);
+  EXPECT_EQ(check.exitCode, 0) << check.err;
+  EXPECT_NE(check.out.find("dt = 2e-05 s is inside it"), std::string::npos) << check.out;
+  EXPECT_NE(check.out.find("restitution      expected error about"), std::string::npos) << check.out;
+  const auto run = silodem("run scene.toml --quiet --set output.file=other.h5 --set stage[1].run=2e-4", dir_);
+  EXPECT_EQ(run.exitCode, 0) << run.err;
+  EXPECT_TRUE(fs::exists(dir_ / "other.h5"));
+  EXPECT_FALSE(fs::exists(dir_ / "out/run.h5"));
+  struct Case {
+    std::string set, fragment;
+  };
+  const Case cases[] = {
+      {"simulation.dt=-1", "--set simulation.dt=-1: dt must be > 0 s, got -1"},
+      {"'material[sand].density=1'", "--set material[sand].density=1: no [[material]] is named 'sand' (the names: glass)"},
+      {"stage[5].run=1", "--set stage[5].run=1: [[stage]] has 2 tables (0 to 1), not 5"},
+      {"contact[0].normal=banana", "--set contact[0].normal=banana: normal must be \"hkk\", \"hertz\" or \"linear\""},
+      {"simulation", "--set simulation: expected KEY=VALUE"},
+  };
+  for (const auto& c : cases) {
+    const auto r = silodem("check scene.toml --set " + c.set, dir_);
+    EXPECT_EQ(r.exitCode, 2) << c.set;
+    EXPECT_NE(r.err.find(c.fragment), std::string::npos) << c.set << "\n  got: " << r.err;
+  }
+}
+
+}  // namespace

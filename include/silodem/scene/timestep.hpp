@@ -1,4 +1,5 @@
 #pragma once
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -16,5 +17,13 @@ struct TimeStepEstimate {
 };
 
 TimeStepEstimate estimateTimeStep(const Scene& scene);
+
+// The relative restitution error of one hkk impact integrated with dt = fraction × t_c, from the
+// time-step study (README "Accuracy against cost", docs/studies/timestep-impact.md): the
+// least-squares fit C (dt/t_c)^p over dt = t_c/5 to t_c/200 against dt = t_c/1000.
+struct RestitutionErrorFit {
+  static constexpr double coefficient = 0.070, exponent = 1.42;
+  static double at(double fraction) { return coefficient * std::pow(fraction, exponent); }
+};
 
 }  // namespace silodem::scene
