@@ -25,3 +25,8 @@ set_tests_properties(mpi_silo_pour_and_discharge_same_answer_3 PROPERTIES LABELS
 add_test(NAME mpi_silo_picture_same_on_1_2_3_ranks
          COMMAND ${CMAKE_CURRENT_LIST_DIR}/picture.sh $<TARGET_FILE:silodem> silo-picture.toml)
 set_tests_properties(mpi_silo_picture_same_on_1_2_3_ranks PROPERTIES LABELS mpi PROCESSORS 3 TIMEOUT 600)
+# A dense bed sliding down a tilted floor across the cut between the two ranks' domains: its contacts
+# move across the boundary with their springs; the same bits as on 1 rank.
+add_test(NAME mpi_dense_bed_slides_across_the_rank_boundary
+         COMMAND ${CMAKE_CURRENT_LIST_DIR}/run-and-compare.sh $<TARGET_FILE:silodem> dense-sliding.toml 2 migrated)
+set_tests_properties(mpi_dense_bed_slides_across_the_rank_boundary PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 600)
