@@ -1,6 +1,10 @@
 #include "silodem/contact/contact_lists.hpp"
 
 #include <algorithm>
+#include <array>
+#include <limits>
+#include <optional>
+#include <span>
 #include <tuple>
 
 namespace silodem::contact {
@@ -9,6 +13,7 @@ namespace {
 
 void addPair(const particles::ParticleStore& s, std::uint32_t i, std::uint32_t j, double skin, PairList& pairs) {
   if (i >= s.owned && j >= s.owned) return;  // two ghosts: their owners see the pair
+  ++pairs.distanceTests;
   const double reach = s.radius[i] + s.radius[j] + skin;
   if ((s.position[i] - s.position[j]).squaredNorm() >= reach * reach) return;
   if (s.id[i] < s.id[j]) {
@@ -20,18 +25,102 @@ void addPair(const particles::ParticleStore& s, std::uint32_t i, std::uint32_t j
   }
 }
 
+// Levels of cells doubling in edge from the smallest sphere's reach up to the largest's; each particle
+// sits in the level whose edge first holds its diameter plus the skin, keyed by cell. A particle finds
+// its partners in its own level and the finer ones (each pair once: larger particle first, or lower
+// slot within a level), scanning rows of cells with a binary search each, so no level needs a dense
+// array of cells however fine it is.
+class LevelGrid {
+ public:
+  LevelGrid(const particles::ParticleStore& s, const Vec3& origin, double smallest, double largest, double skin)
+      : origin_(origin) {
+    for (double edge = 2.0 * smallest + skin;; edge *= 2.0) {
+      levels_.push_back({edge, 0.0, {}});
+      if (edge >= 2.0 * largest + skin) break;
+    }
+    levelOf_.resize(s.size());
+    for (std::uint32_t i = 0; i < s.size(); ++i) {
+      std::size_t k = 0;
+      while (levels_[k].edge < 2.0 * s.radius[i] + skin) ++k;
+      levelOf_[i] = static_cast<std::uint8_t>(k);
+      Level& level = levels_[k];
+      level.maxRadius = std::max(level.maxRadius, s.radius[i]);
+      level.entries.push_back({key(coordinates(s.position[i], level.edge)), i});
+    }
+    for (auto& level : levels_) std::sort(level.entries.begin(), level.entries.end());
+  }
+
+  template <class Visit>
+  void partners(const particles::ParticleStore& s, std::uint32_t i, double skin, Visit&& visit) const {
+    const std::size_t own = levelOf_[i];
+    for (std::size_t k = 0; k <= own; ++k) {
+      const Level& level = levels_[k];
+      if (level.entries.empty()) continue;
+      const double reach = s.radius[i] + level.maxRadius + skin;
+      const auto lo = coordinates(s.position[i] - Vec3::Constant(reach), level.edge);
+      const auto hi = coordinates(s.position[i] + Vec3::Constant(reach), level.edge);
+      for (std::uint32_t z = lo[2]; z <= hi[2]; ++z)
+        for (std::uint32_t y = lo[1]; y <= hi[1]; ++y) {
+          auto it = std::lower_bound(level.entries.begin(), level.entries.end(), Entry{key({lo[0], y, z}), 0});
+          const std::uint64_t last = key({hi[0], y, z});
+          for (; it != level.entries.end() && it->key <= last; ++it)
+            if (k < own || it->particle > i) visit(it->particle);
+        }
+    }
+  }
+
+  std::size_t levels() const { return levels_.size(); }
+
+ private:
+  struct Entry {
+    std::uint64_t key;
+    std::uint32_t particle;
+    bool operator<(const Entry& o) const { return key < o.key || (key == o.key && particle < o.particle); }
+  };
+  struct Level {
+    double edge, maxRadius;
+    std::vector<Entry> entries;
+  };
+  static constexpr std::uint32_t coordinateLimit = (1u << 21) - 1;
+  // Clamped like the link cells: a point outside the grid joins its border cells.
+  std::array<std::uint32_t, 3> coordinates(const Vec3& p, double edge) const {
+    std::array<std::uint32_t, 3> c;
+    for (int k = 0; k < 3; ++k)
+      c[k] = static_cast<std::uint32_t>(std::clamp((p[k] - origin_[k]) / edge, 0.0, double(coordinateLimit)));
+    return c;
+  }
+  static std::uint64_t key(const std::array<std::uint32_t, 3>& c) {
+    return (std::uint64_t{c[2]} << 42) | (std::uint64_t{c[1]} << 21) | c[0];
+  }
+  Vec3 origin_;
+  std::vector<Level> levels_;
+  std::vector<std::uint8_t> levelOf_;
+};
+
 }  // namespace
 
 void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& grid, double skin, PairList& pairs) {
   pairs.a.clear();
   pairs.b.clear();
+  pairs.distanceTests = 0;
+  double smallest = std::numeric_limits<double>::infinity(), largest = 0.0;
+  for (double r : s.radius) {
+    smallest = std::min(smallest, r);
+    largest = std::max(largest, r);
+  }
+  std::optional<LevelGrid> levels;
+  if (s.size() > 0 && 2.0 * largest + skin > 2.0 * (2.0 * smallest + skin)) {
+    levels.emplace(s, grid.origin(), smallest, largest, skin);
+    for (std::uint32_t i = 0; i < s.size(); ++i)
+      levels->partners(s, i, skin, [&](std::uint32_t j) { addPair(s, i, j, skin, pairs); });
+  }
   const auto& dims = grid.dims();
   const auto& order = grid.order();
   // Half stencil: the cell itself and 13 of its 26 neighbours, so each pair is seen once.
   static constexpr int stencil[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0},  {-1, -1, 1},
                                          {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1},  {1, 0, 1},
                                          {-1, 1, 1}, {0, 1, 1},  {1, 1, 1}};
-  for (const auto& cell : grid.occupied()) {
+  for (const auto& cell : levels ? std::span<const geometry::CellGrid::Occupied>() : std::span(grid.occupied())) {
     const int x = static_cast<int>(cell.cell % dims[0]);
     const int y = static_cast<int>(cell.cell / dims[0] % dims[1]);
     const int z = static_cast<int>(cell.cell / dims[0] / dims[1]);

@@ -36,6 +36,8 @@ struct PairList {
   // Pairs [0, interior) join two owned particles; the rest have a ghost, whose fresh state arrives
   // from its owner while the interior pairs are computed.
   std::size_t interior = 0;
+  // Distance tests the last build made: its cost, deterministic (what the mixture tests bound).
+  std::uint64_t distanceTests = 0;
 };
 
 struct WallList {
@@ -45,7 +47,10 @@ struct WallList {
   std::vector<Vec3> spring;           // only for laws with history
 };
 
-// Builds the pair candidates of the first `count` particles; `grid` must have been binned with them.
+// Builds the pair candidates of the particles; `grid` must have been binned with them. Spheres of
+// similar size search the link cells; when the largest is more than about twice the smallest, the
+// search goes by levels of cells sized to each particle (Ogarko & Luding 2012, a hierarchical grid), so
+// that the cost stays near O(N) for any size ratio.
 void buildPairList(const particles::ParticleStore& store, const geometry::CellGrid& grid, double skin,
                    PairList& pairs);
 
