@@ -113,8 +113,8 @@ template <class Law>
 
 
 // A particle's wall contacts: the candidates [begin, end) it touches, less those whose contact point lies
-// on another touching wall that is nearer (or as near and earlier in the list), so that a sphere on an
-// edge or vertex several walls share gets one contact. Fills `touches` in candidate order and returns
+// on another touching wall that is nearer or as near (of two as near, each with its point on the other,
+// the earlier stays), so that a sphere on an edge or vertex several walls share gets one contact. Fills `touches` in candidate order and returns
 // how many; `apart(slot)` is called for each candidate that is not a contact (its spring goes).
 constexpr int maxWallContacts = 32;
 struct WallTouch {
@@ -143,8 +143,12 @@ inline int findWallTouches(const Vec3& x, double r, const WallList& walls, std::
     for (int u = 0; u < touching && !duplicate[t]; ++u) {
       if (u == t) continue;
       const WallTouch& o = touches[u];
-      const bool nearer = o.distance < c.distance - tolerance || (o.distance <= c.distance + tolerance && u < t);
-      duplicate[t] = nearer && geometry[walls.wall[o.slot]].contains(c.closest.point, tolerance);
+      if (!geometry[walls.wall[o.slot]].contains(c.closest.point, tolerance)) continue;
+      // c's point lies on o. As near (within the tolerance): c goes unless o's point lies on c's wall as
+      // well (the same edge point seen from both), where the earlier of the two stays.
+      const bool tie = o.distance <= c.distance + tolerance && o.distance >= c.distance - tolerance;
+      duplicate[t] = o.distance < c.distance - tolerance ||
+                     (tie && (u < t || !geometry[walls.wall[c.slot]].contains(o.closest.point, tolerance)));
     }
   }
   int kept = 0;
