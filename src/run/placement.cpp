@@ -22,9 +22,10 @@ Placement::Placement(const World& world, const parallel::Context& context, const
   }
 }
 
-template <class Position, class Radius>
-bool Placement::overlapsIn(const Candidate& c, const Cells& cells, Position position, Radius radius) const {
+template <class Position, class Radius, class Hit>
+bool Placement::visitOverlaps(const Candidate& c, const Cells& cells, Position position, Radius radius, Hit hit) const {
   const auto centre = grid_.cellCoordinates(c.x);
+  bool any = false;
   for (int dz = -1; dz <= 1; ++dz)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
@@ -34,10 +35,29 @@ bool Placement::overlapsIn(const Candidate& c, const Cells& cells, Position posi
           continue;
         for (std::uint32_t k : cells[grid_.cellIndex(cell)]) {
           const double reach = c.r + radius(k);
-          if ((position(k) - c.x).squaredNorm() < reach * reach) return true;
+          if ((position(k) - c.x).squaredNorm() < reach * reach) {
+            any = true;
+            if (!hit(k)) return true;
+          }
         }
       }
-  return false;
+  return any;
+}
+
+template <class Position, class Radius>
+bool Placement::overlapsIn(const Candidate& c, const Cells& cells, Position position, Radius radius) const {
+  return visitOverlaps(c, cells, position, radius, [](std::uint32_t) { return false; });
+}
+
+std::vector<std::uint32_t> Placement::overlapping(const Candidate& c) const {
+  std::vector<std::uint32_t> out;
+  const auto& st = world_.store;
+  visitOverlaps(c, existing_, [&](std::uint32_t i) { return st.position[i]; }, [&](std::uint32_t i) { return st.radius[i]; },
+                [&](std::uint32_t i) {
+                  out.push_back(i);
+                  return true;
+                });
+  return out;
 }
 
 void Placement::place(std::int64_t attempts, const std::function<Candidate(std::int64_t)>& draw,

@@ -32,9 +32,16 @@ class Placement {
              const std::function<bool(const Candidate&)>& take);
   // In the order accepted.
   const std::vector<Candidate>& accepted() const { return accepted_; }
+  // This rank's particles (those binned at construction) that a sphere `c` overlaps, as store indices;
+  // no reduction, and walls and accepted candidates are not looked at.
+  std::vector<std::uint32_t> overlapping(const Candidate& c) const;
 
  private:
   using Cells = std::vector<std::vector<std::uint32_t>>;
+  // Calls hit(k) for each particle k in `cells` that `c` overlaps until it returns false; returns
+  // whether one did.
+  template <class Position, class Radius, class Hit>
+  bool visitOverlaps(const Candidate& c, const Cells& cells, Position position, Radius radius, Hit hit) const;
   template <class Position, class Radius>
   bool overlapsIn(const Candidate& c, const Cells& cells, Position position, Radius radius) const;
 

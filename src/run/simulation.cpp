@@ -7,8 +7,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <numbers>
+#include <optional>
+#include <string>
 
 #include "silodem/core/error.hpp"
 #include "silodem/core/random.hpp"
@@ -80,6 +83,120 @@ std::int64_t stepsFor(double interval, double dt) {
   return interval > 0.0 ? std::max<std::int64_t>(1, std::llround(interval / dt)) : 0;
 }
 
+struct NewParticle {
+  Vec3 x, v, omega;
+  double radius;
+  int material;
+};
+
+// The particles a list or lattice create stage makes, in creation order (the same on every rank);
+// `firstId` is the first one's id (a lattice's jitter and velocity spread are drawn by id).
+void forEachCreated(const scene::CreateAction& action, std::uint64_t seed, ParticleId firstId,
+                    const std::function<void(const NewParticle&)>& visit) {
+  if (const auto* list = std::get_if<std::vector<scene::ParticleInit>>(&action.what)) {
+    for (const auto& p : *list) visit({p.position, p.velocity, p.angularVelocity, p.radius, p.material});
+  } else if (const auto* lattice = std::get_if<scene::LatticeFill>(&action.what)) {
+    const auto n = scene::latticeCounts(*lattice);
+    ParticleId id = firstId;
+    for (std::int64_t k = 0; k < n[2]; ++k)
+      for (std::int64_t j = 0; j < n[1]; ++j)
+        for (std::int64_t i = 0; i < n[0]; ++i, ++id) {
+          auto uniform = [&](RandomPurpose purpose, std::uint64_t draw) {
+            return 2.0 * randomUniform(seed, purpose, id, draw) - 1.0;
+          };
+          Vec3 x = scene::latticeSite(*lattice, i, j, k);
+          Vec3 v = lattice->velocity;
+          for (int c = 0; c < 3; ++c) {
+            if (lattice->jitter > 0.0) x[c] += lattice->jitter * uniform(RandomPurpose::LatticeJitter, c);
+            if (lattice->velocitySpread > 0.0) v[c] += lattice->velocitySpread * uniform(RandomPurpose::LatticeVelocity, c);
+          }
+          visit({x, v, Vec3::Zero(), lattice->radius, lattice->material});
+        }
+  }
+}
+
+std::string numberText(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", x);
+  return text;
+}
+
+std::string vecText(const Vec3& v) {
+  std::string text = "[";  // appended piece by piece: GCC 12 warns falsely on a chain of operator+
+  text += numberText(v.x());
+  text += ", ";
+  text += numberText(v.y());
+  text += ", ";
+  text += numberText(v.z());
+  return text + "]";
+}
+
+// The particles of a list or lattice must not overlap those that exist when it is created (the parser
+// checked them among themselves; random fills and sources place theirs around what exists). Each rank
+// looks among its own particles, binned by Placement; the first new particle in creation order that
+// overlaps one, and the smallest id it overlaps, are reported alike on every rank, whatever their
+// number. Touching, to within rounding (1e-9 of the radii), is not overlapping.
+void requireRoom(const World& world, const parallel::Context& context, const scene::CreateAction& action,
+                 const SourceLocation& where, std::uint64_t seed, ParticleId firstId) {
+  const auto& st = world.store;
+  if (context.sum(static_cast<std::int64_t>(st.owned)) == 0) return;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  Vec3 low = Vec3::Constant(inf), high = Vec3::Constant(-inf);
+  double largest = 0.0;
+  std::int64_t count = 0;
+  forEachCreated(action, seed, firstId, [&](const NewParticle& p) {
+    low = low.cwiseMin(p.x - Vec3::Constant(p.radius));
+    high = high.cwiseMax(p.x + Vec3::Constant(p.radius));
+    largest = std::max(largest, p.radius);
+    ++count;
+  });
+  if (count == 0) return;
+  // Cells a largest diameter wide, or the new particles' mean spacing where they are sparser: about as
+  // many cells as new particles.
+  const double spacing = std::cbrt((high - low).prod() / static_cast<double>(count));
+  const Placement placement(world, context, scene::Box{low, high}, std::max(largest, 0.5 * spacing));
+  std::int64_t index = 0, hitIndex = -1;
+  std::uint32_t hit = 0;  // the store index of the existing particle
+  NewParticle hitParticle{};
+  forEachCreated(action, seed, firstId, [&](const NewParticle& p) {
+    if (hitIndex < 0) {
+      Candidate c;
+      c.x = p.x;
+      c.r = p.radius;
+      for (const std::uint32_t k : placement.overlapping(c)) {
+        const double reach = p.radius + st.radius[k];
+        if (reach - (st.position[k] - p.x).norm() <= 1e-9 * reach) continue;
+        if (hitIndex < 0 || st.id[k] < st.id[hit]) hit = k;
+        hitIndex = index;
+        hitParticle = p;
+      }
+    }
+    ++index;
+  });
+  // Indices and ids are far below 2^53, exact as doubles.
+  const double first = -context.max(hitIndex >= 0 ? -static_cast<double>(hitIndex) : -inf);
+  if (first == inf) return;
+  const bool mine = hitIndex >= 0 && static_cast<double>(hitIndex) == first;
+  const double smallestId = -context.max(mine ? -static_cast<double>(st.id[hit]) : -inf);
+  std::optional<std::string> message;
+  if (mine && static_cast<double>(st.id[hit]) == smallestId) {
+    const bool list = std::holds_alternative<std::vector<scene::ParticleInit>>(action.what);
+    const double reach = hitParticle.radius + st.radius[hit];
+    const double distance = (st.position[hit] - hitParticle.x).norm();
+    message = "create stage at t = " + numberText(world.time()) + " s: the new particle " +
+              (list ? "particles[" : "at lattice site ") + std::to_string(hitIndex) + (list ? "]" : "") + " (id " +
+              std::to_string(firstId + static_cast<ParticleId>(hitIndex)) + ") at " + vecText(hitParticle.x) +
+              " m, radius " + numberText(hitParticle.radius) + " m, overlaps the existing particle id " +
+              std::to_string(st.id[hit]) + " at " + vecText(st.position[hit]) + " m, radius " +
+              numberText(st.radius[hit]) + " m, by " + numberText(reach - distance) + " m (centres " +
+              numberText(distance) + " m apart, less than the sum of the radii " + numberText(reach) +
+              " m); particles may touch but not overlap: create them where there is room (a remove stage can "
+              "clear the region first), or use a random fill or a source, which place new particles around the "
+              "existing ones";
+  }
+  throw InputError(where, *context.firstMessage(message));
+}
+
 }  // namespace
 
 Simulation::Simulation(const scene::Scene& scene, const parallel::Context& context, RunOptions options)
@@ -114,20 +231,26 @@ Simulation::Simulation(const scene::Scene& scene, const parallel::Context& conte
   renderInterval_ = stepsFor(scene_.output.renderEvery, w.dt);
   for (const auto& stage : scene_.stages)
     if (const auto* r = std::get_if<scene::RunAction>(&stage.action)) plannedSteps_ += stepsFor(r->duration, w.dt);
-  // The skin is set once from the largest radius the scene creates, so the cell grid keeps its shape.
-  double largest = 0.0;
+  // The skin is set once from the radii the scene creates, so the cell grid keeps its shape: a tenth of
+  // the largest diameter, but at most the smallest diameter, so that wide size ratios do not give the
+  // small spheres huge candidate lists.
+  double largest = 0.0, smallest = std::numeric_limits<double>::infinity();
+  auto note = [&](double low, double high) {
+    smallest = std::min(smallest, low);
+    largest = std::max(largest, high);
+  };
   for (const auto& stage : scene_.stages)
     if (const auto* c = std::get_if<scene::CreateAction>(&stage.action)) {
       if (const auto* list = std::get_if<std::vector<scene::ParticleInit>>(&c->what))
-        for (const auto& p : *list) largest = std::max(largest, p.radius);
+        for (const auto& p : *list) note(p.radius, p.radius);
       else if (const auto* lattice = std::get_if<scene::LatticeFill>(&c->what))
-        largest = std::max(largest, lattice->radius);
+        note(lattice->radius, lattice->radius);
       else if (const auto* random = std::get_if<scene::RandomFill>(&c->what))
-        largest = std::max(largest, random->radiusMax);
+        note(random->radiusMin, random->radiusMax);
     } else if (const auto* source = std::get_if<scene::SourceAction>(&stage.action)) {
-      largest = std::max(largest, source->radius.max);
+      note(source->radius.min, source->radius.max);
     }
-  w.skin = sim.skin >= 0.0 ? sim.skin : 0.2 * largest;
+  w.skin = sim.skin >= 0.0 ? sim.skin : std::min(0.2 * largest, 2.0 * smallest);
   w.noteRadius(largest);
   w.rebalanceThreshold = sim.rebalanceThreshold;
   w.setUpGrid();
@@ -158,29 +281,15 @@ void Simulation::addParticle(const Vec3& x, const Vec3& v, const Vec3& omega, do
 }
 
 void Simulation::create(const scene::CreateAction& action, std::size_t stageIndex) {
-  world_.beginChange();
   const std::uint64_t seed = scene_.simulation.seed;
-  if (const auto* list = std::get_if<std::vector<scene::ParticleInit>>(&action.what)) {
-    for (const auto& p : *list) addParticle(p.position, p.velocity, p.angularVelocity, p.radius, p.material);
-  } else if (const auto* lattice = std::get_if<scene::LatticeFill>(&action.what)) {
-    const auto n = scene::latticeCounts(*lattice);
-    for (std::int64_t k = 0; k < n[2]; ++k)
-      for (std::int64_t j = 0; j < n[1]; ++j)
-        for (std::int64_t i = 0; i < n[0]; ++i) {
-          const ParticleId id = nextId_;
-          auto uniform = [&](RandomPurpose purpose, std::uint64_t draw) {
-            return 2.0 * randomUniform(seed, purpose, id, draw) - 1.0;
-          };
-          Vec3 x = scene::latticeSite(*lattice, i, j, k);
-          Vec3 v = lattice->velocity;
-          for (int c = 0; c < 3; ++c) {
-            if (lattice->jitter > 0.0) x[c] += lattice->jitter * uniform(RandomPurpose::LatticeJitter, c);
-            if (lattice->velocitySpread > 0.0) v[c] += lattice->velocitySpread * uniform(RandomPurpose::LatticeVelocity, c);
-          }
-          addParticle(x, v, Vec3::Zero(), lattice->radius, lattice->material);
-        }
-  } else if (const auto* random = std::get_if<scene::RandomFill>(&action.what)) {
+  if (const auto* random = std::get_if<scene::RandomFill>(&action.what)) {
+    world_.beginChange();
     createRandom(*random, stageIndex);
+  } else {
+    requireRoom(world_, context_, action, scene_.stages[stageIndex].where, seed, nextId_);
+    world_.beginChange();
+    forEachCreated(action, seed, nextId_,
+                   [&](const NewParticle& p) { addParticle(p.x, p.v, p.omega, p.radius, p.material); });
   }
   world_.needsRebuild = true;
   world_.forcesStale = true;

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <optional>
 #include <sstream>
+#include <unordered_map>
 
 #include <Eigen/Geometry>  // cross()
 
@@ -169,7 +170,7 @@ class SceneParser {
     if (t.has("skin")) {
       s.skin = t.number("skin", "m");
       if (s.skin < 0)
-        t.fail("skin", "skin must be >= 0 m (omit it for the default, 0.1 × the largest diameter), got " +
+        t.fail("skin", "skin must be >= 0 m (omit it for the default, 0.1 × the largest diameter, at most the smallest diameter), got " +
                            formatNumber(s.skin, 6));
     }
   }
@@ -665,6 +666,7 @@ class SceneParser {
     if (list.empty()) c.fail("particles", "particles must list at least one particle");
     std::vector<ParticleInit> particles;
     particles.reserve(list.size());
+    std::vector<SourceLocation> positionWhere;
     const Box& domain = scene_.simulation.domain;
     for (const auto& e : list) {
       const auto* table = e.as_table();
@@ -684,8 +686,73 @@ class SceneParser {
       p.material = materialOf(t, "material");
       noteParticleMaterial(p.material, stageWhere, 1);
       particles.push_back(std::move(p));
+      positionWhere.push_back(t.whereValue("position"));
+    }
+    if (const auto o = firstListOverlap(particles)) {
+      const ParticleInit& a = particles[o->later];
+      const ParticleInit& b = particles[o->earlier];
+      const double reach = a.radius + b.radius;
+      const std::string earlierWhere = b.where.line != a.where.line ? " (" + lineOf(b.where) + ")" : "";
+      src_.fail(positionWhere[o->later],
+                "particles[" + std::to_string(o->later) + "] overlaps particles[" + std::to_string(o->earlier) + "]" +
+                    earlierWhere + ": centres " + formatVec(a.position) + " m and " + formatVec(b.position) + " m are " +
+                    formatNumber(o->distance, 6) + " m apart, less than the sum of their radii " +
+                    formatNumber(reach, 6) + " m (overlap " + formatNumber(reach - o->distance) +
+                    " m); particles may touch but not overlap: place their centres at least the sum of their radii "
+                    "apart, or make them smaller");
     }
     return particles;
+  }
+
+  // The first particle of a list, in list order, whose sphere overlaps an earlier one's, and the earliest
+  // such one. The particles are binned in cells at least a largest diameter wide, so each meets only its
+  // neighbours. Touching, to within rounding (1e-9 of the radii), is not overlapping.
+  struct ListOverlap {
+    std::size_t later = 0, earlier = 0;
+    double distance = 0.0;
+  };
+  static std::optional<ListOverlap> firstListOverlap(const std::vector<ParticleInit>& ps) {
+    double largest = 0.0;
+    Vec3 low = ps.front().position, high = low;
+    for (const auto& p : ps) {
+      largest = std::max(largest, p.radius);
+      low = low.cwiseMin(p.position);
+      high = high.cwiseMax(p.position);
+    }
+    // At most 2^20 cells along an axis, so that a cell's coordinates pack into one key.
+    constexpr std::int64_t last = (std::int64_t{1} << 20) - 1;
+    const double edge = std::max(2.0 * largest, (high - low).maxCoeff() / static_cast<double>(last));
+    auto cellOf = [&](const Vec3& x) {
+      std::array<std::int64_t, 3> c{};
+      for (int k = 0; k < 3; ++k) {
+        const double u = (x[k] - low[k]) / edge;
+        c[k] = u < static_cast<double>(last) ? static_cast<std::int64_t>(u) : last;  // and NaN (inf / inf)
+      }
+      return c;
+    };
+    auto key = [](std::int64_t x, std::int64_t y, std::int64_t z) {
+      return static_cast<std::uint64_t>(x) | static_cast<std::uint64_t>(y) << 20 | static_cast<std::uint64_t>(z) << 40;
+    };
+    std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const auto c = cellOf(ps[i].position);
+      std::optional<ListOverlap> found;
+      for (std::int64_t z = c[2] - 1; z <= c[2] + 1; ++z)
+        for (std::int64_t y = c[1] - 1; y <= c[1] + 1; ++y)
+          for (std::int64_t x = c[0] - 1; x <= c[0] + 1; ++x) {
+            if (x < 0 || y < 0 || z < 0 || x > last || y > last || z > last) continue;
+            const auto cell = cells.find(key(x, y, z));
+            if (cell == cells.end()) continue;
+            for (const std::size_t j : cell->second) {
+              const double reach = ps[i].radius + ps[j].radius;
+              const double distance = (ps[i].position - ps[j].position).norm();
+              if (reach - distance > 1e-9 * reach && (!found || j < found->earlier)) found = ListOverlap{i, j, distance};
+            }
+          }
+      if (found) return found;
+      cells[key(c[0], c[1], c[2])].push_back(i);
+    }
+    return std::nullopt;
   }
 
   LatticeFill parseLattice(const TableReader& c, const SourceLocation& stageWhere) {
@@ -708,11 +775,23 @@ class SceneParser {
     f.velocity = c.vec3("velocity", "m/s", Vec3::Zero());
     f.velocitySpread = c.nonNegative("velocity_spread", "m/s", 0.0);
     f.jitter = c.nonNegative("jitter", "m", 0.0);
-    // Neighbouring sites can close in by 2 × jitter; they must still not overlap.
-    if (2 * (f.radius + f.jitter) > f.spacing)
+    // Neighbouring sites can close in by 2 × jitter (each coordinate moves by up to jitter); they must
+    // still not overlap. A lattice of one site has no neighbours.
+    const int along = sites[0] > 1 ? 0 : sites[1] > 1 ? 1 : sites[2] > 1 ? 2 : -1;
+    if (along >= 0 && 2 * (f.radius + f.jitter) > f.spacing) {
+      // Sites are numbered along x first, then y, then z: site 1 is site 0's neighbour along `along`.
+      const Vec3 first = latticeSite(f, 0, 0, 0);
+      const Vec3 second = latticeSite(f, along == 0, along == 1, along == 2);
+      const bool jitter = f.jitter > 0;
       c.fail(c.has("jitter") ? "jitter" : "radius",
              "lattice particles would overlap: 2 × (radius + jitter) = " + formatNumber(2 * (f.radius + f.jitter)) +
-                 " m exceeds lattice.spacing = " + formatNumber(f.spacing) + " m");
+                 " m exceeds lattice.spacing = " + formatNumber(f.spacing) + " m: neighbouring sites 0 at " +
+                 formatVec(first) + " m and 1 at " + formatVec(second) + " m are " +
+                 formatNumber(f.spacing) + " m apart, so their particles " + (jitter ? "can overlap by up to " : "overlap by ") +
+                 formatNumber(2 * (f.radius + f.jitter) - f.spacing) + " m" + (jitter ? " after jitter" : "") +
+                 "; particles may touch but not overlap: use lattice.spacing >= 2 × (radius + jitter)" +
+                 (jitter ? ", or a smaller radius or jitter" : ", or a smaller radius"));
+    }
     noteParticleMaterial(f.material, stageWhere,
                          static_cast<double>(sites[0]) * static_cast<double>(sites[1]) * static_cast<double>(sites[2]));
     return f;

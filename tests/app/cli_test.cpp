@@ -189,6 +189,56 @@ run = 1.0e-2
   EXPECT_NE(r.err.find("of its radius"), std::string::npos) << r.err;
 }
 
+// Particles created overlapping: a list or lattice overlapping itself is bad input before anything
+// runs; one overlapping the particles a run left behind stops the run at its create stage (exit code 2,
+// FILE:LINE:COL of the stage), and the file written up to then stays readable.
+TEST_F(Cli, CreatingOverlappingParticlesIsBadInput) {
+  write("scene.toml", header + R"(
+[[stage]]
+create = { particles = [ { position = [0.0, 0.0, 0.0], radius = 0.005, material = "glass" },
+                         { position = [0.008, 0.0, 0.0], radius = 0.005, material = "glass" } ] }
+)");
+  auto r = silodem("run scene.toml --quiet", dir_);
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_EQ(r.err.rfind("scene.toml:22:39: particles[1] overlaps particles[0] (line 21)", 0), 0u) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out/run.h5"));
+
+  write("scene.toml", header + R"(
+[[stage]]
+create = { particles = [ { position = [0.0, 0.0, 0.0], radius = 0.005, material = "glass" } ] }
+
+[[stage]]
+run = 1.0e-3
+
+[[stage]]
+create = { particles = [ { position = [0.0, 0.0, 0.008], radius = 0.005, material = "glass" } ] }
+
+[[stage]]
+run = 1.0e-3
+)");
+  r = silodem("run scene.toml --quiet", dir_);
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_EQ(r.err.rfind("scene.toml:27:10: create stage at t = 0.001 s: the new particle particles[0] (id 1) at "
+                        "[0, 0, 0.008] m, radius 0.005 m, overlaps the existing particle id 0 at [0, 0, -4.9",
+                        0),
+            0u)
+      << r.err;
+  EXPECT_NE(r.err.find("particles may touch but not overlap"), std::string::npos) << r.err;
+
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t file = H5Fopen((dir_ / "out/run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(file, 0) << "the output must stay a valid HDF5 file";
+  const hid_t time = H5Dopen2(file, "/series/time", H5P_DEFAULT);
+  ASSERT_GE(time, 0);
+  const hid_t space = H5Dget_space(time);
+  hsize_t rows = 0;
+  H5Sget_simple_extent_dims(space, &rows, nullptr);
+  EXPECT_GE(rows, 10u) << "the series of the first run stage is kept";
+  H5Sclose(space);
+  H5Dclose(time);
+  H5Fclose(file);
+}
+
 }  // namespace
 
 // A checkpoint that is cut short, not a checkpoint, or from another scene is refused with a message

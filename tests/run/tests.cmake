@@ -16,3 +16,7 @@ target_compile_definitions(test_workflow PRIVATE ${HDF5_C_DEFINITIONS})
 silodem_test(test_radius LABEL unit
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/radius_test.cpp
   DEPS silodem_run)
+# Create stages whose particles overlap existing ones stop the run with an InputError at the stage.
+silodem_test(test_overlap LABEL input MPI
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/overlap_test.cpp
+  DEPS silodem_run)
