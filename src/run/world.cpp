@@ -211,12 +211,13 @@ std::string World::describeDeepOverlap(const contact::ForceReport& report) const
       << formatVector(store.position[i]) << " overlaps ";
   if (report.deepestPartner >= 0)
     out << "particle " << store.id[static_cast<std::size_t>(report.deepestPartner)] << " at "
-        << formatVector(store.position[static_cast<std::size_t>(report.deepestPartner)]);
+        << formatVector(store.position[static_cast<std::size_t>(report.deepestPartner)]) << " by "
+        << report.deepestRatio << " of its radius (more than a radius deep).";
   else
-    out << "wall '" << wallNames[static_cast<std::size_t>(-report.deepestPartner - 2)] << "'";
-  out << " by " << report.deepestRatio
-      << " of its radius (more than a radius deep). Likely cause: contacts too soft for the load or the impact "
-         "speed, or dt = "
+    out << "wall '" << wallNames[static_cast<std::size_t>(-report.deepestPartner - 2)] << "' by "
+        << report.deepestRatio * contact::wallPassThrough
+        << " of its radius (about to pass through the wall).";
+  out << " Likely cause: contacts too soft for the load or the impact speed, or dt = "
       << dt << " s too large; raise youngs_modulus / normal_stiffness or reduce dt.";
   return out.str();
 }

@@ -2,5 +2,5 @@
 silodem_test(test_stability LABEL physics MPI
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/time_step_limit_test.cpp ${CMAKE_CURRENT_LIST_DIR}/fast_impact_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/incline_creep_test.cpp ${CMAKE_CURRENT_LIST_DIR}/static_column_test.cpp
-          ${CMAKE_CURRENT_LIST_DIR}/grazing_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/grazing_test.cpp ${CMAKE_CURRENT_LIST_DIR}/wall_pass_test.cpp
   DEPS silodem_run)

@@ -117,6 +117,7 @@ template <class Law>
 // the earlier stays), so that a sphere on an edge or vertex several walls share gets one contact. Fills `touches` in candidate order and returns
 // how many; `apart(slot)` is called for each candidate that is not a contact (its spring goes).
 constexpr int maxWallContacts = 32;
+constexpr double wallPassThrough = 0.9;  // overlap / radius at which a wall contact is reported as trouble
 struct WallTouch {
   std::uint32_t slot;
   geometry::ClosestPoint closest;
@@ -230,8 +231,11 @@ template <class Law, bool sampleStress = false>
         for (int axis = 0; axis < 3; ++axis) wallForce[w][axis].add(-fw[axis]);
         if constexpr (sampleStress) stress->add(w, c.closest.point.z(), -fw);
         ++report.wallContacts;
-        if (overlap > r) [[unlikely]] {
-          const double ratio = overlap / r;
+        // A wall contact ends once the centre is behind the wall, at an overlap of one radius, so a sphere
+        // pressed through a wall slowly would never show a deeper one: it counts as trouble within a
+        // tenth of a radius of that (the ratio 1 at overlap = wallPassThrough r).
+        if (overlap > wallPassThrough * r) [[unlikely]] {
+          const double ratio = overlap / (wallPassThrough * r);
           if (ratio > report.deepestRatio) {
             report.deepestRatio = ratio;
             report.deepestParticle = static_cast<std::uint32_t>(i);
