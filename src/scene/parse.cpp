@@ -854,9 +854,22 @@ class SceneParser {
     }
   }
 
-  void checkTimeStep() const {
+  void checkTimeStep() {
     const TimeStepEstimate est = estimateTimeStep(scene_);
     const double dt = scene_.simulation.dt;
+    // The limit is one contact's; a sphere with several contacts in line is stiffer (three spheres
+    // between two walls turn unstable at 0.77 of it: tests/stability), so a step close to it is warned of.
+    constexpr double severalContacts = 0.7;
+    if (dt > severalContacts * est.stabilityLimit && !(dt > est.stabilityLimit)) {
+      const SourceLocation& w = dtWhere_;
+      const std::string where =
+          w.line == 0 ? w.file : w.file + ":" + std::to_string(w.line) + ":" + std::to_string(w.column);
+      scene_.warnings.push_back(where + ": warning: dt = " + formatNumber(dt, 6) + " s is above " +
+                                formatNumber(severalContacts, 2) + " of the stability limit of one contact (" +
+                                formatNumberDown(est.stabilityLimit) + " s); a sphere with several contacts in a "
+                                "row is unstable near there (three between two walls at 0.77 of it): for dense "
+                                "packings use dt <= " + formatNumberDown(severalContacts * est.stabilityLimit) + " s");
+    }
     if (!(dt > est.stabilityLimit)) return;
     // Rounded down: a dt that passes the printed bound passes the check.
     const std::string limit = formatNumberDown(est.stabilityLimit);
