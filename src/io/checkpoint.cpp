@@ -18,19 +18,6 @@ constexpr const char* kFormat = "silodem-checkpoint";
 constexpr std::int64_t kFormatVersion = 1;
 
 template <class T>
-hid_t nativeType();
-template <>
-hid_t nativeType<double>() { return H5T_NATIVE_DOUBLE; }
-template <>
-hid_t nativeType<std::int64_t>() { return H5T_NATIVE_INT64; }
-template <>
-hid_t nativeType<std::uint64_t>() { return H5T_NATIVE_UINT64; }
-template <>
-hid_t nativeType<std::int32_t>() { return H5T_NATIVE_INT32; }
-template <>
-hid_t nativeType<char>() { return H5T_NATIVE_CHAR; }
-
-template <class T>
 hid_t fileType();
 template <>
 hid_t fileType<double>() { return H5T_IEEE_F64LE; }

@@ -11,14 +11,6 @@
 namespace silodem::io {
 namespace {
 
-template <class T>
-hid_t nativeType() {
-  if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
-  if constexpr (std::is_same_v<T, std::uint64_t>) return H5T_NATIVE_UINT64;
-  if constexpr (std::is_same_v<T, std::int32_t>) return H5T_NATIVE_INT32;
-  if constexpr (std::is_same_v<T, std::int64_t>) return H5T_NATIVE_INT64;
-}
-
 class Reader {
  public:
   Reader(const std::string& path) : path_(path) {

@@ -1,5 +1,6 @@
 // What the run hands to the renderer and to snapshots beyond the particle rows: contacts, cells and
 // rank domains, from this rank's World.
+#include "silodem/core/format.hpp"
 #include "silodem/render/frame.hpp"
 #include "silodem/run/simulation.hpp"
 
@@ -54,7 +55,8 @@ io::SnapshotDomains Simulation::snapshotDomains() const {
   return d;
 }
 
-void Simulation::renderPicture(const render::ViewOptions& view, const std::string& path) {
+void Simulation::renderPicture(const render::ViewOptions& view, const std::string& path, const SourceLocation& where,
+                               const std::string& what) {
   refreshForces();
   const auto& s = world_.store;
   const std::size_t n = s.owned;
@@ -91,7 +93,11 @@ void Simulation::renderPicture(const render::ViewOptions& view, const std::strin
     const io::SnapshotDomains d = snapshotDomains();
     for (std::size_t b = 0; b < d.rank.size(); ++b) frame.domains.push_back({{d.min[b], d.max[b]}, d.rank[b]});
   }
-  render::savePicture(path, render::render(view, frame, context_), context_);
+  try {
+    render::savePicture(path, render::render(view, frame, context_), context_);
+  } catch (const InputError& e) {
+    throw InputError(where, what + " at t = " + formatNumber(world_.time(), 6) + " s: " + e.what());
+  }
 }
 
 }  // namespace silodem::run

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "silodem/core/error.hpp"
+#include "silodem/core/format.hpp"
 #include "silodem/core/random.hpp"
 #include "silodem/io/output.hpp"
 #include "silodem/run/compositions.hpp"
@@ -115,22 +116,6 @@ void forEachCreated(const scene::CreateAction& action, std::uint64_t seed, Parti
   }
 }
 
-std::string numberText(double x) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6g", x);
-  return text;
-}
-
-std::string vecText(const Vec3& v) {
-  std::string text = "[";  // appended piece by piece: GCC 12 warns falsely on a chain of operator+
-  text += numberText(v.x());
-  text += ", ";
-  text += numberText(v.y());
-  text += ", ";
-  text += numberText(v.z());
-  return text + "]";
-}
-
 // The particles of a list or lattice must not overlap those that exist when it is created (the parser
 // checked them among themselves; random fills and sources place theirs around what exists). Each rank
 // looks among its own particles, binned by Placement; the first new particle in creation order that
@@ -183,13 +168,13 @@ void requireRoom(const World& world, const parallel::Context& context, const sce
     const bool list = std::holds_alternative<std::vector<scene::ParticleInit>>(action.what);
     const double reach = hitParticle.radius + st.radius[hit];
     const double distance = (st.position[hit] - hitParticle.x).norm();
-    message = "create stage at t = " + numberText(world.time()) + " s: the new particle " +
+    message = "create stage at t = " + formatNumber(world.time(), 6) + " s: the new particle " +
               (list ? "particles[" : "at lattice site ") + std::to_string(hitIndex) + (list ? "]" : "") + " (id " +
-              std::to_string(firstId + static_cast<ParticleId>(hitIndex)) + ") at " + vecText(hitParticle.x) +
-              " m, radius " + numberText(hitParticle.radius) + " m, overlaps the existing particle id " +
-              std::to_string(st.id[hit]) + " at " + vecText(st.position[hit]) + " m, radius " +
-              numberText(st.radius[hit]) + " m, by " + numberText(reach - distance) + " m (centres " +
-              numberText(distance) + " m apart, less than the sum of the radii " + numberText(reach) +
+              std::to_string(firstId + static_cast<ParticleId>(hitIndex)) + ") at " + formatVec(hitParticle.x) +
+              " m, radius " + formatNumber(hitParticle.radius, 6) + " m, overlaps the existing particle id " +
+              std::to_string(st.id[hit]) + " at " + formatVec(st.position[hit]) + " m, radius " +
+              formatNumber(st.radius[hit], 6) + " m, by " + formatNumber(reach - distance, 6) + " m (centres " +
+              formatNumber(distance, 6) + " m apart, less than the sum of the radii " + formatNumber(reach, 6) +
               " m); particles may touch but not overlap: create them where there is room (a remove stage can "
               "clear the region first), or use a random fill or a source, which place new particles around the "
               "existing ones";
@@ -441,11 +426,7 @@ void Simulation::executeStage(std::size_t index) {
         } else if constexpr (std::is_same_v<A, scene::SourceAction>) {
           startSource(action, index);
         } else if constexpr (std::is_same_v<A, scene::RenderAction>) {
-          try {
-            renderPicture(action.view, action.file);
-          } catch (const InputError& e) {
-            throw InputError(stage.where, std::string("render stage at t = ") + std::to_string(world_.time()) + " s: " + e.what());
-          }
+          renderPicture(action.view, action.file, stage.where, "render stage");
         }
       },
       stage.action);
@@ -524,12 +505,7 @@ void Simulation::sampleIfDue(bool atEnd) {
   if (picture) {
     char number[16];
     std::snprintf(number, sizeof number, "_%06lld.png", static_cast<long long>(step / renderInterval_));
-    try {
-      renderPicture(scene_.output.renderView, scene_.output.renderFile + number);
-    } catch (const InputError& e) {
-      throw InputError(scene_.output.where, std::string("[output.render] at t = ") + std::to_string(world_.time()) +
-                                                " s: " + e.what());
-    }
+    renderPicture(scene_.output.renderView, scene_.output.renderFile + number, scene_.output.where, "[output.render]");
     lastRenderStep_ = step;
   }
 }

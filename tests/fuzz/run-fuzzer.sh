@@ -32,7 +32,7 @@ fi
 # (toml++ 3.3's parse_key) although toml++ goes on to report the syntax error properly.
 flags=(-std=c++20 -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
        "-DTOML_ASSERT(expr)=((void)0)" -I"$repo/include" -I/usr/include/eigen3)
-sources=("$repo"/src/scene/*.cpp "$repo"/src/geometry/*.cpp "$repo/tests/fuzz/scene_fuzzer.cpp")
+sources=("$repo"/src/core/*.cpp "$repo"/src/scene/*.cpp "$repo"/src/geometry/*.cpp "$repo/tests/fuzz/scene_fuzzer.cpp")
 headers=("$repo"/include/silodem/*/*.hpp "$repo"/src/scene/*.hpp "$0")
 mkdir -p "$build/obj"
 # Any header (or this script, which holds the flags) newer than an object rebuilds it.

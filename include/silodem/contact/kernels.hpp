@@ -114,8 +114,9 @@ template <class Law>
 
 // A particle's wall contacts: the candidates [begin, end) it touches, less those whose contact point lies
 // on another touching wall that is nearer or as near (of two as near, each with its point on the other,
-// the earlier stays), so that a sphere on an edge or vertex several walls share gets one contact. Fills `touches` in candidate order and returns
-// how many; `apart(slot)` is called for each candidate that is not a contact (its spring goes).
+// the earlier stays), so that a sphere on an edge or vertex several walls share gets one contact. Fills
+// `touches` in candidate order and returns how many; `apart(slot)` is called for each candidate that is
+// not a contact (its spring goes).
 constexpr int maxWallContacts = 32;
 constexpr double wallPassThrough = 0.9;  // overlap / radius at which a wall contact is reported as trouble
 struct WallTouch {
@@ -163,9 +164,8 @@ inline int findWallTouches(const Vec3& x, double r, const WallList& walls, std::
 }
 
 // Pass 2, per particle: the sum of its pair forces in partner-id order, then its wall contacts in wall
-// order (the canonical order: the same bits whatever the traversal). A sphere touching an edge or
-// vertex that several walls share gets one contact: a contact is dropped when its point lies on another
-// touching wall that is nearer (or as near and earlier in the list). With `stress`, each wall contact's
+// order (the canonical order: the same bits whatever the traversal), as findWallTouches keeps them. With
+// `stress`, each wall contact's
 // force is also binned by height (a step of the wall-stress average); a separate instantiation, so
 // the loop without it stays as lean as before.
 template <class Law, bool sampleStress = false>

@@ -45,8 +45,10 @@ class Simulation {
   const World& world() const { return world_; }
   const char* lawName() const;
   double globalKineticEnergy() const;
-  // Collective: draws the current state and root writes the PNG.
-  void renderPicture(const render::ViewOptions& view, const std::string& path);
+  // Collective: draws the current state and root writes the PNG. A view that cannot be drawn throws
+  // InputError at `where`, the message led by `what` ("render stage") and the time.
+  void renderPicture(const render::ViewOptions& view, const std::string& path, const SourceLocation& where,
+                     const std::string& what);
   std::int64_t globalParticleCount() const;
 
  private:
