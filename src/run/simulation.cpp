@@ -20,6 +20,7 @@
 #include "silodem/run/compositions.hpp"
 #include "silodem/scene/lattice.hpp"
 #include "placement.hpp"
+#include "state_digest.hpp"
 
 namespace silodem::run {
 
@@ -244,7 +245,7 @@ Simulation::Simulation(const scene::Scene& scene, const parallel::Context& conte
   progressOnTerminal_ = isatty(STDOUT_FILENO) && !std::getenv("OMPI_COMM_WORLD_RANK") && !std::getenv("PMI_RANK");
 }
 
-Simulation::~Simulation() = default;
+Simulation::~Simulation() { appendStateDigest(world_); }
 
 const char* Simulation::lawName() const { return stepper_->name(); }
 
