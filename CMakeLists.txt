@@ -54,7 +54,7 @@ endif()
 # Module libraries: one per folder of src/, dependencies as in ARCHITECTURE.md.
 function(silodem_module name)
   cmake_parse_arguments(M "" "" "DEPS" ${ARGN})
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cpp)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cpp)
   if(sources)
     add_library(silodem_${name} STATIC ${sources})
     target_include_directories(silodem_${name} PUBLIC ${CMAKE_SOURCE_DIR}/include)

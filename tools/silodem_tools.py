@@ -2,7 +2,7 @@
 from its walls, the bed surface, the bulk density, the mean diameter, the wall friction. One concept,
 one place: both tools measure these the same way.
 
-Layout: README "Output file". Every function raises ToolError with a message for the user when the
+Layout: docs/output-format.md. Every function raises ToolError with a message for the user when the
 file lacks what it needs; the tools print it and exit 2.
 """
 import dataclasses

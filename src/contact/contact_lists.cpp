@@ -165,16 +165,13 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
   pairs.entries.resize(pairs.start[n]);
   std::vector<std::uint32_t> fill(pairs.start.begin(), pairs.start.end() - 1);
   for (std::uint32_t p = 0; p < pairs.size(); ++p) {
-    pairs.entries[fill[pairs.a[p]]++] = p << 1;
-    pairs.entries[fill[pairs.b[p]]++] = (p << 1) | 1u;
+    pairs.entries[fill[pairs.a[p]]++] = PairSide(p, false);
+    pairs.entries[fill[pairs.b[p]]++] = PairSide(p, true);
   }
-  auto partner = [&](std::uint32_t entry) {
-    const std::uint32_t p = entry >> 1;
-    return s.id[(entry & 1u) ? pairs.a[p] : pairs.b[p]];
-  };
+  auto partner = [&](PairSide side) { return s.id[side.isSecond() ? pairs.a[side.pair()] : pairs.b[side.pair()]]; };
   for (std::size_t i = 0; i < n; ++i)
     std::sort(pairs.entries.begin() + pairs.start[i], pairs.entries.begin() + pairs.start[i + 1],
-              [&](std::uint32_t l, std::uint32_t r) { return partner(l) < partner(r); });
+              [&](PairSide l, PairSide r) { return partner(l) < partner(r); });
 
   pairs.touching.assign(pairs.size(), 1);  // restored springs of pairs apart are cleared at the first pass
   if (s.rotates)

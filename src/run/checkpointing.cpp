@@ -41,10 +41,7 @@ void Simulation::checkpointIfDue() {
 void Simulation::writeCheckpoint() {
   // The lists and forces must be current, as the next step would make them (the same state either way).
   refreshForces();
-  if (world_.stepReduction && world_.stepReduction->running()) {
-    const auto result = world_.stepReduction->finish();
-    world_.decidedAhead = std::array<double, 3>{result[0], result[1], result[2]};
-  }
+  stepper_->schedule().settle();
   if (output_) output_->flush();
   const auto& st = world_.store;
   io::CheckpointWriter out(checkpointPath_);
@@ -70,9 +67,7 @@ void Simulation::writeCheckpoint() {
   ExactSum removedMass = world_.removedMass;
   context_.sumExact({&removedMass, 1});
   out.global("removed_mass_limbs", std::span<const std::int64_t>(removedMass.raw()));
-  std::vector<double> decision;
-  if (world_.decidedAhead) decision.assign(world_.decidedAhead->begin(), world_.decidedAhead->end());
-  out.global("decided_ahead", decision);
+  stepper_->schedule().save(out);
 
   std::vector<std::int64_t> pours, pending;
   std::vector<double> pourMass;
@@ -149,7 +144,7 @@ void Simulation::restore(const std::string& checkpointPath) {
   const std::string written = in.text("scene_text");
   if (scene_.text.compare(0, written.size(), written) != 0) mismatch("the scene file has changed since the checkpoint");
 
-  world_.beginChange();
+  world_.saveSpringsAndDropGhosts();
   world_.store = particles::ParticleStore{};
   world_.store.rotates = world_.hasHistory;
   world_.step = in.integerAttribute("step");
@@ -176,9 +171,7 @@ void Simulation::restore(const std::string& checkpointPath) {
     if (limbs.size() != ExactSum::limbs) mismatch("its removed mass has another width");
     std::copy(limbs.begin(), limbs.end(), world_.removedMass.raw().begin());
   }
-  const auto decision = in.doubles("decided_ahead");
-  world_.decidedAhead.reset();
-  if (decision.size() == 3) world_.decidedAhead = std::array<double, 3>{decision[0], decision[1], decision[2]};
+  stepper_->schedule().restore(in);
 
   const auto pours = in.integers("pours");
   const auto pourMass = in.doubles("pour_mass");
@@ -266,7 +259,8 @@ void Simulation::restore(const std::string& checkpointPath) {
                                Vec3(wallSprings[3 * k], wallSprings[3 * k + 1], wallSprings[3 * k + 2])});
     contact::sortSprings(springs);
   }
-  world_.rebuildAfterRestore(std::move(springs));
+  world_.keepSprings(std::move(springs));
+  stepper_->rebuild(world_, World::Rebuild::AsAtCheckpoint);
   // The forces at the last step came with the checkpoint; the wall totals for the next sample are
   // made by the next step.
 }

@@ -33,35 +33,10 @@ double effectiveModulus(const scene::Material& a, const scene::Material& b) {
                 (1.0 - b.poissonRatio * b.poissonRatio) / b.youngsModulus);
 }
 
-// Hertz and hkk share one composition (hertz is hkk without damping) unless every contact is plain
-// Hertz, which skips the damping term's square root.
-scene::NormalLaw sceneNormalLaw(const scene::Scene& s) {
-  bool allHertz = !s.contacts.empty();
-  for (const auto& c : s.contacts) {
-    if (c.normal == scene::NormalLaw::Linear) return scene::NormalLaw::Linear;
-    allHertz &= c.normal == scene::NormalLaw::Hertz;
-  }
-  return allHertz ? scene::NormalLaw::Hertz : scene::NormalLaw::Hkk;
-}
-
-scene::TangentialLaw sceneTangentialLaw(const scene::Scene& s) {
-  for (const auto& c : s.contacts)
-    if (c.tangential == scene::TangentialLaw::Cundall) return scene::TangentialLaw::Cundall;
-  return scene::TangentialLaw::None;
-}
-
-// Rolling resistance is compiled in only when some contact asks for it.
-bool sceneRolls(const scene::Scene& s) {
-  for (const auto& c : s.contacts)
-    if (c.tangential == scene::TangentialLaw::Cundall && c.rollingFriction > 0.0) return true;
-  return false;
-}
-
 contact::ParamTable paramTable(const scene::Scene& s) {
   const int m = static_cast<int>(s.materials.size());
   contact::ParamTable table;
   table.columns = m;
-  table.timeStep = s.simulation.dt;
   table.entries.resize(static_cast<std::size_t>(m) * m);
   for (int a = 0; a < m; ++a)
     for (int b = 0; b < m; ++b) {
@@ -194,13 +169,11 @@ Simulation::Simulation(const scene::Scene& scene, const parallel::Context& conte
   w.gravity = sim.gravity;
   w.domainMin = sim.domain.min;
   w.domainMax = sim.domain.max;
-  stepper_ = makeStepper(sceneNormalLaw(scene_), sceneTangentialLaw(scene_), sceneRolls(scene_));
-  stepper_->attach(w);
-  const bool friction = sceneTangentialLaw(scene_) == scene::TangentialLaw::Cundall;
-  w.store.rotates = friction;
-  w.hasHistory = friction;
-  w.pairParams = paramTable(scene_);
-  w.wallParams = w.pairParams;
+  const scene::Composition composition = scene::compositionOf(scene_.contacts);
+  stepper_ = makeStepper(composition, context_);
+  w.store.rotates = composition.friction;
+  w.hasHistory = composition.friction;
+  w.params = paramTable(scene_);
   for (const auto& wall : scene_.walls) {
     w.walls.emplace_back(wall.vertices, wall.material, wall.active);
     w.wallNames.push_back(wall.name);
@@ -269,11 +242,11 @@ void Simulation::addParticle(const Vec3& x, const Vec3& v, const Vec3& omega, do
 void Simulation::create(const scene::CreateAction& action, std::size_t stageIndex) {
   const std::uint64_t seed = scene_.simulation.seed;
   if (const auto* random = std::get_if<scene::RandomFill>(&action.what)) {
-    world_.beginChange();
+    world_.saveSpringsAndDropGhosts();
     createRandom(*random, stageIndex);
   } else {
     requireRoom(world_, context_, action, scene_.stages[stageIndex].where, seed, nextId_);
-    world_.beginChange();
+    world_.saveSpringsAndDropGhosts();
     forEachCreated(action, seed, nextId_,
                    [&](const NewParticle& p) { addParticle(p.x, p.v, p.omega, p.radius, p.material); });
   }
@@ -364,7 +337,7 @@ void Simulation::pourDue() {
       ++pour.opened;
     }
     if (!pour.pending.empty()) {
-      world_.beginChange();
+      world_.saveSpringsAndDropGhosts();
       Placement placement(world_, context_, source.region, source.radius.max);
       for (int round = 0; round < roundsPerInsertion && !pour.pending.empty(); ++round, ++pour.rounds) {
         std::vector<char> taken(pour.pending.size(), 0);
@@ -420,7 +393,7 @@ void Simulation::executeStage(std::size_t index) {
         } else if constexpr (std::is_same_v<A, scene::RemoveAction>) {
           world_.removeIf([&](std::uint32_t i) { return action.region.contains(world_.store.position[i]); });
         } else if constexpr (std::is_same_v<A, scene::SwitchWallsAction>) {
-          world_.beginChange();
+          world_.saveSpringsAndDropGhosts();
           for (int w : action.walls) world_.walls[w].setActive(action.activate);
         } else if constexpr (std::is_same_v<A, scene::RunAction>) {
           runFor(action, index);
@@ -435,8 +408,10 @@ void Simulation::executeStage(std::size_t index) {
 
 void Simulation::advanceSteps(std::int64_t steps) { stepper_->advance(world_, steps); }
 
+void Simulation::rebuildLists() { stepper_->rebuild(world_); }
+
 void Simulation::refreshForces() {
-  if (world_.forcesStale || world_.needsRebuild) stepper_->computeForces(world_, 0.0);
+  if (world_.forcesStale || world_.needsRebuild) stepper_->refreshForces(world_);
 }
 
 void Simulation::sampleIfDue(bool atEnd) {

@@ -9,17 +9,12 @@ namespace silodem::run {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 std::string formatVector(const Vec3& v) {
   std::ostringstream out;
   out.precision(6);
   out << "(" << v.x() << ", " << v.y() << ", " << v.z() << ") m";
   return out.str();
 }
-
-// Blocks of this many cells a side: small enough to balance silos, large enough for METIS to be quick.
-constexpr int blockEdgeCells = 4;
 
 }  // namespace
 
@@ -40,125 +35,6 @@ void World::noteRemoved(const std::vector<std::uint32_t>& keep) {
     }
     removedMass.add(store.mass(i));
   }
-}
-
-void World::setUpGrid() {
-  grid = geometry::CellGrid(domainMin, domainMax, 2.0 * largestRadius + skin);
-  if (context && context->size() > 1) domains = std::make_unique<parallel::Decomposition>(*context, grid, blockEdgeCells);
-  if (context) stepReduction = std::make_unique<parallel::BackgroundMax>(*context);
-}
-
-void World::beginChange() {
-  if (!haveSaved_) {
-    if (hasHistory) savedSprings_ = contact::saveSprings(store, pairs, wallContacts);
-    haveSaved_ = true;
-  }
-  store.dropGhosts();
-  needsRebuild = true;
-  forcesStale = true;
-}
-
-void World::rebalanceIfNeeded() {
-  // Work per block: each particle and each of its candidate pairs from the last build.
-  std::vector<std::int64_t> work(domains->blockCount(), 0);
-  for (std::uint32_t i = 0; i < store.owned; ++i) {
-    const std::int64_t pairsOfParticle =
-        i + 1 < pairs.start.size() ? static_cast<std::int64_t>(pairs.start[i + 1] - pairs.start[i]) : 0;
-    work[domains->blockOfCell(grid.cellOf(store.position[i]))] += 1 + pairsOfParticle;
-  }
-  context->sumInPlace(work);
-  auto measure = [&] {
-    std::vector<std::int64_t> perRank(domains->ranks(), 0);
-    for (std::size_t b = 0; b < work.size(); ++b) perRank[domains->rankOfBlock()[b]] += work[b];
-    std::int64_t total = 0, most = 0;
-    for (auto w : perRank) {
-      total += w;
-      most = std::max(most, w);
-    }
-    return total > 0 ? static_cast<double>(most) * domains->ranks() / static_cast<double>(total) : 1.0;
-  };
-  imbalance = measure();
-  peakImbalance = std::max(peakImbalance, imbalance);
-  if (imbalance > rebalanceThreshold) {
-    // Blocks are coarse: when a new partition would not do clearly better, keep the old one rather
-    // than migrate for nothing at every rebuild.
-    const std::vector<int> previous = domains->rankOfBlock();
-    domains->partition(work);
-    const double balanced = measure();
-    if (balanced < 0.98 * imbalance) {
-      imbalance = balanced;
-      ++rebalanceCount;
-    } else {
-      domains->assign(previous);
-    }
-  }
-}
-
-void World::rebuild() { rebuild(false); }
-
-// A restored World's lists are built as they were at its last rebuild: at the positions of then (the
-// same candidates, the same ghosts), and without removing anyone or moving the reference positions, so
-// the next rebuild falls on the same step as in the uninterrupted run.
-void World::rebuildAfterRestore(contact::SavedSprings springs) {
-  savedSprings_ = std::move(springs);
-  haveSaved_ = true;
-  std::swap(store.position, store.positionAtRebuild);
-  rebuild(true);
-  std::swap(store.position, store.positionAtRebuild);
-  // The ghosts were copied at the old positions.
-  if (domains) {
-    halo.start(store);
-    halo.finish(store);
-  }
-  forcesStale = false;
-}
-
-void World::rebuild(bool restoring) {
-  const auto begin = Clock::now();
-  contact::SavedSprings saved;
-  if (haveSaved_)
-    saved = std::move(savedSprings_);
-  else if (hasHistory)
-    saved = contact::saveSprings(store, pairs, wallContacts);
-  haveSaved_ = false;
-  savedSprings_ = {};
-  store.dropGhosts();
-
-  // Leaving the domain ends a particle's life.
-  std::vector<std::uint32_t> inside;
-  inside.reserve(store.owned);
-  for (std::uint32_t i = 0; i < store.owned; ++i) {
-    const Vec3& x = store.position[i];
-    if (restoring || ((x.array() >= domainMin.array()).all() && (x.array() <= domainMax.array()).all())) inside.push_back(i);
-  }
-  if (inside.size() != store.owned) {
-    noteRemoved(inside);
-    store.permute(inside);
-  }
-
-  const auto communicationBegin = Clock::now();
-  if (domains) {
-    if (!restoring) rebalanceIfNeeded();
-    migratedCount += parallel::migrate(store, saved, *domains);
-  }
-  const auto communicationEnd = Clock::now();
-
-  // Sorting by cell puts neighbours next to each other in memory.
-  grid.bin(std::span<const Vec3>(store.position.data(), store.owned));
-  store.permute(grid.order());
-  if (domains) halo.build(store, *domains, grid);
-  grid.bin(store.position);
-  if (!restoring) store.positionAtRebuild = store.position;
-
-  contact::buildPairList(store, grid, skin, pairs);
-  contact::buildWallList(store, grid, walls, skin, wallContacts);
-  if (hasHistory) contact::restoreSprings(store, saved, pairs, wallContacts);
-  if (preparePairs) preparePairs(*this);
-  ++rebuildCount;
-  needsRebuild = false;
-  const double communication = std::chrono::duration<double>(communicationEnd - communicationBegin).count();
-  times.communication += communication;
-  times.neighbour += std::chrono::duration<double>(Clock::now() - begin).count() - communication;
 }
 
 std::vector<Vec3> World::wallForces() const {
@@ -209,12 +85,11 @@ std::string World::describeDeepOverlap(const contact::ForceReport& report) const
   out.precision(6);
   out << "t = " << time() << " s (step " << step << "): particle " << store.id[i] << " at "
       << formatVector(store.position[i]) << " overlaps ";
-  if (report.deepestPartner >= 0)
-    out << "particle " << store.id[static_cast<std::size_t>(report.deepestPartner)] << " at "
-        << formatVector(store.position[static_cast<std::size_t>(report.deepestPartner)]) << " by "
-        << report.deepestRatio << " of its radius (more than a radius deep).";
+  if (report.deepestPartnerKind == contact::ForceReport::Partner::Particle)
+    out << "particle " << store.id[report.deepestPartner] << " at " << formatVector(store.position[report.deepestPartner])
+        << " by " << report.deepestRatio << " of its radius (more than a radius deep).";
   else
-    out << "wall '" << wallNames[static_cast<std::size_t>(-report.deepestPartner - 2)] << "' by "
+    out << "wall '" << wallNames[report.deepestPartner] << "' by "
         << report.deepestRatio * contact::wallPassThrough
         << " of its radius (about to pass through the wall).";
   out << " Likely cause: contacts too soft for the load or the impact speed, or dt = "

@@ -14,6 +14,7 @@
 
 #include <Eigen/Geometry>  // cross()
 
+#include "silodem/scene/composition.hpp"
 #include "silodem/scene/lattice.hpp"
 #include "silodem/scene/timestep.hpp"
 #include "generated_walls.hpp"
@@ -34,15 +35,6 @@ const char* const kAxis[] = {"x", "y", "z"};
 
 bool before(const SourceLocation& a, const SourceLocation& b) {
   return a.line < b.line || (a.line == b.line && a.column < b.column);
-}
-
-const char* normalName(NormalLaw law) {
-  switch (law) {
-    case NormalLaw::Hkk: return "hkk";
-    case NormalLaw::Hertz: return "hertz";
-    case NormalLaw::Linear: return "linear";
-  }
-  return "?";
 }
 
 // A string value that must be one of `allowed` (required when there is no fallback); suggests the
@@ -357,11 +349,11 @@ class SceneParser {
                 "normal_stiffness is only used by normal = \"linear\"; \"" + normal +
                     "\" takes kn = 4/3 E* sqrt(R*) from the materials, so remove normal_stiffness");
     }
-    // The engine compiles one normal-law family per scene, so linear cannot sit beside hertz/hkk.
+    // One scene runs one composition (composition.hpp), so linear cannot sit beside hertz/hkk.
     for (std::size_t i = 0; i < scene_.contacts.size(); ++i) {
       const Contact& other = scene_.contacts[i];
-      if ((other.normal == NormalLaw::Linear) != (c.normal == NormalLaw::Linear))
-        t.fail("normal", "normal = \"" + normal + "\" cannot be mixed with normal = \"" + normalName(other.normal) +
+      if (!shareComposition(other.normal, c.normal))
+        t.fail("normal", "normal = \"" + normal + "\" cannot be mixed with normal = \"" + normalLawName(other.normal) +
                              "\" (the [[contact]] at " + lineOf(other.where) +
                              "): the engine compiles one normal law family per scene, so use either \"linear\" "
                              "or \"hertz\"/\"hkk\" for all contacts");

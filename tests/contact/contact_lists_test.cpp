@@ -55,9 +55,9 @@ TEST(ContactSearch, MatchesBruteForceOnPolydispersePackings) {
       // deeper than the run's safety check allows).
       contact::ForceReport report;
       contact::computePairStiffness<contact::Law<contact::HertzNormal, contact::NoTangential>>(
-          sim.world().store, sim.world().pairs, sim.world().pairParams);
+          sim.world().store, sim.world().pairs, sim.world().params);
       contact::computePairForces<contact::Law<contact::HertzNormal, contact::NoTangential>>(
-          sim.world().store, sim.world().pairs, sim.world().pairParams, 0.0, report);
+          sim.world().store, sim.world().pairs, sim.world().params, 0.0, report);
       EXPECT_EQ(static_cast<std::size_t>(report.pairContacts), touching.size());
     }
   }
@@ -82,8 +82,8 @@ TEST(ContactSearch, PartnersAreSortedById) {
   for (std::size_t i = 0; i < w.store.size(); ++i) {
     ParticleId previous = 0;
     for (std::uint32_t k = w.pairs.start[i]; k < w.pairs.start[i + 1]; ++k) {
-      const std::uint32_t e = w.pairs.entries[k], p = e >> 1;
-      const ParticleId partner = w.store.id[(e & 1u) ? w.pairs.a[p] : w.pairs.b[p]];
+      const contact::PairSide side = w.pairs.entries[k];
+      const ParticleId partner = w.store.id[side.isSecond() ? w.pairs.a[side.pair()] : w.pairs.b[side.pair()]];
       EXPECT_TRUE(k == w.pairs.start[i] || partner > previous);
       previous = partner;
     }

@@ -366,10 +366,11 @@ TEST(SceneParse, ReadsAFile) {
   std::remove(path.c_str());
 }
 
-// Every TOML example in the README's scene format section parses, after a head that defines what it names.
+// Every TOML example in the scene format reference (docs/scene-format.md) parses, after a head that defines what it
+// names.
 TEST(SceneParse, DocumentationExamplesParse) {
-  std::ifstream in(std::string(SILODEM_SOURCE_DIR) + "/README.md");
-  ASSERT_TRUE(in) << "README.md not found";
+  std::ifstream in(std::string(SILODEM_SOURCE_DIR) + "/docs/scene-format.md");
+  ASSERT_TRUE(in) << "docs/scene-format.md not found";
   const std::string head = R"([simulation]
 dt = 1e-7
 gravity = [0, 0, -9.81]

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""tools/plot-janssen and tools/plot-discharge on synthetic output files (README "Output file" layout)
+"""tools/plot-janssen and tools/plot-discharge on synthetic output files (layout: docs/output-format.md)
 whose answers are known by construction:
 - a bin 0.2 m x 0.1 m filled with a simple cubic lattice of spheres, so rho_b = rho_p (4/3 pi r^3)/s^3;
 - a wall-pressure profile that is Janssen's (validation.md) with K = 0.45 and mu_w = 0.4, averaged over

@@ -6,6 +6,7 @@
 #include <span>
 #include <vector>
 
+#include "silodem/contact/summation_order.hpp"
 #include "silodem/core/vec3.hpp"
 #include "silodem/geometry/cell_grid.hpp"
 #include "silodem/geometry/wall.hpp"
@@ -30,8 +31,9 @@ struct PairList {
   };
   std::vector<Action> action;
   std::vector<double> rollingLimit;   // μr R* Fn of the pair this step; laws with rolling resistance only
-  // Per particle, its pairs in partner-id order (the canonical summation order): pair << 1 | (is b).
-  std::vector<std::uint32_t> start, entries;
+  // Per particle, its pairs in partner-id order (the canonical summation order, summation_order.hpp).
+  std::vector<std::uint32_t> start;
+  std::vector<PairSide> entries;
   std::size_t size() const { return a.size(); }
   // Pairs [0, interior) join two owned particles; the rest have a ghost, whose fresh state arrives
   // from its owner while the interior pairs are computed.

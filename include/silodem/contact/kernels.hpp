@@ -1,37 +1,84 @@
 #pragma once
-// Force kernels, instantiated per contact law. They take the particle store and contact lists and know
-// nothing of ranks or files.
+// The force passes, instantiated per contact law (one translation unit per composition): each contact
+// is evaluated by evaluateContact, the forces are summed in the order of summation_order.hpp. They take
+// the particle store and contact lists and know nothing of ranks or files.
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
 #include "silodem/contact/contact_lists.hpp"
 #include "silodem/core/exact_sum.hpp"
+#include "silodem/contact/evaluate.hpp"
 #include "silodem/contact/laws.hpp"
+#include "silodem/contact/summation_order.hpp"
 #include "silodem/contact/wall_stress.hpp"
 #include "silodem/geometry/wall.hpp"
 #include "silodem/particles/store.hpp"
 
 namespace silodem::contact {
 
-// Parameters by material pair; rows: first material, columns: second.
+// Parameters by material pair (particle–particle and particle–wall alike); rows: first material,
+// columns: second.
 struct ParamTable {
   int columns = 0;
   std::vector<PairParams> entries;
-  double timeStep = 0.0;  // s: the rolling torque is cut to what stops a spin within one step
   const PairParams& of(std::int32_t first, std::int32_t second) const {
     return entries[static_cast<std::size_t>(first) * columns + second];
   }
 };
 
-// What a force pass saw: contact count and the deepest overlap relative to the smaller radius, with
-// where it was, so that trouble can be reported by particle.
+// What a force pass saw: the contact counts and the deepest overlap relative to what is allowed (above
+// 1: numerical trouble), with where it was, so that trouble can be reported by particle.
 struct ForceReport {
+  enum class Partner { None, Particle, Wall };
   std::int64_t pairContacts = 0;
   std::int64_t wallContacts = 0;
   double deepestRatio = 0.0;
   std::uint32_t deepestParticle = 0;
-  std::int64_t deepestPartner = -1;  // particle slot, or -(wall + 2) for a wall
+  Partner deepestPartnerKind = Partner::None;
+  std::uint32_t deepestPartner = 0;  // the partner's slot, or the wall's index
+  void noteOverlap(double ratio, std::uint32_t particle, Partner kind, std::uint32_t partner) {
+    if (!(ratio > deepestRatio)) return;
+    deepestRatio = ratio;
+    deepestParticle = particle;
+    deepestPartnerKind = kind;
+    deepestPartner = partner;
+  }
 };
+
+// The geometry of a touching pair i–j with d = x_j − x_i: the normal from i to j, the overlap and the
+// lever arms to the contact point (la + lb = |d|, so angular momentum is conserved exactly).
+struct PairContact {
+  Vec3 normal;
+  double overlap, armA, armB;
+};
+inline PairContact pairContact(const Vec3& d, double dist2, double ri, double rj) {
+  const double dist = std::sqrt(dist2);
+  const double overlap = ri + rj - dist;
+  return {d * (1.0 / dist), overlap, ri - 0.5 * overlap, rj - 0.5 * overlap};
+}
+
+// The velocity of j's material point relative to i's at the contact point.
+template <class Law>
+inline Vec3 pairRelativeVelocity(const particles::ParticleStore& s, std::uint32_t i, std::uint32_t j,
+                                 const PairContact& c) {
+  Vec3 relative = s.velocity[j] - s.velocity[i];
+  if constexpr (Law::needsRotation)
+    relative -= s.angularVelocity[j].cross(c.armB * c.normal) + s.angularVelocity[i].cross(c.armA * c.normal);
+  return relative;
+}
+
+// The velocity of a wall's contact point relative to particle i's material point there (walls are
+// fixed); `normal` points from the centre to the wall, `distance` is the centre's distance to it.
+template <class Law>
+inline Vec3 wallRelativeVelocity(const particles::ParticleStore& s, std::uint32_t i, const Vec3& normal,
+                                 double distance) {
+  Vec3 relative = -s.velocity[i];
+  if constexpr (Law::needsRotation) relative -= s.angularVelocity[i].cross(distance * normal);
+  return relative;
+}
 
 // kn of every candidate pair, when the list is built.
 template <class Law>
@@ -45,17 +92,13 @@ void computePairStiffness(const particles::ParticleStore& s, PairList& pairs, co
   }
 }
 
-// Pass 1: each candidate pair's force on its lower-id particle (and torques), spring advanced by
-// springDt (0 re-evaluates forces without advancing the history, e.g. after a stage action); pairs
-// [first, last) only, so that interior pairs can go while the ghosts are on their way.
-// Flattened: the contact law and the vector algebra inline into the loop whatever the compiler's
-// per-file inlining budget, which the nine compositions in one file would otherwise exhaust.
+// Pass 1: each candidate pair's force on its lower-id particle (and torques); the springs advanced over
+// slipDuration (see evaluateContact); pairs [first, last) only, so that interior pairs can go while the
+// ghosts are on their way.
 template <class Law>
-[[gnu::flatten]] void computePairForces(const particles::ParticleStore& s, PairList& pairs, const ParamTable& table,
-                       double springDt, ForceReport& report, std::size_t first = 0,
+void computePairForces(const particles::ParticleStore& s, PairList& pairs, const ParamTable& table,
+                       double slipDuration, ForceReport& report, std::size_t first = 0,
                        std::size_t last = static_cast<std::size_t>(-1)) {
-  using Normal = typename Law::Normal;
-  using Tangential = typename Law::Tangential;
   const std::size_t count = std::min(last, pairs.size());
   std::int64_t contacts = 0;
   for (std::size_t p = first; p < count; ++p) {
@@ -78,39 +121,23 @@ template <class Law>
       continue;
     }
     pairs.touching[p] = 1;
-    const double dist = std::sqrt(dist2);
-    const Vec3 n = d * (1.0 / dist);  // from i to j
-    const double overlap = sumR - dist;
+    const PairContact c = pairContact(d, dist2, ri, rj);
     const PairParams& params = table.of(s.material[i], s.material[j]);
-    Vec3 relative = s.velocity[j] - s.velocity[i];
-    // Lever arms to the contact point, la + lb = dist, so angular momentum is conserved exactly.
-    const double la = ri - 0.5 * overlap, lb = rj - 0.5 * overlap;
-    if constexpr (Law::needsRotation)
-      relative -= s.angularVelocity[j].cross(lb * n) + s.angularVelocity[i].cross(la * n);
-    const double normalSpeed = relative.dot(n);
-    const double normalForce = Normal::force(params, pairs.stiffness[p], overlap, -normalSpeed);
-    if constexpr (Law::hasHistory) {
-      const Vec3 slip = relative - normalSpeed * n;
-      const Vec3 ft = Tangential::force(params, n, slip, normalForce, springDt, pairs.spring[p]);
-      const Vec3 arm = n.cross(ft);
-      pairs.action[p] = {ft - normalForce * n, la * arm, lb * arm};
-      if constexpr (Law::Rolling::active) pairs.rollingLimit[p] = Law::Rolling::capacity(params, ri * rj / sumR, normalForce);
+    const ContactForce f =
+        evaluateContact<Law>(params, pairs.stiffness[p], c.normal, c.overlap, pairRelativeVelocity<Law>(s, i, j, c),
+                             slipDuration, Law::hasHistory ? &pairs.spring[p] : nullptr);
+    if constexpr (Law::needsRotation) {
+      pairs.action[p] = {f.onA, c.armA * f.turning, c.armB * f.turning};
+      if constexpr (Law::Rolling::active) pairs.rollingLimit[p] = Law::Rolling::capacity(params, ri * rj / sumR, f.normal);
     } else {
-      pairs.force[p] = -normalForce * n;
+      pairs.force[p] = f.onA;
     }
     contacts += i < s.owned;  // a pair across ranks is counted by the owner of its lower id
-    if (overlap > std::min(ri, rj)) [[unlikely]] {
-      const double ratio = overlap / std::min(ri, rj);
-      if (ratio > report.deepestRatio) {
-        report.deepestRatio = ratio;
-        report.deepestParticle = i;
-        report.deepestPartner = j;
-      }
-    }
+    if (c.overlap > std::min(ri, rj)) [[unlikely]]
+      report.noteOverlap(c.overlap / std::min(ri, rj), i, ForceReport::Partner::Particle, j);
   }
   report.pairContacts += contacts;
 }
-
 
 // A particle's wall contacts: the candidates [begin, end) it touches, less those whose contact point lies
 // on another touching wall that is nearer or as near (of two as near, each with its point on the other,
@@ -163,18 +190,17 @@ inline int findWallTouches(const Vec3& x, double r, const WallList& walls, std::
   return kept;
 }
 
-// Pass 2, per particle: the sum of its pair forces in partner-id order, then its wall contacts in wall
-// order (the canonical order: the same bits whatever the traversal), as findWallTouches keeps them. With
-// `stress`, each wall contact's
-// force is also binned by height (a step of the wall-stress average); a separate instantiation, so
-// the loop without it stays as lean as before.
+// Pass 2, per particle: the sum of its pair forces, then its wall contacts, in the canonical order
+// (summation_order.hpp), wall contacts as findWallTouches keeps them. With `sampleStress`, each wall
+// contact's force is also binned by height (a step of the wall-stress average); a separate
+// instantiation, so the loop without it stays as lean. `dt` bounds the rolling torque (what stops a
+// spin within one step).
 template <class Law, bool sampleStress = false>
-[[gnu::flatten]] void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& walls,
-                  const std::vector<geometry::Wall>& geometry, const ParamTable& wallTable, double springDt,
-                  std::vector<std::array<ExactSum, 3>>& wallForce, ForceReport& report,
+void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& walls,
+                  const std::vector<geometry::Wall>& geometry, const ParamTable& table, double slipDuration,
+                  double dt, std::vector<std::array<ExactSum, 3>>& wallForce, ForceReport& report,
                   WallStressSums* stress = nullptr) {
   using Normal = typename Law::Normal;
-  using Tangential = typename Law::Tangential;
   WallTouch touches[maxWallContacts];
   for (auto& w : wallForce) w = {};
   const std::size_t count = s.owned;  // ghosts' forces are their owners' business
@@ -183,12 +209,12 @@ template <class Law, bool sampleStress = false>
     Vec3 torque = Vec3::Zero();
     double rollingCapacity = 0.0;
     for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1]; ++k) {
-      const std::uint32_t e = pairs.entries[k];
-      const std::uint32_t p = e >> 1;
+      const PairSide side = pairs.entries[k];
+      const std::uint32_t p = side.pair();
       if constexpr (Law::Rolling::active) rollingCapacity += pairs.rollingLimit[p];
       if constexpr (Law::needsRotation) {
         const auto& action = pairs.action[p];
-        if (e & 1u) {
+        if (side.isSecond()) {
           f -= action.force;
           torque += action.torqueB;
         } else {
@@ -196,7 +222,7 @@ template <class Law, bool sampleStress = false>
           torque += action.torqueA;
         }
       } else {
-        if (e & 1u)
+        if (side.isSecond())
           f -= pairs.force[p];
         else
           f += pairs.force[p];
@@ -214,39 +240,27 @@ template <class Law, bool sampleStress = false>
         const std::uint32_t w = walls.wall[c.slot];
         const Vec3 n = (c.closest.point - x) / c.distance;  // from the centre towards the wall
         const double overlap = r - c.distance;
-        const PairParams& params = wallTable.of(s.material[i], geometry[w].material());
-        Vec3 relative = -s.velocity[i];  // the wall's contact point relative to the particle's
-        if constexpr (Law::needsRotation) relative -= s.angularVelocity[i].cross(c.distance * n);
-        const double normalSpeed = relative.dot(n);
-        const double normalForce = Normal::force(params, Normal::pairStiffness(params, r), overlap, -normalSpeed);
-        Vec3 fw = -normalForce * n;
-        if constexpr (Law::hasHistory) {
-          const Vec3 slip = relative - normalSpeed * n;
-          const Vec3 ft = Tangential::force(params, n, slip, normalForce, springDt, walls.spring[c.slot]);
-          fw += ft;
-          torque += c.distance * n.cross(ft);
-          if constexpr (Law::Rolling::active) rollingCapacity += Law::Rolling::capacity(params, r, normalForce);
-        }
-        f += fw;
-        for (int axis = 0; axis < 3; ++axis) wallForce[w][axis].add(-fw[axis]);
-        if constexpr (sampleStress) stress->add(w, c.closest.point.z(), -fw);
+        const PairParams& params = table.of(s.material[i], geometry[w].material());
+        const ContactForce fw = evaluateContact<Law>(
+            params, Normal::pairStiffness(params, r), n, overlap,
+            wallRelativeVelocity<Law>(s, static_cast<std::uint32_t>(i), n, c.distance), slipDuration,
+            Law::hasHistory ? &walls.spring[c.slot] : nullptr);
+        if constexpr (Law::needsRotation) torque += c.distance * fw.turning;
+        if constexpr (Law::Rolling::active) rollingCapacity += Law::Rolling::capacity(params, r, fw.normal);
+        f += fw.onA;
+        for (int axis = 0; axis < 3; ++axis) wallForce[w][axis].add(-fw.onA[axis]);
+        if constexpr (sampleStress) stress->add(w, c.closest.point.z(), -fw.onA);
         ++report.wallContacts;
         // A wall contact ends once the centre is behind the wall, at an overlap of one radius, so a sphere
         // pressed through a wall slowly would never show a deeper one: it counts as trouble within a
         // tenth of a radius of that (the ratio 1 at overlap = wallPassThrough r).
-        if (overlap > wallPassThrough * r) [[unlikely]] {
-          const double ratio = overlap / (wallPassThrough * r);
-          if (ratio > report.deepestRatio) {
-            report.deepestRatio = ratio;
-            report.deepestParticle = static_cast<std::uint32_t>(i);
-            report.deepestPartner = -static_cast<std::int64_t>(w) - 2;
-          }
-        }
+        if (overlap > wallPassThrough * r) [[unlikely]]
+          report.noteOverlap(overlap / (wallPassThrough * r), static_cast<std::uint32_t>(i), ForceReport::Partner::Wall, w);
       }
     }
     s.force[i] = f;
     if constexpr (Law::Rolling::active)
-      torque += Law::Rolling::torque(s.angularVelocity[i], torque, rollingCapacity, wallTable.timeStep * s.inverseInertia[i]);
+      torque += Law::Rolling::torque(s.angularVelocity[i], torque, rollingCapacity, dt * s.inverseInertia[i]);
     if constexpr (Law::needsRotation) s.torque[i] = torque;
   }
 }
@@ -269,23 +283,26 @@ struct ContactRecords {
   std::vector<std::int32_t> count;  // per owned particle
 };
 
+// Evaluated as the force passes evaluate them, on copies of the springs (nothing changes).
 template <class Law>
 void recordContacts(const particles::ParticleStore& s, const PairList& pairs, const WallList& walls,
-                    const std::vector<geometry::Wall>& geometry, const ParamTable& wallTable, ContactRecords& out) {
+                    const std::vector<geometry::Wall>& geometry, const ParamTable& table, ContactRecords& out) {
+  using Normal = typename Law::Normal;
   out.pairs.clear();
   out.walls.clear();
   out.count.assign(s.owned, 0);
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     if (!pairs.touching[p]) continue;
     const std::uint32_t i = pairs.a[p], j = pairs.b[p];
-    const Vec3 n = (s.position[j] - s.position[i]).normalized();
-    const Vec3& force = Law::needsRotation ? pairs.action[p].force : pairs.force[p];  // on i
-    const double normalForce = -force.dot(n);
-    if (i < s.owned) {
-      ++out.count[i];
-      out.pairs.push_back({i, j, normalForce});
-    }
     if (j < s.owned) ++out.count[j];
+    if (i >= s.owned) continue;
+    ++out.count[i];
+    const Vec3 d = s.position[j] - s.position[i];
+    const PairContact c = pairContact(d, d.squaredNorm(), s.radius[i], s.radius[j]);
+    Vec3 spring = Law::hasHistory ? pairs.spring[p] : Vec3::Zero();
+    const ContactForce f = evaluateContact<Law>(table.of(s.material[i], s.material[j]), pairs.stiffness[p], c.normal,
+                                                c.overlap, pairRelativeVelocity<Law>(s, i, j, c), 0.0, &spring);
+    out.pairs.push_back({i, j, f.normal});
   }
   WallTouch touches[maxWallContacts];
   for (std::uint32_t i = 0; i < s.owned; ++i) {
@@ -297,11 +314,11 @@ void recordContacts(const particles::ParticleStore& s, const PairList& pairs, co
       const WallTouch& c = touches[t];
       const std::uint32_t w = walls.wall[c.slot];
       const Vec3 n = (c.closest.point - x) / c.distance;
-      const PairParams& params = wallTable.of(s.material[i], geometry[w].material());
-      const double normalSpeed = -s.velocity[i].dot(n);  // spin does not move the contact point along n
-      const double normalForce =
-          Law::Normal::force(params, Law::Normal::pairStiffness(params, r), r - c.distance, -normalSpeed);
-      out.walls.push_back({i, w, c.closest.point, normalForce});
+      const PairParams& params = table.of(s.material[i], geometry[w].material());
+      Vec3 spring = Law::hasHistory ? walls.spring[c.slot] : Vec3::Zero();
+      const ContactForce f = evaluateContact<Law>(params, Normal::pairStiffness(params, r), n, r - c.distance,
+                                                  wallRelativeVelocity<Law>(s, i, n, c.distance), 0.0, &spring);
+      out.walls.push_back({i, w, c.closest.point, f.normal});
       ++out.count[i];
     }
   }

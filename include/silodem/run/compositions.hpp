@@ -1,13 +1,14 @@
 #pragma once
 #include <memory>
 
-#include "silodem/run/world.hpp"
-#include "silodem/scene/scene.hpp"
+#include "silodem/parallel/context.hpp"
+#include "silodem/run/stepper.hpp"
+#include "silodem/scene/composition.hpp"
 
 namespace silodem::run {
 
-// The one table of compiled contact-law compositions: picks the Stepper for the scene's laws.
-// Rolling resistance is only compiled with friction.
-std::unique_ptr<Stepper> makeStepper(scene::NormalLaw normal, scene::TangentialLaw tangential, bool rolling = false);
+// The one table of compiled contact-law compositions (src/run/compositions.cpp): the step loop for a
+// scene's composition (scene/composition.hpp decides which).
+std::unique_ptr<Stepper> makeStepper(const scene::Composition& composition, const parallel::Context& context);
 
 }  // namespace silodem::run

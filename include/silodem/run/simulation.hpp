@@ -7,6 +7,7 @@
 #include <string>
 
 #include "silodem/parallel/context.hpp"
+#include "silodem/run/stepper.hpp"
 #include "silodem/run/world.hpp"
 #include "silodem/scene/scene.hpp"
 
@@ -41,6 +42,7 @@ class Simulation {
   // Pieces for tests and tools.
   void executeStage(std::size_t index);
   void advanceSteps(std::int64_t steps);  // without output or progress
+  void rebuildLists();                    // the contact lists and the law's per-pair constants
   World& world() { return world_; }
   const World& world() const { return world_; }
   const char* lawName() const;

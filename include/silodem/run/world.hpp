@@ -1,5 +1,5 @@
 #pragma once
-// Everything a step works on, on this rank. The Stepper for the scene's law advances it.
+// Everything a step works on, on this rank. The Stepper for the scene's law advances it (stepper.hpp).
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -38,11 +38,9 @@ struct World {
   geometry::CellGrid grid;
   std::unique_ptr<parallel::Decomposition> domains;  // only on more than one rank
   parallel::Halo halo;
-  std::unique_ptr<parallel::BackgroundMax> stepReduction;  // the per-step decision, in flight
   contact::PairList pairs;
   contact::WallList wallContacts;
-  contact::ParamTable pairParams;  // by (material, material)
-  contact::ParamTable wallParams;  // by (particle material, wall material)
+  contact::ParamTable params;  // by (particle material, particle or wall material)
   bool hasHistory = false;
 
   // N, on each wall by this rank's particles at the last force evaluation: exact sums (the same bits in
@@ -51,8 +49,6 @@ struct World {
   contact::WallStressSums wallStress;  // only when the scene asks for wall stress
   std::int64_t contactCount = 0;   // pair + wall contacts at the last force evaluation (this rank's)
   std::int64_t pairContactCount = 0;
-  // Set by the Stepper: fills the pairs' law-specific constants after a rebuild.
-  void (*preparePairs)(World&) = nullptr;
   std::int64_t step = 0;
   std::int64_t removedCount = 0;   // this rank's
   ExactSum removedMass;            // kg, this rank's
@@ -64,8 +60,6 @@ struct World {
   bool needsRebuild = true;        // particles or walls changed: lists are stale
   bool forcesStale = true;         // forces do not match the current state
   std::optional<std::string> trouble;  // numerical trouble seen on this rank, not yet reported
-  // The step reduction's result when a checkpoint had to wait for it (the next step uses it).
-  std::optional<std::array<double, 3>> decidedAhead;
   PhaseTimes times;
 
   bool parallel() const { return domains != nullptr; }
@@ -73,22 +67,30 @@ struct World {
   // Sets up the global cell grid (and the domains on more than one rank) once the radii are known.
   void setUpGrid();
   bool owns(const Vec3& p) const { return !domains || domains->rankOf(p) == domains->rank(); }
-  // Before the timeline changes particles or walls: keeps the springs by id and drops the ghosts.
-  void beginChange();
+  // Before the timeline changes particles or walls: keeps the springs by particle id for the next
+  // rebuild and drops the ghosts (the lists are stale until then).
+  void saveSpringsAndDropGhosts();
   // Removes out-of-domain particles, migrates particles to their owners (repartitioning when the work
   // is out of balance), sorts them by cell for locality, refreshes the ghosts, rebuilds the cell grid
-  // and the contact lists, and carries the tangential springs over by particle id.
-  void rebuild();
-  // After a restart: the particles (owned by position at their last rebuild), their forces and reference
-  // positions are in the store; builds the lists as they were and puts the springs on them.
-  void rebuildAfterRestore(contact::SavedSprings springs);
+  // and the law-independent contact lists, and carries the tangential springs over by particle id
+  // (Stepper::rebuild adds the law's per-pair constants).
+  enum class Rebuild {
+    Now,
+    // After a restart: the particles (owned by position at their last rebuild), their forces and
+    // reference positions are in the store, the springs given to keepSprings(); the lists are built as
+    // they were then, and no one is removed, so that the next rebuild falls on the same step as in the
+    // uninterrupted run.
+    AsAtCheckpoint,
+  };
+  void rebuild(Rebuild mode = Rebuild::Now);
+  void keepSprings(contact::SavedSprings springs) { springsForRebuild_ = std::move(springs); }
   void noteRadius(double radius);
   // Counts the owned particles not in `keep` (increasing slots) as removed, with their mass.
   void noteRemoved(const std::vector<std::uint32_t>& keep);
   // Removes the owned particles for which `doomed` is true; returns how many.
   template <class Predicate>
   std::int64_t removeIf(Predicate doomed) {
-    beginChange();
+    saveSpringsAndDropGhosts();
     std::vector<std::uint32_t> keep;
     keep.reserve(store.owned);
     for (std::uint32_t i = 0; i < store.owned; ++i)
@@ -109,22 +111,10 @@ struct World {
   void reportTrouble();
 
  private:
-  void rebuild(bool restoring);
   void rebalanceIfNeeded();
-  contact::SavedSprings savedSprings_;
-  bool haveSaved_ = false;
-};
-
-// Advances a World with the scene's contact law; one instantiation per composition (compositions.cpp).
-class Stepper {
- public:
-  virtual ~Stepper() = default;
-  virtual const char* name() const = 0;
-  virtual void attach(World& world) const = 0;  // once, before the first rebuild
-  virtual void computeForces(World& world, double springDt) const = 0;
-  virtual void advance(World& world, std::int64_t steps) const = 0;
-  // The contacts of the last force evaluation (the forces must be current).
-  virtual void recordContacts(const World& world, contact::ContactRecords& out) const = 0;
+  // Saved before the timeline changed particles or walls (or read from a checkpoint), by particle id;
+  // none: the next rebuild takes the springs from the current lists.
+  std::optional<contact::SavedSprings> springsForRebuild_;
 };
 
 }  // namespace silodem::run

@@ -1,0 +1,126 @@
+// Rebuilding the contact lists: removal of particles that left the domain, migration and rebalancing,
+// the spatial sort, the ghosts, the link cells and the candidate lists, the springs carried over.
+#include <chrono>
+
+#include "silodem/run/world.hpp"
+
+namespace silodem::run {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Blocks of this many cells a side: small enough to balance silos, large enough for METIS to be quick.
+constexpr int blockEdgeCells = 4;
+
+}  // namespace
+
+void World::setUpGrid() {
+  grid = geometry::CellGrid(domainMin, domainMax, 2.0 * largestRadius + skin);
+  if (context && context->size() > 1) domains = std::make_unique<parallel::Decomposition>(*context, grid, blockEdgeCells);
+}
+
+void World::saveSpringsAndDropGhosts() {
+  if (!springsForRebuild_)
+    springsForRebuild_ = hasHistory ? contact::saveSprings(store, pairs, wallContacts) : contact::SavedSprings{};
+  store.dropGhosts();
+  needsRebuild = true;
+  forcesStale = true;
+}
+
+void World::rebalanceIfNeeded() {
+  // Work per block: each particle and each of its candidate pairs from the last build.
+  std::vector<std::int64_t> work(domains->blockCount(), 0);
+  for (std::uint32_t i = 0; i < store.owned; ++i) {
+    const std::int64_t pairsOfParticle =
+        i + 1 < pairs.start.size() ? static_cast<std::int64_t>(pairs.start[i + 1] - pairs.start[i]) : 0;
+    work[domains->blockOfCell(grid.cellOf(store.position[i]))] += 1 + pairsOfParticle;
+  }
+  context->sumInPlace(work);
+  auto measure = [&] {
+    std::vector<std::int64_t> perRank(domains->ranks(), 0);
+    for (std::size_t b = 0; b < work.size(); ++b) perRank[domains->rankOfBlock()[b]] += work[b];
+    std::int64_t total = 0, most = 0;
+    for (auto w : perRank) {
+      total += w;
+      most = std::max(most, w);
+    }
+    return total > 0 ? static_cast<double>(most) * domains->ranks() / static_cast<double>(total) : 1.0;
+  };
+  imbalance = measure();
+  peakImbalance = std::max(peakImbalance, imbalance);
+  if (imbalance > rebalanceThreshold) {
+    // Blocks are coarse: when a new partition would not do clearly better, keep the old one rather
+    // than migrate for nothing at every rebuild.
+    const std::vector<int> previous = domains->rankOfBlock();
+    domains->partition(work);
+    const double balanced = measure();
+    if (balanced < 0.98 * imbalance) {
+      imbalance = balanced;
+      ++rebalanceCount;
+    } else {
+      domains->assign(previous);
+    }
+  }
+}
+
+void World::rebuild(Rebuild mode) {
+  const bool restoring = mode == Rebuild::AsAtCheckpoint;
+  // A restored World's lists are built at the positions of its last rebuild (the same candidates, the
+  // same ghosts), without removing anyone or moving the reference positions.
+  if (restoring) std::swap(store.position, store.positionAtRebuild);
+  const auto begin = Clock::now();
+  contact::SavedSprings saved;
+  if (springsForRebuild_)
+    saved = std::move(*springsForRebuild_);
+  else if (hasHistory)
+    saved = contact::saveSprings(store, pairs, wallContacts);
+  springsForRebuild_.reset();
+  store.dropGhosts();
+
+  // Leaving the domain ends a particle's life.
+  std::vector<std::uint32_t> inside;
+  inside.reserve(store.owned);
+  for (std::uint32_t i = 0; i < store.owned; ++i) {
+    const Vec3& x = store.position[i];
+    if (restoring || ((x.array() >= domainMin.array()).all() && (x.array() <= domainMax.array()).all())) inside.push_back(i);
+  }
+  if (inside.size() != store.owned) {
+    noteRemoved(inside);
+    store.permute(inside);
+  }
+
+  const auto communicationBegin = Clock::now();
+  if (domains) {
+    if (!restoring) rebalanceIfNeeded();
+    migratedCount += parallel::migrate(store, saved, *domains);
+  }
+  const auto communicationEnd = Clock::now();
+
+  // Sorting by cell puts neighbours next to each other in memory.
+  grid.bin(std::span<const Vec3>(store.position.data(), store.owned));
+  store.permute(grid.order());
+  if (domains) halo.build(store, *domains, grid);
+  grid.bin(store.position);
+  if (!restoring) store.positionAtRebuild = store.position;
+
+  contact::buildPairList(store, grid, skin, pairs);
+  contact::buildWallList(store, grid, walls, skin, wallContacts);
+  if (hasHistory) contact::restoreSprings(store, saved, pairs, wallContacts);
+  ++rebuildCount;
+  needsRebuild = false;
+  const double communication = std::chrono::duration<double>(communicationEnd - communicationBegin).count();
+  times.communication += communication;
+  times.neighbour += std::chrono::duration<double>(Clock::now() - begin).count() - communication;
+  if (restoring) {
+    std::swap(store.position, store.positionAtRebuild);
+    // The ghosts were copied at the old positions; the forces came with the checkpoint.
+    if (domains) {
+      halo.start(store);
+      halo.finish(store);
+    }
+    forcesStale = false;
+  }
+}
+
+}  // namespace silodem::run

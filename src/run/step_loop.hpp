@@ -1,0 +1,116 @@
+#pragma once
+// The step loop for one contact law: leapfrog kick and drift, the rebuild decision, the halo exchange
+// overlapped with the interior pairs, the force passes. Internal to the run module: each composition
+// instantiates it in its own translation unit (src/run/compositions/), so the compiler inlines the law
+// into the loops of that composition alone.
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "silodem/contact/kernels.hpp"
+#include "silodem/integrate/leapfrog.hpp"
+#include "silodem/run/stepper.hpp"
+
+namespace silodem::run {
+
+template <class Law>
+class StepLoop final : public Stepper {
+ public:
+  using Stepper::Stepper;
+
+  const char* name() const override { return name_.c_str(); }
+
+  void rebuild(World& w, World::Rebuild mode) override {
+    w.rebuild(mode);
+    contact::computePairStiffness<Law>(w.store, w.pairs, w.params);
+  }
+
+  void refreshForces(World& w) override {
+    if (w.needsRebuild) rebuild(w, World::Rebuild::Now);
+    forces(w, 0.0, false, false);
+  }
+
+  void advance(World& w, std::int64_t steps) override {
+    if (w.forcesStale || w.needsRebuild) refreshForces(w);
+    w.reportTrouble();
+    const double halfSkin = 0.5 * w.skin;
+    for (std::int64_t n = 0; n < steps; ++n) {
+      const auto t0 = Clock::now();
+      const auto drift = integrate::kickDrift<Law::needsRotation>(w.store, w.gravity, w.dt);
+      ++w.step;
+      const double cell = w.grid.smallestEdge();
+      if (!(drift.largestStep2 <= cell * cell) && !w.trouble)
+        w.trouble = w.describeFastParticle(drift.largestStepParticle, std::sqrt(drift.largestStep2));
+      const auto t1 = Clock::now();
+      const RebuildSchedule::Decision decision = schedule_.decide(halfSkin);
+      if (decision.troubleSomewhere) w.reportTrouble();
+      const auto t2 = Clock::now();
+      if (decision.rebuild) rebuild(w, World::Rebuild::Now);
+      schedule_.post(decision.rebuild ? 0.0 : drift.largestSinceRebuild2, drift.largestStep2, w.trouble.has_value());
+      const auto t3 = Clock::now();
+      forces(w, w.dt, w.parallel() && !decision.rebuild, true);
+      const auto t4 = Clock::now();
+      integrate::kick<Law::needsRotation>(w.store, w.gravity, w.dt);
+      const auto t5 = Clock::now();
+      w.times.integrate += seconds(t0, t1) + seconds(t4, t5);
+      w.times.communication += seconds(t1, t2);
+      w.times.force += seconds(t3, t4);
+    }
+    w.reportTrouble();
+  }
+
+  void recordContacts(World& w, contact::ContactRecords& out) override {
+    // A step leaves the ghosts at the half-step velocities it sent; the next step sends its own.
+    if (w.parallel()) {
+      w.halo.start(w.store);
+      w.halo.finish(w.store);
+    }
+    contact::recordContacts<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.params, out);
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static double seconds(Clock::time_point from, Clock::time_point to) {
+    return std::chrono::duration<double>(to - from).count();
+  }
+
+  // The force passes, the springs advanced over slipDuration. With `overlapHalo` the ghosts' new states
+  // are sent for while the interior pairs (two owned particles) are computed, and the pairs with a ghost
+  // follow once they have arrived. A step (not a refresh of the forces) adds to the wall-stress average.
+  static void forces(World& w, double slipDuration, bool overlapHalo, bool isStep) {
+    contact::ForceReport report;
+    if (overlapHalo) {
+      w.halo.start(w.store);
+      contact::computePairForces<Law>(w.store, w.pairs, w.params, slipDuration, report, 0, w.pairs.interior);
+      const auto waitBegin = Clock::now();
+      w.halo.finish(w.store);
+      w.times.communication += seconds(waitBegin, Clock::now());
+      contact::computePairForces<Law>(w.store, w.pairs, w.params, slipDuration, report, w.pairs.interior);
+    } else {
+      contact::computePairForces<Law>(w.store, w.pairs, w.params, slipDuration, report);
+    }
+    if (isStep && w.wallStress.bins > 0) {
+      contact::gatherForces<Law, true>(w.store, w.pairs, w.wallContacts, w.walls, w.params, slipDuration, w.dt,
+                                       w.wallForceSums, report, &w.wallStress);
+      ++w.wallStress.steps;
+    } else {
+      contact::gatherForces<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.params, slipDuration, w.dt,
+                                 w.wallForceSums, report);
+    }
+    w.contactCount = report.pairContacts + report.wallContacts;
+    w.pairContactCount = report.pairContacts;
+    w.forcesStale = false;
+    if (report.deepestRatio > 1.0 && !w.trouble) w.trouble = w.describeDeepOverlap(report);
+  }
+
+  inline static const std::string name_ = std::string(Law::Normal::name) + "+" + Law::Tangential::name + Law::Rolling::name;
+};
+
+// What each composition's translation unit instantiates (src/run/compositions/).
+template <class Law>
+std::unique_ptr<Stepper> makeStepLoop(const parallel::Context& context) {
+  return std::make_unique<StepLoop<Law>>(context);
+}
+
+}  // namespace silodem::run
