@@ -374,9 +374,9 @@ struct OutputFile::Impl {
   }
 
   void writeSnapshot(const SnapshotRows& rows) {
-    const std::size_t n = rows.id.size();
-    const bool consistent = rows.position.size() == n && rows.velocity.size() == n && rows.radius.size() == n &&
-                            rows.material.size() == n && (rows.angularVelocity.empty() || rows.angularVelocity.size() == n);
+    const std::size_t n = rows.columns.empty() ? 0 : rows.columns.front().rows;
+    const bool consistent = !rows.columns.empty() && std::all_of(rows.columns.begin(), rows.columns.end(),
+                                                                 [&](const ParticleColumn& c) { return c.rows == n; });
     // One reduction gives the global row count and whether any rank passed bad spans, so that either all
     // ranks write or all throw.
     std::array<std::int64_t, 2> local{static_cast<std::int64_t>(n), consistent ? 0 : 1}, global{};
@@ -403,17 +403,26 @@ struct OutputFile::Impl {
                              : createDataset(group.get(), dataset, fileType, {total}, {total}, {chunk});
       writeRows(handle.get(), memoryType, data, offset, n, "writing " + where + "/" + dataset);
     };
-    write("id", H5T_STD_U64LE, H5T_NATIVE_UINT64, false, rows.id.data());
-    write("position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, true, rows.position.data());
-    write("velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, true, rows.velocity.data());
-    if (rows.angularVelocity.empty()) {
-      const std::vector<double> zeros(n * 3, 0.0);
-      write("angular_velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, true, zeros.data());
-    } else {
-      write("angular_velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, true, rows.angularVelocity.data());
+    for (const ParticleColumn& c : rows.columns) {
+      const bool vector = c.components == 3;
+      switch (c.type) {
+        case ParticleColumn::Type::UInt64: {
+          const std::vector<std::uint64_t> zeros(c.data ? 0 : n * c.components, 0);
+          write(c.name.c_str(), H5T_STD_U64LE, H5T_NATIVE_UINT64, vector, c.data ? c.data : zeros.data());
+          break;
+        }
+        case ParticleColumn::Type::Float64: {
+          const std::vector<double> zeros(c.data ? 0 : n * c.components, 0.0);
+          write(c.name.c_str(), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, vector, c.data ? c.data : zeros.data());
+          break;
+        }
+        case ParticleColumn::Type::Int32: {
+          const std::vector<std::int32_t> zeros(c.data ? 0 : n * c.components, 0);
+          write(c.name.c_str(), H5T_STD_I32LE, H5T_NATIVE_INT32, vector, c.data ? c.data : zeros.data());
+          break;
+        }
+      }
     }
-    write("radius", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, false, rows.radius.data());
-    write("material", H5T_STD_I32LE, H5T_NATIVE_INT32, false, rows.material.data());
     const std::vector<std::int32_t> owner(n, rows.rank);
     write("rank", H5T_STD_I32LE, H5T_NATIVE_INT32, false, owner.data());
     if (rows.contacts) {

@@ -3,6 +3,7 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <cstddef>
 #include <unordered_map>
 
 namespace silodem::parallel {
@@ -41,13 +42,18 @@ std::vector<std::vector<T>> exchange(const std::vector<int>& ranks, const std::v
   return incoming;
 }
 
+// Appends the particles packed in `bytes` (ParticleStore::pack) to the store.
+void appendPacked(particles::ParticleStore& store, const std::vector<std::byte>& bytes, bool asOwned) {
+  for (std::size_t read = 0; read < bytes.size();) read += store.unpackAppend(bytes.data() + read, asOwned);
+}
+
 }  // namespace
 
 struct Halo::Plan {
   std::vector<int> ranks;
   std::vector<std::vector<std::uint32_t>> send;  // owned slots, per neighbour
   std::vector<std::size_t> recvStart;            // first ghost slot from each neighbour; one past the end last
-  std::vector<std::vector<double>> sendBuffer, recvBuffer;
+  std::vector<std::vector<std::byte>> sendBuffer, recvBuffer;
   std::vector<MPI_Request> requests;
 };
 
@@ -59,26 +65,26 @@ void Halo::build(particles::ParticleStore& store, const Decomposition& domains, 
   plan.ranks = domains.neighbours();
   const std::size_t n = plan.ranks.size();
   plan.send.assign(n, {});
-  std::vector<std::vector<particles::ParticleRecord>> outgoing(n);
+  std::vector<std::vector<std::byte>> outgoing(n);
   for (std::uint32_t i = 0; i < store.owned; ++i)
     for (int r : domains.haloRanksOfCell(grid.cellOf(store.position[i]))) {
       const std::size_t k = static_cast<std::size_t>(std::lower_bound(plan.ranks.begin(), plan.ranks.end(), r) - plan.ranks.begin());
       plan.send[k].push_back(i);
-      outgoing[k].push_back(store.record(i));
+      store.pack(i, outgoing[k]);
     }
   const auto incoming = exchange(plan.ranks, outgoing);
   plan.recvStart.assign(n + 1, store.size());
   for (std::size_t k = 0; k < n; ++k) {
     plan.recvStart[k] = store.size();
-    for (const auto& record : incoming[k]) store.append(record, false);
+    appendPacked(store, incoming[k], false);
   }
   plan.recvStart[n] = store.size();
-  const std::size_t fields = store.rotates ? 9 : 6;  // only what the contact law reads travels
+  const std::size_t bytes = store.stepPackedSize();  // only what the contact law reads travels
   plan.sendBuffer.resize(n);
   plan.recvBuffer.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
-    plan.sendBuffer[k].resize(plan.send[k].size() * fields);
-    plan.recvBuffer[k].resize((plan.recvStart[k + 1] - plan.recvStart[k]) * fields);
+    plan.sendBuffer[k].resize(plan.send[k].size() * bytes);
+    plan.recvBuffer[k].resize((plan.recvStart[k + 1] - plan.recvStart[k]) * bytes);
   }
   plan.requests.resize(2 * n);
 }
@@ -86,21 +92,17 @@ void Halo::build(particles::ParticleStore& store, const Decomposition& domains, 
 void Halo::start(const particles::ParticleStore& store) {
   Plan& plan = *plan_;
   const std::size_t n = plan.ranks.size();
-  const bool rotates = store.rotates;
-  const std::size_t fields = rotates ? 9 : 6;
+  const std::size_t bytes = store.stepPackedSize();
   for (std::size_t k = 0; k < n; ++k)
-    MPI_Irecv(plan.recvBuffer[k].data(), static_cast<int>(plan.recvBuffer[k].size()), MPI_DOUBLE, plan.ranks[k],
+    MPI_Irecv(plan.recvBuffer[k].data(), static_cast<int>(plan.recvBuffer[k].size()), MPI_BYTE, plan.ranks[k],
               tagState, MPI_COMM_WORLD, &plan.requests[k]);
   for (std::size_t k = 0; k < n; ++k) {
-    double* out = plan.sendBuffer[k].data();
+    std::byte* out = plan.sendBuffer[k].data();
     for (std::uint32_t i : plan.send[k]) {
-      for (int c = 0; c < 3; ++c) out[c] = store.position[i][c];
-      for (int c = 0; c < 3; ++c) out[3 + c] = store.velocity[i][c];
-      if (rotates)
-        for (int c = 0; c < 3; ++c) out[6 + c] = store.angularVelocity[i][c];
-      out += fields;
+      store.packStep(i, out);
+      out += bytes;
     }
-    MPI_Isend(plan.sendBuffer[k].data(), static_cast<int>(plan.sendBuffer[k].size()), MPI_DOUBLE, plan.ranks[k],
+    MPI_Isend(plan.sendBuffer[k].data(), static_cast<int>(plan.sendBuffer[k].size()), MPI_BYTE, plan.ranks[k],
               tagState, MPI_COMM_WORLD, &plan.requests[n + k]);
   }
 }
@@ -108,23 +110,20 @@ void Halo::start(const particles::ParticleStore& store) {
 void Halo::finish(particles::ParticleStore& store) {
   Plan& plan = *plan_;
   const std::size_t n = plan.ranks.size();
-  const bool rotates = store.rotates;
-  const std::size_t fields = rotates ? 9 : 6;
+  const std::size_t bytes = store.stepPackedSize();
   MPI_Waitall(static_cast<int>(2 * n), plan.requests.data(), MPI_STATUSES_IGNORE);
   for (std::size_t k = 0; k < n; ++k) {
-    const double* in = plan.recvBuffer[k].data();
+    const std::byte* in = plan.recvBuffer[k].data();
     for (std::size_t g = plan.recvStart[k]; g < plan.recvStart[k + 1]; ++g) {
-      store.position[g] = Vec3(in[0], in[1], in[2]);
-      store.velocity[g] = Vec3(in[3], in[4], in[5]);
-      if (rotates) store.angularVelocity[g] = Vec3(in[6], in[7], in[8]);
-      in += fields;
+      store.unpackStep(g, in);
+      in += bytes;
     }
   }
 }
 
 std::int64_t migrate(particles::ParticleStore& store, contact::SavedSprings& springs, const Decomposition& domains) {
   const int ranks = domains.ranks(), me = domains.rank();
-  std::vector<std::vector<particles::ParticleRecord>> out(ranks);
+  std::vector<std::vector<std::byte>> out(ranks);
   std::vector<std::vector<contact::SavedSprings::PairSpring>> pairOut(ranks);
   std::vector<std::vector<contact::SavedSprings::WallSpring>> wallOut(ranks);
   std::unordered_map<ParticleId, int> leaving;
@@ -134,7 +133,7 @@ std::int64_t migrate(particles::ParticleStore& store, contact::SavedSprings& spr
     if (r == me) {
       keep.push_back(i);
     } else {
-      out[r].push_back(store.record(i));
+      store.pack(i, out[r]);
       leaving.emplace(store.id[i], r);
     }
   }
@@ -162,9 +161,8 @@ std::int64_t migrate(particles::ParticleStore& store, contact::SavedSprings& spr
   const auto inRecords = exchange(all, outRecords);
   const auto inPairs = exchange(all, outPairs);
   const auto inWalls = exchange(all, outWalls);
-  store.permute(keep);
-  for (const auto& records : inRecords)
-    for (const auto& r : records) store.append(r, true);
+  if (keep.size() != store.owned) store.permute(keep);
+  for (const auto& records : inRecords) appendPacked(store, records, true);
   bool added = false;
   for (const auto& list : inPairs) {
     springs.pairs.insert(springs.pairs.end(), list.begin(), list.end());

@@ -2,6 +2,7 @@
 // any rank count. Written at chunk boundaries, which fall on the same steps in both runs.
 #include <csignal>
 #include <cstdio>
+#include <type_traits>
 
 #include "silodem/io/checkpoint.hpp"
 #include "silodem/run/simulation.hpp"
@@ -15,6 +16,31 @@ volatile std::sig_atomic_t stopSignal = 0;
 extern "C" void onStopSignal(int signal) { stopSignal = signal; }
 
 constexpr std::size_t particleChunk = 65536;
+
+// A field's column of the first n particles as checkpoint rows, and rows [first, first + count) read back.
+void writeColumn(io::CheckpointWriter& out, const char* name, const std::vector<Vec3>& column, std::size_t n) {
+  out.rows(name, n ? std::span<const double>(column.data()->data(), 3 * n) : std::span<const double>(), 3);
+}
+template <class T>
+void writeColumn(io::CheckpointWriter& out, const char* name, const std::vector<T>& column, std::size_t n) {
+  out.rows(name, std::span<const T>(column.data(), n), 1);
+}
+template <class T>
+std::vector<T> readColumn(const io::CheckpointReader& in, const char* name, std::uint64_t first, std::uint64_t count) {
+  if constexpr (std::is_same_v<T, Vec3>) {
+    const auto flat = in.doubles(name, first, count);
+    std::vector<Vec3> values(flat.size() / 3);
+    for (std::size_t i = 0; i < values.size(); ++i) values[i] = Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
+    return values;
+  } else if constexpr (std::is_same_v<T, double>) {
+    return in.doubles(name, first, count);
+  } else if constexpr (std::is_same_v<T, std::int32_t>) {
+    return in.smallIntegers(name, first, count);
+  } else {
+    static_assert(std::is_same_v<T, std::uint64_t>, "a particle field of a type checkpoints do not store");
+    return in.unsignedIntegers(name, first, count);
+  }
+}
 constexpr std::size_t pourFields = 10;  // integers per source in "pours"
 
 }  // namespace
@@ -98,19 +124,9 @@ void Simulation::writeCheckpoint() {
   out.global("stress_current_limbs", limbs);
   out.attribute("stress_current_steps", world_.wallStress.steps);
 
-  const std::size_t n = st.owned;
-  auto vectors = [&](const std::vector<Vec3>& v) { return std::span<const double>(v.data()->data(), 3 * n); };
-  out.rows("id", std::span<const std::uint64_t>(st.id.data(), n), 1);
-  out.rows("position", n ? vectors(st.position) : std::span<const double>(), 3);
-  out.rows("velocity", n ? vectors(st.velocity) : std::span<const double>(), 3);
-  out.rows("force", n ? vectors(st.force) : std::span<const double>(), 3);
-  out.rows("position_at_rebuild", n ? vectors(st.positionAtRebuild) : std::span<const double>(), 3);
-  out.rows("radius", std::span<const double>(st.radius.data(), n), 1);
-  out.rows("material", std::span<const std::int32_t>(st.material.data(), n), 1);
-  if (st.rotates) {
-    out.rows("angular_velocity", n ? vectors(st.angularVelocity) : std::span<const double>(), 3);
-    out.rows("torque", n ? vectors(st.torque) : std::span<const double>(), 3);
-  }
+  st.forEachField([&](const auto& field, const auto& column) {
+    if (field.checkpointed) writeColumn(out, field.name, column, st.owned);
+  });
 
   // Springs: each once, from the rank that owns its lower-id particle.
   std::vector<std::uint64_t> pairIds, wallIds;
@@ -220,30 +236,23 @@ void Simulation::restore(const std::string& checkpointPath) {
   const std::uint64_t total = in.rowCount("id");
   for (std::uint64_t first = 0; first < total; first += particleChunk) {
     const auto id = in.unsignedIntegers("id", first, particleChunk);
-    const auto position = in.doubles("position", first, particleChunk);
-    const auto velocity = in.doubles("velocity", first, particleChunk);
-    const auto force = in.doubles("force", first, particleChunk);
-    const auto reference = in.doubles("position_at_rebuild", first, particleChunk);
-    const auto radius = in.doubles("radius", first, particleChunk);
+    const auto reference = readColumn<Vec3>(in, "position_at_rebuild", first, particleChunk);
     const auto material = in.smallIntegers("material", first, particleChunk);
-    std::vector<double> omega, torque;
-    if (st.rotates) {
-      omega = in.doubles("angular_velocity", first, particleChunk);
-      torque = in.doubles("torque", first, particleChunk);
-    }
-    auto vec = [](const std::vector<double>& v, std::size_t i) { return Vec3(v[3 * i], v[3 * i + 1], v[3 * i + 2]); };
+    std::vector<std::size_t> mine;
     for (std::size_t i = 0; i < id.size(); ++i) {
-      const Vec3 atRebuild = vec(reference, i);
-      if (!world_.owns(atRebuild)) continue;
+      if (!world_.owns(reference[i])) continue;
       if (material[i] < 0 || static_cast<std::size_t>(material[i]) >= scene_.materials.size())
         mismatch("particle " + std::to_string(id[i]) + " has material " + std::to_string(material[i]));
-      st.add(id[i], vec(position, i), vec(velocity, i), st.rotates ? vec(omega, i) : Vec3::Zero(), radius[i],
-             scene_.materials[material[i]].density, material[i]);
-      const std::size_t k = st.owned - 1;
-      st.force[k] = vec(force, i);
-      st.positionAtRebuild[k] = atRebuild;
-      if (st.rotates) st.torque[k] = vec(torque, i);
+      mine.push_back(i);
     }
+    const std::size_t start = st.size();
+    st.appendOwned(mine.size());
+    st.forEachField([&](const auto& field, auto& column) {
+      if (!field.checkpointed) return;
+      const auto values = readColumn<particles::detail::ValueOf<decltype(column)>>(in, field.name, first, particleChunk);
+      for (std::size_t k = 0; k < mine.size(); ++k) column[start + k] = values[mine[k]];
+    });
+    for (std::size_t k = start; k < st.size(); ++k) st.deriveMass(k, scene_.materials[st.material[k]].density);
   }
   contact::SavedSprings springs;
   if (world_.hasHistory) {

@@ -455,12 +455,20 @@ void Simulation::sampleIfDue(bool atEnd) {
     rows.time = world_.time();
     rows.step = step;
     const std::size_t n = s.owned;
-    rows.id = {s.id.data(), n};
-    rows.position = {s.position.data(), n};
-    rows.velocity = {s.velocity.data(), n};
-    if (s.rotates) rows.angularVelocity = {s.angularVelocity.data(), n};
-    rows.radius = {s.radius.data(), n};
-    rows.material = {s.material.data(), n};
+    std::apply(
+        [&](const auto&... field) {
+          auto add = [&](const auto& f) {
+            if (!f.inSnapshots) return;
+            const auto& column = s.*f.column;
+            const bool present = !f.rotational || s.rotates;
+            io::ParticleColumn c = io::ParticleColumn::of(f.name, std::span(column.data(), present ? n : 0));
+            c.rows = n;
+            if (!present) c.data = nullptr;
+            rows.columns.push_back(std::move(c));
+          };
+          (add(field), ...);
+        },
+        particles::particleFields);
     rows.rank = context_.rank();
     contact::ContactRecords records;
     io::SnapshotContacts contacts;

@@ -16,12 +16,16 @@ struct RowStorage {
     io::SnapshotRows rows;
     rows.time = time;
     rows.step = step;
-    rows.id = id;
-    rows.position = position;
-    rows.velocity = velocity;
-    rows.angularVelocity = angularVelocity;
-    rows.radius = radius;
-    rows.material = material;
+    using io::ParticleColumn;
+    rows.columns = {ParticleColumn::of("id", std::span<const ParticleId>(id)),
+                    ParticleColumn::of("position", std::span<const Vec3>(position)),
+                    ParticleColumn::of("velocity", std::span<const Vec3>(velocity)),
+                    ParticleColumn::of("radius", std::span<const double>(radius)),
+                    ParticleColumn::of("material", std::span<const std::int32_t>(material))};
+    // Empty: the store does not rotate, the dataset holds zeros.
+    ParticleColumn spin = ParticleColumn::of("angular_velocity", std::span<const Vec3>(angularVelocity));
+    if (angularVelocity.empty()) spin.rows = id.size();
+    rows.columns.push_back(spin);
     return rows;
   }
 };

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <utility>
 #include <span>
 #include <string>
 #include <vector>
@@ -32,16 +33,35 @@ struct SnapshotDomains {
   std::vector<std::int32_t> rank;
 };
 
-// This rank's owned particles at one instant; every rank passes its own rows.
+// One per-particle dataset of a snapshot: this rank's rows of it.
+struct ParticleColumn {
+  enum class Type { UInt64, Float64, Int32 };
+  std::string name;
+  Type type = Type::Float64;
+  int components = 1;          // 1, or 3 for a vector
+  std::size_t rows = 0;
+  const void* data = nullptr;  // nullptr: written as zeros (a field the scene's law does not have)
+
+  static ParticleColumn of(std::string name, std::span<const ParticleId> values) {
+    return {std::move(name), Type::UInt64, 1, values.size(), values.data()};
+  }
+  static ParticleColumn of(std::string name, std::span<const double> values) {
+    return {std::move(name), Type::Float64, 1, values.size(), values.data()};
+  }
+  static ParticleColumn of(std::string name, std::span<const std::int32_t> values) {
+    return {std::move(name), Type::Int32, 1, values.size(), values.data()};
+  }
+  static ParticleColumn of(std::string name, std::span<const Vec3> values) {
+    return {std::move(name), Type::Float64, 3, values.size(), values.empty() ? nullptr : values.data()->data()};
+  }
+};
+
+// This rank's owned particles at one instant; every rank passes its own rows, the same columns in the
+// same order (id and position among them).
 struct SnapshotRows {
   double time = 0.0;
   std::int64_t step = 0;
-  std::span<const ParticleId> id;
-  std::span<const Vec3> position;
-  std::span<const Vec3> velocity;
-  std::span<const Vec3> angularVelocity;  // empty: written as zeros (frictionless scenes do not rotate)
-  std::span<const double> radius;
-  std::span<const std::int32_t> material;
+  std::vector<ParticleColumn> columns;             // each with the same number of rows
   std::int32_t rank = 0;                           // the owner of these rows, written per particle
   std::span<const std::int32_t> contactCount;      // with contacts
   const SnapshotContacts* contacts = nullptr;      // nullptr: no contacts in this snapshot

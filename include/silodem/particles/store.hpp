@@ -1,19 +1,20 @@
 #pragma once
 // The particle store: one array per field (structure of arrays), owned particles first, ghosts after.
+// Every field is declared once, in particleFields below, with when a copy of the particle on another
+// rank receives it and what keeps it; the store, the halo, migration, checkpoints and snapshots loop
+// over that table (as mesa_pd's field declarations with their sync modes), so a new field is one line
+// there plus its physics.
+#include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <tuple>
+#include <type_traits>
 #include <vector>
 
+#include "silodem/core/sphere.hpp"
 #include "silodem/core/vec3.hpp"
 
 namespace silodem::particles {
-
-// One particle's whole state, as it travels between ranks (ghost copies and migration).
-struct ParticleRecord {
-  ParticleId id;
-  double position[3], velocity[3], angularVelocity[3];
-  double radius, inverseMass, inverseInertia;
-  std::int32_t material;
-};
 
 struct ParticleStore {
   std::vector<ParticleId> id;
@@ -23,116 +24,218 @@ struct ParticleStore {
   std::vector<double> inverseMass;     // 1/kg
   std::vector<std::int32_t> material;
   std::vector<Vec3> force;             // N, sum of contact forces (gravity added by the integrator)
+  std::vector<Vec3> positionAtRebuild; // for the skin criterion of the neighbour list
   // Rotation fields stay empty in scenes whose contact law exerts no torque.
   std::vector<Vec3> angularVelocity;   // rad/s
-  std::vector<double> inverseInertia;  // 1/(kg m²), sphere: I = 2/5 m R²
+  std::vector<double> inverseInertia;  // 1/(kg m²)
   std::vector<Vec3> torque;            // N m
-  std::vector<Vec3> positionAtRebuild; // for the skin criterion of the neighbour list
 
   bool rotates = false;
   std::size_t owned = 0;  // slots [0, owned) are this rank's particles, [owned, size()) ghost copies
 
   std::size_t size() const { return id.size(); }
+  double mass(std::size_t i) const { return 1.0 / inverseMass[i]; }
 
-  ParticleRecord record(std::size_t i) const {
-    ParticleRecord r{};
-    r.id = id[i];
-    for (int k = 0; k < 3; ++k) {
-      r.position[k] = position[i][k];
-      r.velocity[k] = velocity[i][k];
-      r.angularVelocity[k] = rotates ? angularVelocity[i][k] : 0.0;
-    }
-    r.radius = radius[i];
-    r.inverseMass = inverseMass[i];
-    r.inverseInertia = rotates ? inverseInertia[i] : 0.0;
-    r.material = material[i];
-    return r;
-  }
-
-  // Appends a particle from a record; an owned one only while there are no ghosts.
-  void append(const ParticleRecord& r, bool asOwned) {
-    id.push_back(r.id);
-    position.emplace_back(r.position[0], r.position[1], r.position[2]);
-    velocity.emplace_back(r.velocity[0], r.velocity[1], r.velocity[2]);
-    radius.push_back(r.radius);
-    inverseMass.push_back(r.inverseMass);
-    material.push_back(r.material);
-    force.push_back(Vec3::Zero());
-    positionAtRebuild.push_back(position.back());
-    if (rotates) {
-      angularVelocity.emplace_back(r.angularVelocity[0], r.angularVelocity[1], r.angularVelocity[2]);
-      inverseInertia.push_back(r.inverseInertia);
-      torque.push_back(Vec3::Zero());
-    }
-    if (asOwned) ++owned;
-  }
-
-  void dropGhosts() { truncate(owned); }
-
+  // A new owned particle (only while there are no ghosts); the fields not given start at zero.
   void add(ParticleId newId, const Vec3& x, const Vec3& v, const Vec3& omega, double r, double density,
-           std::int32_t mat) {
-    const double mass = density * (4.0 / 3.0) * 3.14159265358979323846 * r * r * r;
-    id.push_back(newId);
-    ++owned;
-    position.push_back(x);
-    velocity.push_back(v);
-    radius.push_back(r);
-    inverseMass.push_back(1.0 / mass);
-    material.push_back(mat);
-    force.push_back(Vec3::Zero());
-    positionAtRebuild.push_back(x);
-    if (rotates) {
-      angularVelocity.push_back(omega);
-      inverseInertia.push_back(1.0 / (0.4 * mass * r * r));
-      torque.push_back(Vec3::Zero());
-    }
+           std::int32_t mat);
+  // `count` owned particles with every field zero (only while there are no ghosts): a checkpoint's
+  // particles, filled in field by field.
+  void appendOwned(std::size_t count) {
+    resize(size() + count);
+    owned += count;
   }
-
+  // The fields derived from radius and density (those not checkpointed): a solid sphere's mass and
+  // moment of inertia (core/sphere.hpp).
+  void deriveMass(std::size_t i, double density);
   // Applies a permutation of the owned particles (ghosts must have been dropped): new slot k takes the
   // particle that was in slot order[k]; slots not listed are dropped. Used for removal, migration and
   // the spatial sort at rebuild.
-  void permute(const std::vector<std::uint32_t>& order) {
-    owned = order.size();
-    gather(id, order);
-    gather(position, order);
-    gather(velocity, order);
-    gather(radius, order);
-    gather(inverseMass, order);
-    gather(material, order);
-    gather(force, order);
-    gather(positionAtRebuild, order);
-    if (rotates) {
-      gather(angularVelocity, order);
-      gather(inverseInertia, order);
-      gather(torque, order);
-    }
-  }
+  void permute(const std::vector<std::uint32_t>& order);
+  void dropGhosts() { resize(owned); }
 
-  double mass(std::size_t i) const { return 1.0 / inverseMass[i]; }
+  // A particle's fields that travel with it (Travel::WithParticle and EveryStep), as bytes: what a ghost
+  // copy is created from and what a migrating particle takes along.
+  void pack(std::size_t i, std::vector<std::byte>& out) const;
+  // Appends a particle from pack()'s bytes (the other fields zero); an owned one only while there are
+  // no ghosts. Returns the bytes read.
+  std::size_t unpackAppend(const std::byte* in, bool asOwned);
+  // The fields refreshed on ghosts every step (Travel::EveryStep).
+  std::size_t packedSize() const;
+  std::size_t stepPackedSize() const;
+  void packStep(std::size_t i, std::byte* out) const;
+  void unpackStep(std::size_t i, const std::byte* in);
+
+  // Calls visit(field, column) for each field this store has (rotation fields only when it rotates).
+  template <class Visit>
+  void forEachField(Visit&& visit);
+  template <class Visit>
+  void forEachField(Visit&& visit) const;
 
  private:
-  void truncate(std::size_t n) {
-    id.resize(n);
-    position.resize(n);
-    velocity.resize(n);
-    radius.resize(n);
-    inverseMass.resize(n);
-    material.resize(n);
-    force.resize(n);
-    positionAtRebuild.resize(n);
-    if (rotates) {
-      angularVelocity.resize(n);
-      inverseInertia.resize(n);
-      torque.resize(n);
-    }
-  }
-
-  template <class T>
-  static void gather(std::vector<T>& field, const std::vector<std::uint32_t>& order) {
-    std::vector<T> next(order.size());
-    for (std::size_t k = 0; k < order.size(); ++k) next[k] = field[order[k]];
-    field.swap(next);
-  }
+  void resize(std::size_t n);
 };
+
+// When a copy of a particle on another rank gets a field.
+enum class Travel {
+  Never,         // recomputed where the particle is: arrives zero
+  WithParticle,  // copied when a ghost is created and when the particle migrates
+  EveryStep,     // also refreshed on the ghosts every step (what the contact laws read)
+};
+
+template <class T>
+struct Field {
+  const char* name;  // its dataset in checkpoints and snapshots
+  std::vector<T> ParticleStore::*column;
+  Travel travel = Travel::Never;
+  bool rotational = false;    // only in stores that rotate
+  bool checkpointed = true;   // false: derived from the others when restored (deriveMass)
+  bool inSnapshots = false;   // written as zeros where the store does not have it
+};
+
+inline const auto particleFields = std::make_tuple(
+    Field<ParticleId>{.name = "id", .column = &ParticleStore::id, .travel = Travel::WithParticle, .inSnapshots = true},
+    Field<Vec3>{.name = "position", .column = &ParticleStore::position, .travel = Travel::EveryStep, .inSnapshots = true},
+    Field<Vec3>{.name = "velocity", .column = &ParticleStore::velocity, .travel = Travel::EveryStep, .inSnapshots = true},
+    Field<double>{.name = "radius", .column = &ParticleStore::radius, .travel = Travel::WithParticle, .inSnapshots = true},
+    Field<double>{.name = "inverse_mass", .column = &ParticleStore::inverseMass, .travel = Travel::WithParticle,
+                  .checkpointed = false},
+    Field<std::int32_t>{.name = "material", .column = &ParticleStore::material, .travel = Travel::WithParticle,
+                        .inSnapshots = true},
+    Field<Vec3>{.name = "force", .column = &ParticleStore::force},
+    Field<Vec3>{.name = "position_at_rebuild", .column = &ParticleStore::positionAtRebuild},
+    Field<Vec3>{.name = "angular_velocity", .column = &ParticleStore::angularVelocity, .travel = Travel::EveryStep,
+                .rotational = true, .inSnapshots = true},
+    Field<double>{.name = "inverse_inertia", .column = &ParticleStore::inverseInertia, .travel = Travel::WithParticle,
+                  .rotational = true, .checkpointed = false},
+    Field<Vec3>{.name = "torque", .column = &ParticleStore::torque, .rotational = true});
+
+namespace detail {
+// A field's value as bytes (Eigen vectors by their coefficients) and a zero of its type.
+template <class T>
+void toBytes(const T& value, std::byte* out) {
+  if constexpr (std::is_same_v<T, Vec3>)
+    std::memcpy(out, value.data(), sizeof(double) * 3);
+  else
+    std::memcpy(out, &value, sizeof value);
+}
+template <class T>
+void fromBytes(const std::byte* in, T& value) {
+  if constexpr (std::is_same_v<T, Vec3>)
+    std::memcpy(value.data(), in, sizeof(double) * 3);
+  else
+    std::memcpy(&value, in, sizeof value);
+}
+template <class T>
+T zero() {
+  if constexpr (std::is_same_v<T, Vec3>)
+    return Vec3::Zero();
+  else
+    return T{};
+}
+template <class Column>
+using ValueOf = typename std::remove_cvref_t<Column>::value_type;
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 travels as its three coefficients");
+}  // namespace detail
+
+template <class Visit>
+void ParticleStore::forEachField(Visit&& visit) {
+  std::apply([&](const auto&... field) { ((!field.rotational || rotates ? visit(field, this->*field.column) : void()), ...); },
+             particleFields);
+}
+
+template <class Visit>
+void ParticleStore::forEachField(Visit&& visit) const {
+  std::apply([&](const auto&... field) { ((!field.rotational || rotates ? visit(field, this->*field.column) : void()), ...); },
+             particleFields);
+}
+
+inline void ParticleStore::resize(std::size_t n) {
+  forEachField([&](const auto&, auto& column) { column.resize(n, detail::zero<detail::ValueOf<decltype(column)>>()); });
+}
+
+inline void ParticleStore::add(ParticleId newId, const Vec3& x, const Vec3& v, const Vec3& omega, double r,
+                               double density, std::int32_t mat) {
+  const std::size_t k = size();
+  resize(k + 1);
+  ++owned;
+  id[k] = newId;
+  position[k] = x;
+  velocity[k] = v;
+  radius[k] = r;
+  material[k] = mat;
+  positionAtRebuild[k] = x;
+  if (rotates) angularVelocity[k] = omega;
+  deriveMass(k, density);
+}
+
+inline void ParticleStore::deriveMass(std::size_t i, double density) {
+  const double m = sphereMass(density, radius[i]);
+  inverseMass[i] = 1.0 / m;
+  if (rotates) inverseInertia[i] = 1.0 / sphereInertia(m, radius[i]);
+}
+
+inline void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
+  owned = order.size();
+  forEachField([&](const auto&, auto& column) {
+    std::remove_reference_t<decltype(column)> next(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) next[k] = column[order[k]];
+    column.swap(next);
+  });
+}
+
+inline std::size_t ParticleStore::packedSize() const {
+  std::size_t bytes = 0;
+  forEachField([&](const auto& field, const auto& column) {
+    if (field.travel != Travel::Never) bytes += sizeof(detail::ValueOf<decltype(column)>);
+  });
+  return bytes;
+}
+
+inline void ParticleStore::pack(std::size_t i, std::vector<std::byte>& out) const {
+  forEachField([&](const auto& field, const auto& column) {
+    if (field.travel == Travel::Never) return;
+    const std::size_t at = out.size();
+    out.resize(at + sizeof(column[i]));
+    detail::toBytes(column[i], out.data() + at);
+  });
+}
+
+inline std::size_t ParticleStore::unpackAppend(const std::byte* in, bool asOwned) {
+  const std::size_t k = size();
+  resize(k + 1);
+  if (asOwned) ++owned;
+  std::size_t read = 0;
+  forEachField([&](const auto& field, auto& column) {
+    if (field.travel == Travel::Never) return;
+    detail::fromBytes(in + read, column[k]);
+    read += sizeof(column[k]);
+  });
+  return read;
+}
+
+inline std::size_t ParticleStore::stepPackedSize() const {
+  std::size_t bytes = 0;
+  forEachField([&](const auto& field, const auto& column) {
+    if (field.travel == Travel::EveryStep) bytes += sizeof(detail::ValueOf<decltype(column)>);
+  });
+  return bytes;
+}
+
+inline void ParticleStore::packStep(std::size_t i, std::byte* out) const {
+  forEachField([&](const auto& field, const auto& column) {
+    if (field.travel != Travel::EveryStep) return;
+    detail::toBytes(column[i], out);
+    out += sizeof(column[i]);
+  });
+}
+
+inline void ParticleStore::unpackStep(std::size_t i, const std::byte* in) {
+  forEachField([&](const auto& field, auto& column) {
+    if (field.travel != Travel::EveryStep) return;
+    detail::fromBytes(in, column[i]);
+    in += sizeof(column[i]);
+  });
+}
 
 }  // namespace silodem::particles
