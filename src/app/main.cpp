@@ -15,7 +15,7 @@
 #include "silodem/render/render.hpp"
 #include "silodem/parallel/context.hpp"
 #include "silodem/run/simulation.hpp"
-#include "silodem/scene/lattice.hpp"
+#include "silodem/scene/particle_kinds.hpp"
 #include "silodem/scene/parse.hpp"
 #include "silodem/scene/timestep.hpp"
 #include "silodem/scene/view_options.hpp"

@@ -1,6 +1,6 @@
 #include "silodem/io/checkpoint.hpp"
 
-#include <mpi.h>
+#include "silodem/parallel/mpi_communicator.hpp"
 
 #include <array>
 #include <cstdio>
@@ -15,7 +15,8 @@ namespace silodem::io {
 namespace {
 
 constexpr const char* kFormat = "silodem-checkpoint";
-constexpr std::int64_t kFormatVersion = 1;
+// 2: the run's parts under named datasets (sources as columns, not ten integers by position).
+constexpr std::int64_t kFormatVersion = 2;
 
 template <class T>
 hid_t fileType();
@@ -30,15 +31,10 @@ hid_t fileType<std::int32_t>() { return H5T_STD_I32LE; }
 template <>
 hid_t fileType<char>() { return H5T_STD_I8LE; }
 
-int worldRank() {
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  return rank;
-}
-
 }  // namespace
 
 struct CheckpointWriter::Impl {
+  MPI_Comm comm;
   std::string path, temporary;
   int rank = 0;
   Handle file, collective;
@@ -50,7 +46,9 @@ struct CheckpointWriter::Impl {
     return id;
   }
 
-  explicit Impl(const std::string& finalPath) : path(finalPath), temporary(finalPath + ".tmp"), rank(worldRank()) {
+  Impl(MPI_Comm communicator, const std::string& finalPath)
+      : comm(communicator), path(finalPath), temporary(finalPath + ".tmp") {
+    MPI_Comm_rank(comm, &rank);
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     int ok = 1;
     if (rank == 0) {
@@ -59,9 +57,9 @@ struct CheckpointWriter::Impl {
       if (!parent.empty()) std::filesystem::create_directories(parent, code);
       ok = code ? 0 : 1;
     }
-    MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    MPI_Bcast(&ok, 1, MPI_INT, 0, comm);
     if (!ok) throw std::runtime_error("checkpoint '" + path + "': cannot create its folder");
-    const Handle access = collectiveFileAccess();
+    const Handle access = collectiveFileAccess(comm);
     check(access.get(), "creating the file access list");
     file = Handle(check(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()), "creating the file"),
                   H5Fclose);
@@ -107,9 +105,9 @@ struct CheckpointWriter::Impl {
   void rows(const std::string& name, std::span<const T> values, int columns) {
     const std::uint64_t mine = columns > 0 ? values.size() / static_cast<std::size_t>(columns) : 0;
     std::uint64_t offset = 0, total = 0;
-    MPI_Exscan(&mine, &offset, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+    MPI_Exscan(&mine, &offset, 1, MPI_UINT64_T, MPI_SUM, comm);
     if (rank == 0) offset = 0;
-    MPI_Allreduce(&mine, &total, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+    MPI_Allreduce(&mine, &total, 1, MPI_UINT64_T, MPI_SUM, comm);
     write(name, values.data(), offset, mine, total, columns);
   }
 
@@ -119,7 +117,8 @@ struct CheckpointWriter::Impl {
   }
 };
 
-CheckpointWriter::CheckpointWriter(const std::string& path) : impl_(std::make_unique<Impl>(path)) {}
+CheckpointWriter::CheckpointWriter(const parallel::Context& context, const std::string& path)
+    : impl_(std::make_unique<Impl>(parallel::communicator(context), path)) {}
 
 CheckpointWriter::~CheckpointWriter() {
   if (impl_->committed) return;
@@ -144,7 +143,7 @@ void CheckpointWriter::commit() {
   impl_->collective.reset();
   if (impl_->file.reset() < 0) impl_->fail("closing the file");
   // Every rank has closed its part before rank 0 puts the file in place.
-  MPI_Barrier(MPI_COMM_WORLD);
+  MPI_Barrier(impl_->comm);
   int ok = 1;
   std::string reason;
   if (impl_->rank == 0) {
@@ -155,12 +154,13 @@ void CheckpointWriter::commit() {
       reason = code.message();
     }
   }
-  MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  MPI_Bcast(&ok, 1, MPI_INT, 0, impl_->comm);
   if (!ok) throw std::runtime_error("checkpoint '" + impl_->path + "': renaming the finished file failed: " + reason);
   impl_->committed = true;
 }
 
 struct CheckpointReader::Impl {
+  MPI_Comm comm;
   std::string path;
   Handle file;
 
@@ -170,12 +170,12 @@ struct CheckpointReader::Impl {
                              "; the file is damaged, truncated or not a silodem checkpoint");
   }
 
-  explicit Impl(const std::string& filePath) : path(filePath) {
+  Impl(MPI_Comm communicator, const std::string& filePath) : comm(communicator), path(filePath) {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     int exists = std::filesystem::exists(path) ? 1 : 0;
-    MPI_Allreduce(MPI_IN_PLACE, &exists, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    MPI_Allreduce(MPI_IN_PLACE, &exists, 1, MPI_INT, MPI_MIN, comm);
     if (!exists) throw std::runtime_error("checkpoint '" + path + "': no such file");
-    const Handle access = collectiveFileAccess();
+    const Handle access = collectiveFileAccess(comm);
     const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, access.get());
     if (id < 0) fail("cannot be opened as HDF5");
     file = Handle(id, H5Fclose);
@@ -184,8 +184,13 @@ struct CheckpointReader::Impl {
                                std::string(kFormat) + "\" attribute); pass a file written by silodem's checkpointing");
     const std::int64_t version = readInteger("format_version");
     if (version != kFormatVersion)
-      throw std::runtime_error("checkpoint '" + path + "': format_version " + std::to_string(version) +
-                               ", this silodem reads version " + std::to_string(kFormatVersion));
+      throw std::runtime_error("checkpoint '" + path + "': layout version " + std::to_string(version) +
+                               " (format_version), but this silodem reads version " + std::to_string(kFormatVersion) +
+                               (version < kFormatVersion ? ", the layout of checkpoints it writes: the file comes from "
+                                                           "an earlier silodem; continue the run with that silodem, or "
+                                                           "run the scene again from its start"
+                                                         : ": the file comes from a newer silodem; continue the run with "
+                                                           "that silodem"));
   }
 
   std::int64_t readInteger(const std::string& name) const {
@@ -241,7 +246,8 @@ struct CheckpointReader::Impl {
   }
 };
 
-CheckpointReader::CheckpointReader(const std::string& path) : impl_(std::make_unique<Impl>(path)) {}
+CheckpointReader::CheckpointReader(const parallel::Context& context, const std::string& path)
+    : impl_(std::make_unique<Impl>(parallel::communicator(context), path)) {}
 CheckpointReader::~CheckpointReader() = default;
 
 std::int64_t CheckpointReader::integerAttribute(const std::string& name) const { return impl_->readInteger(name); }

@@ -1,7 +1,7 @@
 #pragma once
 // Internal to the io module: HDF5 ids that close themselves, and HDF5's own reason for a failure.
 #include <hdf5.h>
-#include <mpi.h>
+#include "silodem/parallel/mpi_communicator.hpp"
 
 #include <algorithm>
 #include <array>
@@ -89,9 +89,9 @@ inline Handle makeStringType(std::size_t length) {
 }
 
 // A file access list for parallel HDF5 on all ranks (invalid when HDF5 refuses any setting).
-inline Handle collectiveFileAccess() {
+inline Handle collectiveFileAccess(MPI_Comm comm) {
   Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
-  const bool ok = access.get() >= 0 && H5Pset_fapl_mpio(access.get(), MPI_COMM_WORLD, MPI_INFO_NULL) >= 0 &&
+  const bool ok = access.get() >= 0 && H5Pset_fapl_mpio(access.get(), comm, MPI_INFO_NULL) >= 0 &&
                   // Metadata is read and written collectively too, not by whichever rank the cache picks.
                   H5Pset_all_coll_metadata_ops(access.get(), true) >= 0 &&
                   H5Pset_coll_metadata_write(access.get(), true) >= 0 &&

@@ -4,7 +4,7 @@
 #include "silodem/io/xdmf.hpp"
 
 #include <hdf5.h>
-#include <mpi.h>
+#include "silodem/parallel/mpi_communicator.hpp"
 
 #include <algorithm>
 #include <array>
@@ -48,17 +48,18 @@ std::vector<char> packStrings(const std::vector<std::string>& names, std::size_t
 }
 
 // What rank 0 said went wrong, on every rank, so all throw together instead of some waiting forever.
-std::string broadcastError(std::string error, int rank) {
+std::string broadcastError(std::string error, int rank, MPI_Comm comm) {
   int length = rank == 0 ? static_cast<int>(error.size()) : 0;
-  MPI_Bcast(&length, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  MPI_Bcast(&length, 1, MPI_INT, 0, comm);
   error.resize(static_cast<std::size_t>(length));
-  if (length > 0) MPI_Bcast(error.data(), length, MPI_CHAR, 0, MPI_COMM_WORLD);
+  if (length > 0) MPI_Bcast(error.data(), length, MPI_CHAR, 0, comm);
   return error;
 }
 
 }  // namespace
 
 struct OutputFile::Impl {
+  MPI_Comm comm;
   std::string path;
   std::string xdmfPath;  // beside the file: same name, .xdmf
   std::vector<XdmfSnapshot> xdmfSnapshots;
@@ -95,8 +96,9 @@ struct OutputFile::Impl {
     return id;
   }
 
-  Impl(const std::string& filePath, const FileHeader& header) : path(filePath) {
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  Impl(MPI_Comm communicator, const std::string& filePath, const FileHeader& header)
+      : comm(communicator), path(filePath) {
+    MPI_Comm_rank(comm, &rank);
     xdmfPath = std::filesystem::path(path).replace_extension(".xdmf").string();
     // Failures come back as return values and become exceptions; no stack dumps on stderr.
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
@@ -112,7 +114,7 @@ struct OutputFile::Impl {
 
     createParentFolders();
 
-    const Handle access = collectiveFileAccess();
+    const Handle access = collectiveFileAccess(comm);
     check(access.get(), "creating the file access list");
     file = Handle(check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()), "creating the file"),
                   H5Fclose);
@@ -129,17 +131,18 @@ struct OutputFile::Impl {
     check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flushing the header");
   }
 
-  Impl(const std::string& filePath, const FileHeader& header, OutputFile::Resume resume) : path(filePath) {
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  Impl(MPI_Comm communicator, const std::string& filePath, const FileHeader& header, OutputFile::Resume resume)
+      : comm(communicator), path(filePath) {
+    MPI_Comm_rank(comm, &rank);
     xdmfPath = std::filesystem::path(path).replace_extension(".xdmf").string();
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     wallCount = header.wallNames.size();
     int exists = std::filesystem::exists(path) ? 1 : 0;
-    MPI_Allreduce(MPI_IN_PLACE, &exists, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    MPI_Allreduce(MPI_IN_PLACE, &exists, 1, MPI_INT, MPI_MIN, comm);
     if (!exists)
       throw std::runtime_error("output file '" + path + "': missing; a restart continues the run's output file, so "
                                "keep it next to the checkpoint");
-    const Handle access = collectiveFileAccess();
+    const Handle access = collectiveFileAccess(comm);
     check(access.get(), "creating the file access list");
     file = Handle(check(H5Fopen(path.c_str(), H5F_ACC_RDWR, access.get()), "opening the file to continue it"), H5Fclose);
     collective = collectiveTransfer();
@@ -196,7 +199,7 @@ struct OutputFile::Impl {
       } catch (const std::exception& e) {
         error = e.what();
       }
-    error = broadcastError(error, rank);
+    error = broadcastError(error, rank, comm);
     if (!error.empty()) throw std::runtime_error(error);
   }
 
@@ -208,7 +211,7 @@ struct OutputFile::Impl {
       if (!parent.empty()) std::filesystem::create_directories(parent, code);
       if (code) error = "cannot create folder '" + parent.string() + "': " + code.message();
     }
-    error = broadcastError(error, rank);
+    error = broadcastError(error, rank, comm);
     if (!error.empty()) throw std::runtime_error("output file '" + path + "': " + error);
   }
 
@@ -380,12 +383,12 @@ struct OutputFile::Impl {
     // One reduction gives the global row count and whether any rank passed bad spans, so that either all
     // ranks write or all throw.
     std::array<std::int64_t, 2> local{static_cast<std::int64_t>(n), consistent ? 0 : 1}, global{};
-    MPI_Allreduce(local.data(), global.data(), 2, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
+    MPI_Allreduce(local.data(), global.data(), 2, MPI_INT64_T, MPI_SUM, comm);
     if (global[1] != 0)
       throw std::runtime_error("output file '" + path + "': snapshot at step " + std::to_string(rows.step) +
                                " has spans of different lengths on " + std::to_string(global[1]) + " rank(s)");
     std::uint64_t mine = n, offset = 0;
-    MPI_Exscan(&mine, &offset, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+    MPI_Exscan(&mine, &offset, 1, MPI_UINT64_T, MPI_SUM, comm);
     if (rank == 0) offset = 0;  // MPI_Exscan leaves rank 0's result undefined
     const hsize_t total = static_cast<hsize_t>(global[0]);
 
@@ -450,8 +453,8 @@ struct OutputFile::Impl {
   void writeGathered(hid_t parent, const char* name, hid_t fileType, hid_t memoryType, std::vector<hsize_t> rowShape,
                      const void* data, std::uint64_t rows, const std::string& where) {
     std::uint64_t total = 0, offset = 0;
-    MPI_Allreduce(&rows, &total, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
-    MPI_Exscan(&rows, &offset, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+    MPI_Allreduce(&rows, &total, 1, MPI_UINT64_T, MPI_SUM, comm);
+    MPI_Exscan(&rows, &offset, 1, MPI_UINT64_T, MPI_SUM, comm);
     if (rank == 0) offset = 0;
     std::vector<hsize_t> dims{total}, chunk{std::clamp<hsize_t>(total, 1, snapshotChunkRows)};
     dims.insert(dims.end(), rowShape.begin(), rowShape.end());
@@ -569,11 +572,12 @@ struct OutputFile::Impl {
   }
 };
 
-OutputFile::OutputFile(const std::string& path, const FileHeader& header)
-    : impl_(std::make_unique<Impl>(path, header)) {}
+OutputFile::OutputFile(const parallel::Context& context, const std::string& path, const FileHeader& header)
+    : impl_(std::make_unique<Impl>(parallel::communicator(context), path, header)) {}
 
-OutputFile::OutputFile(const std::string& path, const FileHeader& header, Resume resume)
-    : impl_(std::make_unique<Impl>(path, header, resume)) {}
+OutputFile::OutputFile(const parallel::Context& context, const std::string& path, const FileHeader& header,
+                       Resume resume)
+    : impl_(std::make_unique<Impl>(parallel::communicator(context), path, header, resume)) {}
 
 OutputFile::~OutputFile() {
   // A destructor cannot throw: report on stderr and close what can be closed.

@@ -13,12 +13,12 @@ namespace {
 
 class Reader {
  public:
-  Reader(const std::string& path) : path_(path) {
+  Reader(MPI_Comm comm, const std::string& path) : path_(path) {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     int exists = std::filesystem::exists(path) ? 1 : 0;
-    MPI_Allreduce(MPI_IN_PLACE, &exists, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    MPI_Allreduce(MPI_IN_PLACE, &exists, 1, MPI_INT, MPI_MIN, comm);
     if (!exists) throw InputError({path}, "no such file (give the output file of a run, [output] file)");
-    const Handle access = collectiveFileAccess();
+    const Handle access = collectiveFileAccess(comm);
     const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, access.get());
     if (id < 0) throw InputError({path}, "cannot be opened as HDF5 (" + hdf5Reason() + ")");
     file_ = Handle(id, H5Fclose);
@@ -125,7 +125,7 @@ std::vector<Vec3> vectors(const std::vector<double>& flat) {
 
 RenderSnapshot readRenderSnapshot(const std::string& path, const SnapshotChoice& choice,
                                   const render::ViewOptions& view, const parallel::Context& context) {
-  Reader in(path);
+  Reader in(parallel::communicator(context), path);
   if (!in.exists("/snapshots")) throw InputError({path}, "not a silodem output file (no /snapshots group)");
   H5G_info_t info;
   if (H5Gget_info_by_name(in.file(), "/snapshots", &info, H5P_DEFAULT) < 0) in.fail("reading /snapshots");

@@ -11,7 +11,7 @@
 namespace silodem::io {
 namespace {
 
-// One snapshot dataset as XDMF sees it; the types match what OutputFile writes (README "Output file").
+// One snapshot dataset as XDMF sees it; the types match what OutputFile writes (docs/output-format.md).
 struct Field {
   const char* name;
   const char* attributeType;  // nullptr: the geometry

@@ -1,7 +1,7 @@
 #include "silodem/parallel/decomposition.hpp"
 
 #include <metis.h>
-#include <mpi.h>
+#include "silodem/parallel/mpi_communicator.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -10,7 +10,7 @@
 namespace silodem::parallel {
 
 Decomposition::Decomposition(const Context& context, const geometry::CellGrid& grid, int blockEdge)
-    : grid_(grid), rank_(context.rank()), ranks_(context.size()), blockEdge_(blockEdge) {
+    : context_(&context), grid_(grid), rank_(context.rank()), ranks_(context.size()), blockEdge_(blockEdge) {
   const auto& dims = grid_.dims();
   for (int k = 0; k < 3; ++k) blockDims_[k] = (dims[k] + blockEdge_ - 1) / blockEdge_;
   blockOfCell_.resize(grid_.cellCount());
@@ -63,7 +63,7 @@ void Decomposition::partition(std::span<const std::int64_t> blockWork) {
       if (status != METIS_OK) throw std::runtime_error("METIS failed to partition " + std::to_string(blocks) + " blocks");
       for (std::size_t b = 0; b < blocks; ++b) rankOfBlock_[b] = static_cast<int>(part[b]);
     }
-    MPI_Bcast(rankOfBlock_.data(), static_cast<int>(blocks), MPI_INT, 0, MPI_COMM_WORLD);
+    MPI_Bcast(rankOfBlock_.data(), static_cast<int>(blocks), MPI_INT, 0, communicator(*context_));
   }
   deriveCellTables();
 }

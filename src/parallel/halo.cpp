@@ -1,6 +1,6 @@
 #include "silodem/parallel/halo.hpp"
 
-#include <mpi.h>
+#include "silodem/parallel/mpi_communicator.hpp"
 
 #include <algorithm>
 #include <cstddef>
@@ -14,7 +14,8 @@ constexpr int tagCount = 11, tagRecords = 12, tagState = 13;
 
 // Exchanges variable-length arrays of T with the given ranks (symmetric neighbour lists).
 template <class T>
-std::vector<std::vector<T>> exchange(const std::vector<int>& ranks, const std::vector<std::vector<T>>& outgoing) {
+std::vector<std::vector<T>> exchange(MPI_Comm comm, const std::vector<int>& ranks,
+                                     const std::vector<std::vector<T>>& outgoing) {
   const std::size_t n = ranks.size();
   std::vector<std::uint64_t> sendCounts(n), recvCounts(n);
   std::vector<MPI_Request> requests;
@@ -22,9 +23,9 @@ std::vector<std::vector<T>> exchange(const std::vector<int>& ranks, const std::v
   for (std::size_t k = 0; k < n; ++k) {
     sendCounts[k] = outgoing[k].size();
     requests.emplace_back();
-    MPI_Irecv(&recvCounts[k], 1, MPI_UINT64_T, ranks[k], tagCount, MPI_COMM_WORLD, &requests.back());
+    MPI_Irecv(&recvCounts[k], 1, MPI_UINT64_T, ranks[k], tagCount, comm, &requests.back());
     requests.emplace_back();
-    MPI_Isend(&sendCounts[k], 1, MPI_UINT64_T, ranks[k], tagCount, MPI_COMM_WORLD, &requests.back());
+    MPI_Isend(&sendCounts[k], 1, MPI_UINT64_T, ranks[k], tagCount, comm, &requests.back());
   }
   MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
   requests.clear();
@@ -33,10 +34,10 @@ std::vector<std::vector<T>> exchange(const std::vector<int>& ranks, const std::v
     incoming[k].resize(recvCounts[k]);
     requests.emplace_back();
     MPI_Irecv(incoming[k].data(), static_cast<int>(recvCounts[k] * sizeof(T)), MPI_BYTE, ranks[k], tagRecords,
-              MPI_COMM_WORLD, &requests.back());
+              comm, &requests.back());
     requests.emplace_back();
     MPI_Isend(outgoing[k].data(), static_cast<int>(outgoing[k].size() * sizeof(T)), MPI_BYTE, ranks[k], tagRecords,
-              MPI_COMM_WORLD, &requests.back());
+              comm, &requests.back());
   }
   MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
   return incoming;
@@ -55,6 +56,7 @@ struct Halo::Plan {
   std::vector<std::size_t> recvStart;            // first ghost slot from each neighbour; one past the end last
   std::vector<std::vector<std::byte>> sendBuffer, recvBuffer;
   std::vector<MPI_Request> requests;
+  MPI_Comm comm = MPI_COMM_NULL;
 };
 
 Halo::Halo() : plan_(std::make_unique<Plan>()) {}
@@ -72,7 +74,8 @@ void Halo::build(particles::ParticleStore& store, const Decomposition& domains, 
       plan.send[k].push_back(i);
       store.pack(i, outgoing[k]);
     }
-  const auto incoming = exchange(plan.ranks, outgoing);
+  plan.comm = communicator(domains.context());
+  const auto incoming = exchange(plan.comm, plan.ranks, outgoing);
   plan.recvStart.assign(n + 1, store.size());
   for (std::size_t k = 0; k < n; ++k) {
     plan.recvStart[k] = store.size();
@@ -95,7 +98,7 @@ void Halo::start(const particles::ParticleStore& store) {
   const std::size_t bytes = store.stepPackedSize();
   for (std::size_t k = 0; k < n; ++k)
     MPI_Irecv(plan.recvBuffer[k].data(), static_cast<int>(plan.recvBuffer[k].size()), MPI_BYTE, plan.ranks[k],
-              tagState, MPI_COMM_WORLD, &plan.requests[k]);
+              tagState, plan.comm, &plan.requests[k]);
   for (std::size_t k = 0; k < n; ++k) {
     std::byte* out = plan.sendBuffer[k].data();
     for (std::uint32_t i : plan.send[k]) {
@@ -103,7 +106,7 @@ void Halo::start(const particles::ParticleStore& store) {
       out += bytes;
     }
     MPI_Isend(plan.sendBuffer[k].data(), static_cast<int>(plan.sendBuffer[k].size()), MPI_BYTE, plan.ranks[k],
-              tagState, MPI_COMM_WORLD, &plan.requests[n + k]);
+              tagState, plan.comm, &plan.requests[n + k]);
   }
 }
 
@@ -158,9 +161,10 @@ std::int64_t migrate(particles::ParticleStore& store, contact::SavedSprings& spr
   auto outRecords = pick(out);
   auto outPairs = pick(pairOut);
   auto outWalls = pick(wallOut);
-  const auto inRecords = exchange(all, outRecords);
-  const auto inPairs = exchange(all, outPairs);
-  const auto inWalls = exchange(all, outWalls);
+  const MPI_Comm comm = communicator(domains.context());
+  const auto inRecords = exchange(comm, all, outRecords);
+  const auto inPairs = exchange(comm, all, outPairs);
+  const auto inWalls = exchange(comm, all, outWalls);
   if (keep.size() != store.owned) store.permute(keep);
   for (const auto& records : inRecords) appendPacked(store, records, true);
   bool added = false;

@@ -43,7 +43,7 @@ io::SnapshotDomains Simulation::snapshotDomains() const {
     d.max.push_back(hi);
     d.rank.push_back(rank);
   };
-  if (!world_.domains) {
+  if (world_.domains->ranks() == 1) {
     add({0, 0, 0}, grid.dims(), 0);
   } else {
     const auto& owner = world_.domains->rankOfBlock();

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "silodem/core/sphere.hpp"
+
 namespace silodem::run {
 
 Placement::Placement(const World& world, const parallel::Context& context, const scene::Box& box,
@@ -34,8 +36,7 @@ bool Placement::visitOverlaps(const Candidate& c, const Cells& cells, Position p
             cell[2] >= grid_.dims()[2])
           continue;
         for (std::uint32_t k : cells[grid_.cellIndex(cell)]) {
-          const double reach = c.r + radius(k);
-          if ((position(k) - c.x).squaredNorm() < reach * reach) {
+          if (spheresOverlap(position(k), radius(k), c.x, c.r)) {
             any = true;
             if (!hit(k)) return true;
           }

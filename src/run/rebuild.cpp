@@ -17,7 +17,8 @@ constexpr int blockEdgeCells = 4;
 
 void World::setUpGrid() {
   grid = geometry::CellGrid(domainMin, domainMax, 2.0 * largestRadius + skin);
-  if (context && context->size() > 1) domains = std::make_unique<parallel::Decomposition>(*context, grid, blockEdgeCells);
+  // One rank runs the decomposition, the halo and migration like many: with no neighbours to send to.
+  domains = std::make_unique<parallel::Decomposition>(*context, grid, blockEdgeCells);
 }
 
 void World::saveSpringsAndDropGhosts() {
@@ -91,16 +92,14 @@ void World::rebuild(Rebuild mode) {
   }
 
   const auto communicationBegin = Clock::now();
-  if (domains) {
-    if (!restoring) rebalanceIfNeeded();
-    migratedCount += parallel::migrate(store, saved, *domains);
-  }
+  if (!restoring) rebalanceIfNeeded();
+  migratedCount += parallel::migrate(store, saved, *domains);
   const auto communicationEnd = Clock::now();
 
   // Sorting by cell puts neighbours next to each other in memory.
   grid.bin(std::span<const Vec3>(store.position.data(), store.owned));
   store.permute(grid.order());
-  if (domains) halo.build(store, *domains, grid);
+  halo.build(store, *domains, grid);
   grid.bin(store.position);
   if (!restoring) store.positionAtRebuild = store.position;
 
@@ -115,10 +114,8 @@ void World::rebuild(Rebuild mode) {
   if (restoring) {
     std::swap(store.position, store.positionAtRebuild);
     // The ghosts were copied at the old positions; the forces came with the checkpoint.
-    if (domains) {
-      halo.start(store);
-      halo.finish(store);
-    }
+    halo.start(store);
+    halo.finish(store);
     forcesStale = false;
   }
 }

@@ -49,7 +49,7 @@ class StepLoop final : public Stepper {
       if (decision.rebuild) rebuild(w, World::Rebuild::Now);
       schedule_.post(decision.rebuild ? 0.0 : drift.largestSinceRebuild2, drift.largestStep2, w.trouble.has_value());
       const auto t3 = Clock::now();
-      forces(w, w.dt, w.parallel() && !decision.rebuild, true);
+      forces(w, w.dt, !decision.rebuild, true);
       const auto t4 = Clock::now();
       integrate::kick<Law::needsRotation>(w.store, w.gravity, w.dt);
       const auto t5 = Clock::now();
@@ -62,10 +62,8 @@ class StepLoop final : public Stepper {
 
   void recordContacts(World& w, contact::ContactRecords& out) override {
     // A step leaves the ghosts at the half-step velocities it sent; the next step sends its own.
-    if (w.parallel()) {
-      w.halo.start(w.store);
-      w.halo.finish(w.store);
-    }
+    w.halo.start(w.store);
+    w.halo.finish(w.store);
     contact::recordContacts<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.params, out);
   }
 

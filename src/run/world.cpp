@@ -52,6 +52,14 @@ ExactSum World::kineticEnergySum() const {
   return energy;
 }
 
+double World::globalKineticEnergy() const {
+  ExactSum e = kineticEnergySum();
+  context->sumExact({&e, 1});
+  return e.value();
+}
+
+std::int64_t World::globalParticleCount() const { return context->sum(static_cast<std::int64_t>(store.owned)); }
+
 void World::reportTrouble() {
   if (!context || context->size() == 1) {
     if (trouble) throw RunError(*trouble);

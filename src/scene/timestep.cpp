@@ -5,7 +5,9 @@
 #include <limits>
 #include <numbers>
 
+#include "silodem/core/sphere.hpp"
 #include "format.hpp"
+#include "silodem/scene/particle_kinds.hpp"
 
 namespace silodem::scene {
 namespace {
@@ -18,11 +20,6 @@ struct Sphere {
   double mass = 0.0;    // kg
   double radius = 0.0;  // m
 };
-
-double effectiveModulus(const Material& a, const Material& b) {
-  return 1.0 / ((1 - a.poissonRatio * a.poissonRatio) / a.youngsModulus +
-                (1 - b.poissonRatio * b.poissonRatio) / b.youngsModulus);
-}
 
 // Hertz impact duration of two elastic spheres, Johnson (1985) Contact Mechanics §11.4:
 // t_c = 2.868 (m*² / (R* E*² v))^(1/5), constant as in /work/shared/reference/validation.md "Hertz, elastic".
@@ -55,28 +52,10 @@ TimeStepEstimate estimateTimeStep(const Scene& scene) {
     const double height = std::abs(g.dot(scene.simulation.domain.max - scene.simulation.domain.min)) / g.norm();
     speed = std::max(speed, std::sqrt(2 * g.norm() * height));
   }
-  for (const auto& stage : scene.stages) {
-    if (const auto* source = std::get_if<SourceAction>(&stage.action)) {
-      speed = std::max(speed, source->velocity.norm());
-      noteRadius(source->material, source->radius.min);
-      continue;
-    }
-    const auto* create = std::get_if<CreateAction>(&stage.action);
-    if (!create) continue;
-    if (const auto* list = std::get_if<std::vector<ParticleInit>>(&create->what)) {
-      for (const auto& p : *list) {
-        speed = std::max(speed, p.velocity.norm());
-        noteRadius(p.material, p.radius);
-      }
-    } else if (const auto* lattice = std::get_if<LatticeFill>(&create->what)) {
-      // Each component gets up to ±spread, so the speed is at most |v| + sqrt(3) spread.
-      speed = std::max(speed, lattice->velocity.norm() + std::sqrt(3.0) * lattice->velocitySpread);
-      noteRadius(lattice->material, lattice->radius);
-    } else if (const auto* random = std::get_if<RandomFill>(&create->what)) {
-      speed = std::max(speed, random->velocity.norm());
-      noteRadius(random->material, random->radiusMin);
-    }
-  }
+  forEachParticleKind(scene, [&](const ParticleKind& kind) {
+    speed = std::max(speed, kind.speed);
+    noteRadius(kind.material, kind.radiusMin);
+  });
   est.characteristicSpeed = speed;
 
   std::vector<bool> wallMaterial(nm, false);
@@ -85,7 +64,7 @@ TimeStepEstimate estimateTimeStep(const Scene& scene) {
 
   auto sphereOf = [&](int material) {
     const double r = smallestRadius[material];
-    return Sphere{scene.materials[material].density * 4.0 / 3.0 * std::numbers::pi * r * r * r, r};
+    return Sphere{sphereMass(scene.materials[material].density, r), r};
   };
 
   est.contactTime = kInf;

@@ -306,7 +306,7 @@ TEST_F(OutputFileTest, WritesHeaderAndTwoSnapshots) {
   auto first = [](int rank) { return static_cast<std::size_t>(rank + 2); };
   auto second = [](int rank) { return static_cast<std::size_t>(3 * rank + 1); };
   {
-    OutputFile output(path.string(), twoWalls());
+    OutputFile output(parallel::Context(), path.string(), twoWalls());
     EXPECT_EQ(output.path(), path.string());
     const Rows rows0(100000 * rank_, first(rank_), true);
     output.writeSnapshot(rows0.at(0.0, 0));
@@ -357,7 +357,7 @@ TEST_F(OutputFileTest, WritesHeaderAndTwoSnapshots) {
 TEST_F(OutputFileTest, EmptyHeaderAndEmptySnapshot) {
   const fs::path path = dir_ / "empty.h5";
   {
-    OutputFile output(path.string(), FileHeader{});
+    OutputFile output(parallel::Context(), path.string(), FileHeader{});
     const Rows none(0, 0, true);
     output.writeSnapshot(none.at(1.0, 7));
     output.appendSeries(seriesRow(0, 0));
@@ -377,7 +377,7 @@ TEST_F(OutputFileTest, EmptyHeaderAndEmptySnapshot) {
 TEST_F(OutputFileTest, SeriesRowsWithWallForces) {
   const fs::path path = dir_ / "series.h5";
   {
-    OutputFile output(path.string(), twoWalls());
+    OutputFile output(parallel::Context(), path.string(), twoWalls());
     for (int i = 0; i < 3; ++i) output.appendSeries(seriesRow(i, 2));
     output.flush();
     output.flush();  // nothing pending: no rows added
@@ -398,7 +398,7 @@ TEST_F(OutputFileTest, SeriesWritesItselfWhenTheBufferIsFull) {
   const fs::path image = dir_ / "image.h5";
   const int rows = static_cast<int>(OutputFile::seriesBufferRows) + 5;
   {
-    OutputFile output(path.string(), twoWalls());
+    OutputFile output(parallel::Context(), path.string(), twoWalls());
     for (int i = 0; i < rows; ++i) output.appendSeries(seriesRow(i, 2));
     MPI_Barrier(MPI_COMM_WORLD);
     // What a crash now would leave: the first full buffer, not the 5 rows after it.
@@ -436,7 +436,7 @@ TEST_F(OutputFileTest, FlushedDataSurviveACrash) {
     expectSeries(reader.get(), 2, 2);
   };
   {
-    OutputFile output(path.string(), twoWalls());
+    OutputFile output(parallel::Context(), path.string(), twoWalls());
     const Rows rows(1000 * rank_, static_cast<std::size_t>(rank_ + 1), true);
     output.appendSeries(seriesRow(0, 2));
     output.writeSnapshot(rows.at(0.5, 50));  // writes the pending series row too
@@ -459,7 +459,7 @@ TEST_F(OutputFileTest, FlushedDataSurviveACrash) {
 
 TEST_F(OutputFileTest, CreatesParentFolders) {
   const fs::path path = dir_ / "a" / "b" / "c" / "run.h5";
-  { OutputFile output(path.string(), twoWalls()); }
+  { OutputFile output(parallel::Context(), path.string(), twoWalls()); }
   if (root()) {
     EXPECT_TRUE(fs::is_regular_file(path));
   }
@@ -468,10 +468,10 @@ TEST_F(OutputFileTest, CreatesParentFolders) {
 TEST_F(OutputFileTest, TruncatesAnExistingFile) {
   const fs::path path = dir_ / "again.h5";
   {
-    OutputFile output(path.string(), twoWalls());
+    OutputFile output(parallel::Context(), path.string(), twoWalls());
     output.appendSeries(seriesRow(0, 2));
   }
-  { OutputFile output(path.string(), twoWalls()); }
+  { OutputFile output(parallel::Context(), path.string(), twoWalls()); }
   if (!root()) return;
   Id file = openReadOnly(path);
   ASSERT_TRUE(file.valid());
@@ -484,7 +484,7 @@ TEST_F(OutputFileTest, ReportsAFolderItCannotCreate) {
   MPI_Barrier(MPI_COMM_WORLD);
   const fs::path path = blocker / "sub" / "run.h5";
   try {
-    OutputFile output(path.string(), twoWalls());
+    OutputFile output(parallel::Context(), path.string(), twoWalls());
     ADD_FAILURE() << "no exception";
   } catch (const std::runtime_error& error) {
     const std::string message = error.what();
@@ -498,7 +498,7 @@ TEST_F(OutputFileTest, ReportsAFileHdf5CannotCreate) {
   if (root()) fs::create_directories(path);
   MPI_Barrier(MPI_COMM_WORLD);
   try {
-    OutputFile output(path.string(), twoWalls());
+    OutputFile output(parallel::Context(), path.string(), twoWalls());
     ADD_FAILURE() << "no exception";
   } catch (const std::runtime_error& error) {
     const std::string message = error.what();
@@ -512,11 +512,11 @@ TEST_F(OutputFileTest, RejectsBadInputOnEveryRank) {
   FileHeader bad = twoWalls();
   bad.wallVertices[1].pop_back();
   bad.wallVertices[1].pop_back();
-  EXPECT_THROW(OutputFile((dir_ / "bad.h5").string(), bad), std::runtime_error);
+  EXPECT_THROW(OutputFile(parallel::Context(), (dir_ / "bad.h5").string(), bad), std::runtime_error);
 
   const fs::path path = dir_ / "rejects.h5";
   {
-    OutputFile output(path.string(), twoWalls());
+    OutputFile output(parallel::Context(), path.string(), twoWalls());
     // One rank's spans disagree; every rank throws, and the file stays usable.
     Rows rows(10 * rank_, 2, true);
     if (rank_ == size_ - 1) rows.radius.pop_back();
@@ -540,7 +540,7 @@ TEST_F(OutputFileTest, RanksWriteDifferentRowCounts) {
   auto small = [](int rank) -> std::size_t { return rank == 0 ? 0 : 5 + 2 * static_cast<std::size_t>(rank); };
   auto every = [](int rank) -> std::size_t { return 100 * static_cast<std::size_t>(rank + 1) + rank; };
   {
-    OutputFile output(path.string(), twoWalls());
+    OutputFile output(parallel::Context(), path.string(), twoWalls());
     const Rows rows0(10000000ull * rank_ + 1, big(rank_), true);
     output.writeSnapshot(rows0.at(0.0, 0));
     const Rows rows1(10000000ull * rank_ + 2, small(rank_), rank_ % 2 == 0);  // some ranks without spin

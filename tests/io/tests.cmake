@@ -16,4 +16,7 @@ target_compile_definitions(io_xdmf_test PRIVATE ${HDF5_C_DEFINITIONS})
 target_link_libraries(io_xdmf_test PRIVATE ${HDF5_C_LIBRARIES})
 # Checkpoint files on 1 rank (unit) and 2 ranks (mpi).
 silodem_test(io_checkpoint_test LABEL unit SOURCES ${CMAKE_CURRENT_LIST_DIR}/checkpoint_test.cpp DEPS silodem_io MPI)
+target_include_directories(io_checkpoint_test PRIVATE ${HDF5_C_INCLUDE_DIRS})
+target_compile_definitions(io_checkpoint_test PRIVATE ${HDF5_C_DEFINITIONS})
+target_link_libraries(io_checkpoint_test PRIVATE ${HDF5_C_LIBRARIES})
 silodem_mpi_test(io_checkpoint_mpi_2 RANKS 2 COMMAND $<TARGET_FILE:io_checkpoint_test>)

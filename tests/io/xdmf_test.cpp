@@ -66,7 +66,7 @@ class XdmfTest : public ::testing::Test {
     const std::vector<std::size_t> counts = {5, 0, 3};
     const std::vector<double> times = {0.0, 0.05, 0.1};
     std::vector<XdmfSnapshot> snapshots;
-    OutputFile output(h5Path.string(), FileHeader{});  // no materials or walls: XDMF reads snapshots only
+    OutputFile output(parallel::Context(), h5Path.string(), FileHeader{});  // no materials or walls: XDMF reads snapshots only
     for (std::size_t s = 0; s < counts.size(); ++s) {
       char group[32];
       std::snprintf(group, sizeof group, "/snapshots/%06d", output.snapshotCount());

@@ -24,8 +24,8 @@ where_stopped() {
   /usr/bin/python3 - "$1" <<'PY'
 import sys, h5py
 f = h5py.File(sys.argv[1])
-pours = f["pours"][:].reshape(-1, 10)
-pouring = len(pours) > 0 and pours[0, 7] == 0
+done = f["source_done"][:]
+pouring = len(done) > 0 and done[0] == 0
 print(int(f.attrs["stage"]) + 1, "pouring" if pouring else "poured", f.attrs["step"])
 PY
 }

@@ -7,12 +7,14 @@
 #include <string>
 #include <vector>
 
+#include "silodem/parallel/context.hpp"
+
 namespace silodem::io {
 
 class CheckpointWriter {
  public:
   // Collective; creates `path`.tmp (and its parent folders).
-  explicit CheckpointWriter(const std::string& path);
+  CheckpointWriter(const parallel::Context& context, const std::string& path);
   ~CheckpointWriter();  // without commit(): removes the temporary file
   CheckpointWriter(const CheckpointWriter&) = delete;
   CheckpointWriter& operator=(const CheckpointWriter&) = delete;
@@ -39,7 +41,7 @@ class CheckpointWriter {
 class CheckpointReader {
  public:
   // Collective; throws std::runtime_error naming the file when it is not a readable silodem checkpoint.
-  explicit CheckpointReader(const std::string& path);
+  CheckpointReader(const parallel::Context& context, const std::string& path);
   ~CheckpointReader();
   CheckpointReader(const CheckpointReader&) = delete;
   CheckpointReader& operator=(const CheckpointReader&) = delete;

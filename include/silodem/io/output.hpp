@@ -1,5 +1,5 @@
 #pragma once
-// The run's HDF5 file (layout in INTERFACES.md and the README), written collectively by all ranks.
+// The run's HDF5 file (layout in docs/output-format.md), written collectively by all ranks.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "silodem/core/vec3.hpp"
+#include "silodem/parallel/context.hpp"
 
 namespace silodem::io {
 
@@ -107,14 +108,14 @@ class OutputFile {
 
   // Collective. Creates (or truncates) the file and its parent folders; throws std::runtime_error naming
   // the path when it cannot.
-  OutputFile(const std::string& path, const FileHeader& header);
+  OutputFile(const parallel::Context& context, const std::string& path, const FileHeader& header);
   // Collective. Reopens the file of a run to continue it after a restart: the series is cut back to
   // `seriesRows` rows and snapshots from `snapshotCount` on are deleted, as they were at the checkpoint.
   struct Resume {
     std::uint64_t seriesRows = 0;
     int snapshotCount = 0;
   };
-  OutputFile(const std::string& path, const FileHeader& header, Resume resume);
+  OutputFile(const parallel::Context& context, const std::string& path, const FileHeader& header, Resume resume);
   ~OutputFile();  // collective: closes the file
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;

@@ -1,5 +1,6 @@
 #pragma once
-// The one door to MPI for the rest of silodem: rank, size and the few reductions a run needs.
+// The one door to MPI for the rest of silodem: a communicator, its rank and size and the few reductions
+// a run needs. parallel/ and io/ reach the communicator itself through mpi_communicator.hpp.
 #include <algorithm>
 #include <cstdint>
 #include <memory>
@@ -24,6 +25,9 @@ class Environment {
 class Context {
  public:
   Context();  // MPI_COMM_WORLD
+  // A communicator given by its Fortran handle (MPI_Comm_c2f), so that this header needs no mpi.h.
+  explicit Context(int communicatorHandle);
+  int communicatorHandle() const { return communicator_; }
   int rank() const { return rank_; }
   int size() const { return size_; }
   bool isRoot() const { return rank_ == 0; }
@@ -57,6 +61,7 @@ class Context {
     }
   }
 
+  int communicator_ = 0;
   int rank_ = 0;
   int size_ = 1;
 };

@@ -18,6 +18,7 @@ class Decomposition {
   // Blocks of blockEdge³ cells; starts with every block weighted alike.
   Decomposition(const Context& context, const geometry::CellGrid& grid, int blockEdge);
 
+  const Context& context() const { return *context_; }
   int rank() const { return rank_; }
   int ranks() const { return ranks_; }
   std::size_t blockCount() const { return rankOfBlock_.size(); }
@@ -52,6 +53,7 @@ class Decomposition {
  private:
   void deriveCellTables();
 
+  const Context* context_;
   geometry::CellGrid grid_;
   int rank_, ranks_, blockEdge_;
   std::array<int, 3> blockDims_{};

@@ -1,20 +1,28 @@
 #pragma once
-// The simulation: builds the World from a scene, walks the timeline, writes output, reports progress.
+// The simulation: builds the World from a scene and walks the timeline, with its parts, each with one
+// job (src/run/): the step loop for the scene's law (stepper.hpp), the particle factory and the
+// sources, the output schedule and the wall-stress sampler, the progress report, checkpoints. Each part
+// that holds state saves and restores it under named datasets of the checkpoint.
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
 
+#include "silodem/io/output.hpp"
 #include "silodem/parallel/context.hpp"
+#include "silodem/render/view.hpp"
 #include "silodem/run/stepper.hpp"
 #include "silodem/run/world.hpp"
 #include "silodem/scene/scene.hpp"
 
-#include "silodem/io/output.hpp"
-#include "silodem/render/view.hpp"
-
 namespace silodem::run {
+
+class ParticleFactory;
+class Sources;
+class OutputSchedule;
+class WallStressSampler;
+class ProgressReport;
 
 // Thrown by Simulation::run() once the checkpoint asked for by a signal is written.
 struct Interrupted : std::runtime_error {
@@ -46,80 +54,51 @@ class Simulation {
   World& world() { return world_; }
   const World& world() const { return world_; }
   const char* lawName() const;
-  double globalKineticEnergy() const;
+  double globalKineticEnergy() const { return world_.globalKineticEnergy(); }
+  std::int64_t globalParticleCount() const { return world_.globalParticleCount(); }
   // Collective: draws the current state and root writes the PNG. A view that cannot be drawn throws
   // InputError at `where`, the message led by `what` ("render stage") and the time.
   void renderPicture(const render::ViewOptions& view, const std::string& path, const SourceLocation& where,
                      const std::string& what);
-  std::int64_t globalParticleCount() const;
 
  private:
-  // A source's progress: what it has poured and when it pours next.
-  // Each particle a source pours has a serial number that fixes its radius; it waits (pending) until a
-  // place is found for it, so a crowded region does not favour the small sizes.
-  struct Pour {
-    std::size_t stage = 0;
-    std::int64_t startStep = 0, nextStep = 0, intervalSteps = 1;
-    std::int64_t inserted = 0;
-    double insertedMass = 0.0;     // kg, summed in insertion order (the same on every rank)
-    std::int64_t opened = 0;       // serials drawn so far
-    double openedMass = 0.0;       // kg, their mass
-    std::vector<std::int64_t> pending;  // serials drawn but not placed yet
-    std::int64_t rounds = 0;       // placement rounds so far: each draws new positions
-    bool done = false;
-    bool warnedBehind = false;
-  };
-  // One series interval's wall-stress sums over all ranks.
-  struct StressPart {
-    std::vector<double> sums;
-    std::int64_t steps = 0;
-  };
   static constexpr std::int64_t chunkSteps = 100;
 
-  void create(const scene::CreateAction& action, std::size_t stageIndex);
-  void createRandom(const scene::RandomFill& fill, std::size_t stageIndex);
-  double sourceInterval(const scene::SourceAction& source) const;
-  void startSource(const scene::SourceAction& source, std::size_t stageIndex);
-  void pourDue();
-  bool poursDone() const;
-  bool settled(double threshold);
+  // The timeline (timeline.cpp).
   void runFor(const scene::RunAction& run, std::size_t stageIndex);
-  void sampleIfDue(bool force);
-  void setUpWallStress();
-  void wallStressRow(io::SeriesRow& row);
-  void catchStopSignals();
-  void checkpointIfDue();
-  void writeCheckpoint();
+  bool settled(double threshold);
+  // Output (sampling.cpp, picture.cpp).
+  void sampleIfDue(bool atEnd);
+  io::SeriesRow seriesRow();
+  void writeSnapshot();
   io::FileHeader fileHeader() const;
   void refreshForces();
   io::SnapshotContacts snapshotContacts(const contact::ContactRecords& records) const;
   io::SnapshotDomains snapshotDomains() const;
-  void progress(bool final);
-  void addParticle(const Vec3& x, const Vec3& v, const Vec3& omega, double radius, int material);
+  // Checkpoints (checkpointing.cpp).
+  void catchStopSignals();
+  void checkpointIfDue();
+  void writeCheckpoint();
 
   scene::Scene scene_;
   const parallel::Context& context_;
   RunOptions options_;
   World world_;
   std::unique_ptr<Stepper> stepper_;
+  std::unique_ptr<ParticleFactory> factory_;
+  std::unique_ptr<Sources> sources_;
+  std::unique_ptr<OutputSchedule> schedule_;
+  std::unique_ptr<WallStressSampler> stress_;
+  std::unique_ptr<ProgressReport> progress_;
   std::unique_ptr<io::OutputFile> output_;
-  ParticleId nextId_ = 0;
-  std::vector<Pour> pours_;
-  std::int64_t stageTarget_ = -1;  // the running stage's last step; -1 outside a run stage
-  double previousCheckEnergy_ = 0.0;  // J per particle at the last settling check of the running stage
-  std::int64_t seriesInterval_ = 0, snapshotInterval_ = 0, checkpointInterval_ = 0;  // steps; 0: start and end only
-  std::int64_t lastSeriesStep_ = -1, lastSnapshotStep_ = -1;
-  std::int64_t renderInterval_ = 0, lastRenderStep_ = -1;  // [output] render_every; frames at its multiples
-  std::vector<double> stressArea_;          // m², (wall, bin)
-  std::vector<StressPart> stressWindow_;    // the last stressWindowRows_ intervals, oldest first
-  std::int64_t stressWindowRows_ = 1;
-  std::string checkpointPath_;              // empty: no checkpoints
-  std::int64_t lastCheckpointStep_ = -1;
-  std::size_t currentStage_ = 0;           // the stage being executed; the stage count once all are done
   std::optional<io::OutputFile::Resume> resume_;  // set by restore()
-  std::int64_t plannedSteps_ = 0, doneSteps_ = 0;
-  std::chrono::steady_clock::time_point started_, lastProgress_;
-  bool progressOnTerminal_ = false;
+  // Where the timeline is: the stage being executed (the stage count once all are done), the running
+  // stage's last step (-1 outside a run stage) and its last settling check (J per particle).
+  std::size_t currentStage_ = 0;
+  std::int64_t stageTarget_ = -1;
+  double previousCheckEnergy_ = 0.0;
+  std::string checkpointPath_;  // empty: no checkpoints
+  std::int64_t checkpointInterval_ = 0, lastCheckpointStep_ = -1;  // steps; 0: at the end and on a signal
 };
 
 }  // namespace silodem::run

@@ -12,10 +12,13 @@
 #include "silodem/core/exact_sum.hpp"
 #include "silodem/geometry/cell_grid.hpp"
 #include "silodem/geometry/wall.hpp"
+#include "silodem/io/checkpoint.hpp"
 #include "silodem/parallel/context.hpp"
 #include "silodem/parallel/decomposition.hpp"
 #include "silodem/parallel/halo.hpp"
 #include "silodem/particles/store.hpp"
+#include "silodem/scene/composition.hpp"
+#include "silodem/scene/scene.hpp"
 
 namespace silodem::run {
 
@@ -36,7 +39,7 @@ struct World {
   std::vector<geometry::Wall> walls;
   std::vector<std::string> wallNames;
   geometry::CellGrid grid;
-  std::unique_ptr<parallel::Decomposition> domains;  // only on more than one rank
+  std::unique_ptr<parallel::Decomposition> domains;  // on one rank too: all blocks its own
   parallel::Halo halo;
   contact::PairList pairs;
   contact::WallList wallContacts;
@@ -62,11 +65,12 @@ struct World {
   std::optional<std::string> trouble;  // numerical trouble seen on this rank, not yet reported
   PhaseTimes times;
 
-  bool parallel() const { return domains != nullptr; }
   double time() const { return static_cast<double>(step) * dt; }
-  // Sets up the global cell grid (and the domains on more than one rank) once the radii are known.
+  // Sets up the global cell grid and the domains once the radii are known.
   void setUpGrid();
-  bool owns(const Vec3& p) const { return !domains || domains->rankOf(p) == domains->rank(); }
+  // Everything from the scene but the particles (world_setup.cpp).
+  void setUp(const scene::Scene& scene, const scene::Composition& composition, const parallel::Context& context);
+  bool owns(const Vec3& p) const { return domains->rankOf(p) == domains->rank(); }
   // Before the timeline changes particles or walls: keeps the springs by particle id for the next
   // rebuild and drops the ghosts (the lists are stale until then).
   void saveSpringsAndDropGhosts();
@@ -84,6 +88,9 @@ struct World {
   };
   void rebuild(Rebuild mode = Rebuild::Now);
   void keepSprings(contact::SavedSprings springs) { springsForRebuild_ = std::move(springs); }
+  // Collective (world_checkpoint.cpp). After restore() the lists are built with Rebuild::AsAtCheckpoint.
+  void save(io::CheckpointWriter& out) const;
+  void restore(const io::CheckpointReader& in, const std::vector<double>& materialDensity);
   void noteRadius(double radius);
   // Counts the owned particles not in `keep` (increasing slots) as removed, with their mass.
   void noteRemoved(const std::vector<std::uint32_t>& keep);
@@ -105,6 +112,9 @@ struct World {
   std::vector<Vec3> wallForces() const;  // the values of wallForceSums, N
   ExactSum kineticEnergySum() const;  // translational + rotational, this rank's particles
   double kineticEnergy() const { return kineticEnergySum().value(); }
+  // Collective: over all ranks.
+  double globalKineticEnergy() const;
+  std::int64_t globalParticleCount() const;
   std::string describeFastParticle(std::uint32_t i, double step) const;
   std::string describeDeepOverlap(const contact::ForceReport& report) const;
   // Collective: when any rank has seen trouble, every rank throws the lowest such rank's message.

@@ -22,30 +22,4 @@ inline Vec3 latticeSite(const LatticeFill& fill, std::int64_t i, std::int64_t j,
   return fill.box.min + fill.spacing * Vec3(i + 0.5, j + 0.5, k + 0.5);
 }
 
-// Particles the create and source stages will make (before any removal), for `check` and memory
-// estimates; a source limited by mass counts as that mass in particles of its mean radius.
-inline std::int64_t plannedParticleCount(const Scene& scene) {
-  std::int64_t total = 0;
-  for (const auto& stage : scene.stages) {
-    if (const auto* source = std::get_if<SourceAction>(&stage.action)) {
-      const double r = 0.5 * (source->radius.min + source->radius.max);
-      const double mass = scene.materials[source->material].density * 4.18879020478639 * r * r * r;
-      const double byMass = source->mass > 0 ? source->mass / mass : 0.0;
-      total += source->count > 0 ? (byMass > 0 ? std::min<std::int64_t>(source->count, static_cast<std::int64_t>(byMass))
-                                               : source->count)
-                                 : static_cast<std::int64_t>(byMass);
-    }
-    if (const auto* create = std::get_if<CreateAction>(&stage.action)) {
-      if (const auto* list = std::get_if<std::vector<ParticleInit>>(&create->what))
-        total += static_cast<std::int64_t>(list->size());
-      else if (const auto* lattice = std::get_if<LatticeFill>(&create->what)) {
-        const auto n = latticeCounts(*lattice);
-        total += n[0] * n[1] * n[2];
-      } else if (const auto* random = std::get_if<RandomFill>(&create->what))
-        total += random->count;
-    }
-  }
-  return total;
-}
-
 }  // namespace silodem::scene

@@ -59,6 +59,13 @@ struct Material {
   SourceLocation where;
 };
 
+// The effective modulus of two materials in contact: E* = [(1 − ν1²)/E1 + (1 − ν2²)/E2]⁻¹ (Johnson (1985)
+// Contact Mechanics §4.2).
+inline double effectiveModulus(const Material& a, const Material& b) {
+  return 1.0 / ((1.0 - a.poissonRatio * a.poissonRatio) / a.youngsModulus +
+                (1.0 - b.poissonRatio * b.poissonRatio) / b.youngsModulus);
+}
+
 enum class NormalLaw { Hkk, Hertz, Linear };
 enum class TangentialLaw { None, Cundall };
 

@@ -19,7 +19,7 @@ struct TimeStepEstimate {
 TimeStepEstimate estimateTimeStep(const Scene& scene);
 
 // The relative restitution error of one hkk impact integrated with dt = fraction × t_c, from the
-// time-step study (README "Accuracy against cost", docs/studies/timestep-impact.md): the
+// time-step study (docs/accuracy.md, docs/studies/timestep-impact.md): the
 // least-squares fit C (dt/t_c)^p over dt = t_c/5 to t_c/200 against dt = t_c/1000.
 struct RestitutionErrorFit {
   static constexpr double coefficient = 0.070, exponent = 1.42;

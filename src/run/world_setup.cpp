@@ -1,0 +1,67 @@
+// A World from a scene: the step, gravity and domain, the contact parameters by material pair, the
+// walls, the skin and the link cells.
+#include <algorithm>
+#include <limits>
+
+#include "silodem/run/world.hpp"
+#include "silodem/scene/particle_kinds.hpp"
+
+namespace silodem::run {
+
+namespace {
+
+contact::ParamTable paramTable(const scene::Scene& s) {
+  const int m = static_cast<int>(s.materials.size());
+  contact::ParamTable table;
+  table.columns = m;
+  table.entries.resize(static_cast<std::size_t>(m) * m);
+  for (int a = 0; a < m; ++a)
+    for (int b = 0; b < m; ++b) {
+      const scene::Contact* c = s.contactBetween(a, b);
+      if (!c) continue;
+      contact::PairParams& p = table.entries[static_cast<std::size_t>(a) * m + b];
+      p.stiffness = c->normal == scene::NormalLaw::Linear ? c->normalStiffness
+                                                          : 4.0 / 3.0 * scene::effectiveModulus(s.materials[a], s.materials[b]);
+      p.normalDamping = c->normal == scene::NormalLaw::Hertz ? 0.0 : c->normalDamping;
+      if (c->tangential == scene::TangentialLaw::Cundall) {
+        p.tangentialStiffness = c->tangentialStiffness;
+        p.tangentialDamping = c->tangentialDamping;
+        p.friction = c->friction;
+        p.rollingFriction = c->rollingFriction;
+      }
+    }
+  return table;
+}
+
+}  // namespace
+
+void World::setUp(const scene::Scene& scene, const scene::Composition& composition, const parallel::Context& on) {
+  context = &on;
+  const auto& sim = scene.simulation;
+  dt = sim.dt;
+  gravity = sim.gravity;
+  domainMin = sim.domain.min;
+  domainMax = sim.domain.max;
+  store.rotates = composition.friction;
+  hasHistory = composition.friction;
+  params = paramTable(scene);
+  for (const auto& wall : scene.walls) {
+    walls.emplace_back(wall.vertices, wall.material, wall.active);
+    wallNames.push_back(wall.name);
+  }
+  wallForceSums.resize(walls.size());
+  // The skin is set once from the radii the scene creates, so the cell grid keeps its shape: a tenth of
+  // the largest diameter, but at most the smallest diameter, so that wide size ratios do not give the
+  // small spheres huge candidate lists.
+  double largest = 0.0, smallest = std::numeric_limits<double>::infinity();
+  scene::forEachParticleKind(scene, [&](const scene::ParticleKind& kind) {
+    smallest = std::min(smallest, kind.radiusMin);
+    largest = std::max(largest, kind.radiusMax);
+  });
+  skin = sim.skin >= 0.0 ? sim.skin : std::min(0.2 * largest, 2.0 * smallest);
+  noteRadius(largest);
+  rebalanceThreshold = sim.rebalanceThreshold;
+  setUpGrid();
+}
+
+}  // namespace silodem::run
