@@ -30,15 +30,15 @@ constexpr double kSpacing = 0.0063;
 constexpr double kRadius = 0.003;
 constexpr double kDt = 1e-5;
 constexpr int kLayers = 25;
-constexpr int kBoxHeight = 40;              // in lattice spacings
+constexpr int kBoxHeight = 40;  // in lattice spacings
 // A frictionless bed creeps for a long time after the collapse (~0.1 s) while it compacts towards
 // Z ≈ 6; by 0.3 s, with 10 × the normal damping, it rebuilds its lists only every ~200–300 steps.
-constexpr double kSettleTime = 0.3;         // s
-constexpr double kSettleDamping = 10.0;     // × γn, for the settling run only
-constexpr double kRelaxTime = 0.02;         // s: each law adjusts the shared bed to its own overlaps
+constexpr double kSettleTime = 0.3;      // s
+constexpr double kSettleDamping = 10.0;  // × γn, for the settling run only
+constexpr double kRelaxTime = 0.02;      // s: each law adjusts the shared bed to its own overlaps
 constexpr std::int64_t kStepsPerIteration = 50;
-constexpr const char* kPrefix = "laws/";    // of the benchmark names
-constexpr int kCallgrindIterations = 10;    // fixed under valgrind, so that each benchmark runs once
+constexpr const char* kPrefix = "laws/";  // of the benchmark names
+constexpr int kCallgrindIterations = 10;  // fixed under valgrind, so that each benchmark runs once
 
 struct Variant {
   const char* name;
@@ -65,8 +65,8 @@ struct PairConstants {
   double linearDamping;        // kg/s: e = 0.87, damping ratio 0.0443, γn = 2 · 0.0443 √(kn m*)
   double tangentialStiffness;  // N/m, as box-settle
 };
-constexpr PairConstants kBeadBead{3.886, 650.0, 0.0194, 800.0};    // δ = 2.1e-5 m, m* = 7.351e-5 kg
-constexpr PairConstants kBeadWall{6.314, 960.0, 0.0333, 1200.0};   // δ = 2.3e-5 m, m* = 1.470e-4 kg
+constexpr PairConstants kBeadBead{3.886, 650.0, 0.0194, 800.0};   // δ = 2.1e-5 m, m* = 7.351e-5 kg
+constexpr PairConstants kBeadWall{6.314, 960.0, 0.0333, 1200.0};  // δ = 2.3e-5 m, m* = 1.470e-4 kg
 constexpr double kFriction = 0.3;
 
 // nx × ny sites per layer, nx : ny ≈ 5 : 4, so that N = 8000 gives 20 × 16 and 32000 gives 40 × 32.

@@ -80,9 +80,10 @@ int check(const silodem::scene::Scene& scene) {
   std::printf("stable range     dt <= %.4g s: dt = %.4g s is inside it, a margin of %.2f\n", estimate.stabilityLimit,
               dt, estimate.stabilityLimit / dt);
   if (std::isfinite(estimate.contactTime))
-    std::printf("restitution      expected error about %.2g %% at dt = t_c/%.3g (hkk impact study: %.3g (dt/t_c)^%.2f)\n",
-                100 * scene::RestitutionErrorFit::at(dt / estimate.contactTime), estimate.contactTime / dt,
-                scene::RestitutionErrorFit::coefficient, scene::RestitutionErrorFit::exponent);
+    std::printf(
+        "restitution      expected error about %.2g %% at dt = t_c/%.3g (hkk impact study: %.3g (dt/t_c)^%.2f)\n",
+        100 * scene::RestitutionErrorFit::at(dt / estimate.contactTime), estimate.contactTime / dt,
+        scene::RestitutionErrorFit::coefficient, scene::RestitutionErrorFit::exponent);
   // Per particle: state (~170 B with rotation), ~8 candidate pairs of ~60 B (pair, force, torques, spring,
   // two CSR entries), cell grid share. An estimate, stated as such.
   const bool friction = [&] {
@@ -91,7 +92,8 @@ int check(const silodem::scene::Scene& scene) {
     return false;
   }();
   const double perParticle = friction ? 170.0 + 8 * 104.0 : 110.0 + 8 * 40.0;
-  std::printf("memory           about %.1f MiB (%.0f B per particle)\n", particles * perParticle / (1 << 20), perParticle);
+  std::printf("memory           about %.1f MiB (%.0f B per particle)\n", particles * perParticle / (1 << 20),
+              perParticle);
   return 0;
 }
 
@@ -127,7 +129,8 @@ int renderCommand(const std::vector<std::string>& args, const silodem::parallel:
     } else if (arg == "--snapshot") {
       const std::string& text = value();
       const double k = number(arg, text);
-      if (k != std::floor(k)) fail("--snapshot must be a whole number (0 the first, -1 the last), got \"" + text + "\"");
+      if (k != std::floor(k))
+        fail("--snapshot must be a whole number (0 the first, -1 the last), got \"" + text + "\"");
       choice.index = static_cast<std::int64_t>(k);
     } else if (arg == "--time") {
       choice.time = number(arg, value());
@@ -170,10 +173,11 @@ int renderCommand(const std::vector<std::string>& args, const silodem::parallel:
                 snapshot.index, file.c_str(), snapshot.time, static_cast<unsigned long long>(snapshot.particles),
                 picture.c_str(), image.width, image.height, total);
   if (context.isRoot() && timings)
-    std::printf("render_timing ranks=%d particles=%llu seconds=%.4f read=%.4f draw=%.4f composite=%.4f legend=%.4f "
-                "png=%.4f composite_share=%.3f\n",
-                context.size(), static_cast<unsigned long long>(snapshot.particles), total, readSeconds, draw,
-                composite, times.finish, pngSeconds, total > 0 ? composite / total : 0.0);
+    std::printf(
+        "render_timing ranks=%d particles=%llu seconds=%.4f read=%.4f draw=%.4f composite=%.4f legend=%.4f "
+        "png=%.4f composite_share=%.3f\n",
+        context.size(), static_cast<unsigned long long>(snapshot.particles), total, readSeconds, draw, composite,
+        times.finish, pngSeconds, total > 0 ? composite / total : 0.0);
   return 0;
 }
 
@@ -201,10 +205,14 @@ int main(int argc, char** argv) {
   std::string restartFrom;
   std::vector<std::string> overrides;
   for (std::size_t k = 2; k < args.size(); ++k) {
-    if (args[k] == "--set" && k + 1 < args.size()) overrides.push_back(args[++k]);
-    else if (args[k] == "--quiet") options.quiet = true;
-    else if (args[k] == "--timings") options.timings = true;
-    else if (args[k] == "--restart" && args[0] == "run" && k + 1 < args.size()) restartFrom = args[++k];
+    if (args[k] == "--set" && k + 1 < args.size())
+      overrides.push_back(args[++k]);
+    else if (args[k] == "--quiet")
+      options.quiet = true;
+    else if (args[k] == "--timings")
+      options.timings = true;
+    else if (args[k] == "--restart" && args[0] == "run" && k + 1 < args.size())
+      restartFrom = args[++k];
     else {
       if (context.isRoot()) {
         std::fprintf(stderr, "silodem: unknown option '%s'\n", args[k].c_str());

@@ -117,8 +117,8 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
   const auto& dims = grid.dims();
   const auto& order = grid.order();
   // Half stencil: the cell itself and 13 of its 26 neighbours, so each pair is seen once.
-  static constexpr int stencil[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0},  {-1, -1, 1},
-                                         {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1},  {1, 0, 1},
+  static constexpr int stencil[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0}, {-1, -1, 1},
+                                         {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1}, {1, 0, 1},
                                          {-1, 1, 1}, {0, 1, 1},  {1, 1, 1}};
   for (const auto& cell : levels ? std::span<const geometry::CellGrid::Occupied>() : std::span(grid.occupied())) {
     const int x = static_cast<int>(cell.cell % dims[0]);
@@ -204,7 +204,8 @@ void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& 
     const Vec3 reach = Vec3::Constant(maxRadius + skin);
     const auto lo = grid.cellCoordinates(wall.boundsMin() - reach);
     const auto hi = grid.cellCoordinates(wall.boundsMax() + reach);
-    const std::size_t boxCells = static_cast<std::size_t>(hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1);
+    const std::size_t boxCells =
+        static_cast<std::size_t>(hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1);
     if (boxCells <= grid.occupied().size()) {
       for (int z = lo[2]; z <= hi[2]; ++z)
         for (int y = lo[1]; y <= hi[1]; ++y)
@@ -271,11 +272,13 @@ void restoreSprings(const particles::ParticleStore& s, const SavedSprings& saved
     for (std::size_t i = 0; i + 1 < walls.start.size(); ++i)
       for (std::uint32_t k = walls.start[i]; k < walls.start[i + 1]; ++k) {
         const auto key = std::make_pair(s.id[i], walls.wall[k]);
-        auto it = std::lower_bound(saved.walls.begin(), saved.walls.end(), key,
-                                   [](const SavedSprings::WallSpring& x, const std::pair<ParticleId, std::uint32_t>& k2) {
-                                     return std::tie(x.particle, x.wall) < std::tie(k2.first, k2.second);
-                                   });
-        if (it != saved.walls.end() && it->particle == key.first && it->wall == key.second) walls.spring[k] = it->spring;
+        auto it =
+            std::lower_bound(saved.walls.begin(), saved.walls.end(), key,
+                             [](const SavedSprings::WallSpring& x, const std::pair<ParticleId, std::uint32_t>& k2) {
+                               return std::tie(x.particle, x.wall) < std::tie(k2.first, k2.second);
+                             });
+        if (it != saved.walls.end() && it->particle == key.first && it->wall == key.second)
+          walls.spring[k] = it->spring;
       }
 }
 

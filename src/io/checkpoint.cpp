@@ -21,15 +21,25 @@ constexpr std::int64_t kFormatVersion = 2;
 template <class T>
 hid_t fileType();
 template <>
-hid_t fileType<double>() { return H5T_IEEE_F64LE; }
+hid_t fileType<double>() {
+  return H5T_IEEE_F64LE;
+}
 template <>
-hid_t fileType<std::int64_t>() { return H5T_STD_I64LE; }
+hid_t fileType<std::int64_t>() {
+  return H5T_STD_I64LE;
+}
 template <>
-hid_t fileType<std::uint64_t>() { return H5T_STD_U64LE; }
+hid_t fileType<std::uint64_t>() {
+  return H5T_STD_U64LE;
+}
 template <>
-hid_t fileType<std::int32_t>() { return H5T_STD_I32LE; }
+hid_t fileType<std::int32_t>() {
+  return H5T_STD_I32LE;
+}
 template <>
-hid_t fileType<char>() { return H5T_STD_I8LE; }
+hid_t fileType<char>() {
+  return H5T_STD_I8LE;
+}
 
 }  // namespace
 
@@ -133,11 +143,21 @@ void CheckpointWriter::global(const std::string& name, std::span<const double> v
 void CheckpointWriter::text(const std::string& name, const std::string& value) {
   impl_->global(name, std::span<const char>(value.data(), value.size()));
 }
-void CheckpointWriter::global(const std::string& name, std::span<const std::int64_t> values) { impl_->global(name, values); }
-void CheckpointWriter::rows(const std::string& name, std::span<const double> mine, int columns) { impl_->rows(name, mine, columns); }
-void CheckpointWriter::rows(const std::string& name, std::span<const std::int64_t> mine, int columns) { impl_->rows(name, mine, columns); }
-void CheckpointWriter::rows(const std::string& name, std::span<const std::uint64_t> mine, int columns) { impl_->rows(name, mine, columns); }
-void CheckpointWriter::rows(const std::string& name, std::span<const std::int32_t> mine, int columns) { impl_->rows(name, mine, columns); }
+void CheckpointWriter::global(const std::string& name, std::span<const std::int64_t> values) {
+  impl_->global(name, values);
+}
+void CheckpointWriter::rows(const std::string& name, std::span<const double> mine, int columns) {
+  impl_->rows(name, mine, columns);
+}
+void CheckpointWriter::rows(const std::string& name, std::span<const std::int64_t> mine, int columns) {
+  impl_->rows(name, mine, columns);
+}
+void CheckpointWriter::rows(const std::string& name, std::span<const std::uint64_t> mine, int columns) {
+  impl_->rows(name, mine, columns);
+}
+void CheckpointWriter::rows(const std::string& name, std::span<const std::int32_t> mine, int columns) {
+  impl_->rows(name, mine, columns);
+}
 
 void CheckpointWriter::commit() {
   impl_->collective.reset();
@@ -186,11 +206,12 @@ struct CheckpointReader::Impl {
     if (version != kFormatVersion)
       throw std::runtime_error("checkpoint '" + path + "': layout version " + std::to_string(version) +
                                " (format_version), but this silodem reads version " + std::to_string(kFormatVersion) +
-                               (version < kFormatVersion ? ", the layout of checkpoints it writes: the file comes from "
-                                                           "an earlier silodem; continue the run with that silodem, or "
-                                                           "run the scene again from its start"
-                                                         : ": the file comes from a newer silodem; continue the run with "
-                                                           "that silodem"));
+                               (version < kFormatVersion
+                                    ? ", the layout of checkpoints it writes: the file comes from "
+                                      "an earlier silodem; continue the run with that silodem, or "
+                                      "run the scene again from its start"
+                                    : ": the file comes from a newer silodem; continue the run with "
+                                      "that silodem"));
   }
 
   std::int64_t readInteger(const std::string& name) const {
@@ -258,7 +279,8 @@ std::uint64_t CheckpointReader::rowCount(const std::string& name) const {
 std::vector<double> CheckpointReader::doubles(const std::string& name, std::uint64_t first, std::uint64_t count) const {
   return impl_->read<double>(name, first, count);
 }
-std::vector<std::int64_t> CheckpointReader::integers(const std::string& name, std::uint64_t first, std::uint64_t count) const {
+std::vector<std::int64_t> CheckpointReader::integers(const std::string& name, std::uint64_t first,
+                                                     std::uint64_t count) const {
   return impl_->read<std::int64_t>(name, first, count);
 }
 std::vector<std::uint64_t> CheckpointReader::unsignedIntegers(const std::string& name, std::uint64_t first,

@@ -48,12 +48,18 @@ class Handle {
 // HDF5's memory type for a C++ value type.
 template <class T>
 hid_t nativeType() {
-  if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
-  else if constexpr (std::is_same_v<T, std::int64_t>) return H5T_NATIVE_INT64;
-  else if constexpr (std::is_same_v<T, std::uint64_t>) return H5T_NATIVE_UINT64;
-  else if constexpr (std::is_same_v<T, std::int32_t>) return H5T_NATIVE_INT32;
-  else if constexpr (std::is_same_v<T, char>) return H5T_NATIVE_CHAR;
-  else static_assert(sizeof(T) == 0, "no HDF5 memory type for this type");
+  if constexpr (std::is_same_v<T, double>)
+    return H5T_NATIVE_DOUBLE;
+  else if constexpr (std::is_same_v<T, std::int64_t>)
+    return H5T_NATIVE_INT64;
+  else if constexpr (std::is_same_v<T, std::uint64_t>)
+    return H5T_NATIVE_UINT64;
+  else if constexpr (std::is_same_v<T, std::int32_t>)
+    return H5T_NATIVE_INT32;
+  else if constexpr (std::is_same_v<T, char>)
+    return H5T_NATIVE_CHAR;
+  else
+    static_assert(sizeof(T) == 0, "no HDF5 memory type for this type");
 }
 
 // The innermost message of HDF5's error stack: the most specific reason (e.g. the MPI-IO error).

@@ -116,16 +116,16 @@ struct OutputFile::Impl {
 
     const Handle access = collectiveFileAccess(comm);
     check(access.get(), "creating the file access list");
-    file = Handle(check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()), "creating the file"),
-                  H5Fclose);
+    file =
+        Handle(check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()), "creating the file"), H5Fclose);
 
     collective = collectiveTransfer();
     check(collective.get(), "creating the collective transfer list");
 
     writeHeader(header);
-    snapshots = Handle(check(H5Gcreate2(file.get(), "snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                             "creating /snapshots"),
-                       H5Gclose);
+    snapshots =
+        Handle(check(H5Gcreate2(file.get(), "snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "creating /snapshots"),
+               H5Gclose);
     defineSeries(header);
     createSeries();
     check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flushing the header");
@@ -140,11 +140,13 @@ struct OutputFile::Impl {
     int exists = std::filesystem::exists(path) ? 1 : 0;
     MPI_Allreduce(MPI_IN_PLACE, &exists, 1, MPI_INT, MPI_MIN, comm);
     if (!exists)
-      throw std::runtime_error("output file '" + path + "': missing; a restart continues the run's output file, so "
+      throw std::runtime_error("output file '" + path +
+                               "': missing; a restart continues the run's output file, so "
                                "keep it next to the checkpoint");
     const Handle access = collectiveFileAccess(comm);
     check(access.get(), "creating the file access list");
-    file = Handle(check(H5Fopen(path.c_str(), H5F_ACC_RDWR, access.get()), "opening the file to continue it"), H5Fclose);
+    file =
+        Handle(check(H5Fopen(path.c_str(), H5F_ACC_RDWR, access.get()), "opening the file to continue it"), H5Fclose);
     collective = collectiveTransfer();
     check(collective.get(), "creating the collective transfer list");
     snapshots = Handle(check(H5Gopen2(file.get(), "snapshots", H5P_DEFAULT), "opening /snapshots"), H5Gclose);
@@ -175,7 +177,8 @@ struct OutputFile::Impl {
     for (int k = 0; k < resume.snapshotCount; ++k) {
       char name[16];
       std::snprintf(name, sizeof name, "%06d", k);
-      Handle group(check(H5Gopen2(snapshots.get(), name, H5P_DEFAULT), std::string("opening /snapshots/") + name), H5Gclose);
+      Handle group(check(H5Gopen2(snapshots.get(), name, H5P_DEFAULT), std::string("opening /snapshots/") + name),
+                   H5Gclose);
       XdmfSnapshot entry;
       entry.group = std::string("/snapshots/") + name;
       Handle attribute(check(H5Aopen(group.get(), "time", H5P_DEFAULT), "reading " + entry.group + " time"), H5Aclose);
@@ -261,9 +264,9 @@ struct OutputFile::Impl {
     const int version = 1;
     writeAttribute(file.get(), "format_version", H5T_STD_I32LE, H5T_NATIVE_INT, &version);
 
-    Handle materials(check(H5Gcreate2(file.get(), "materials", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                           "creating /materials"),
-                     H5Gclose);
+    Handle materials(
+        check(H5Gcreate2(file.get(), "materials", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "creating /materials"),
+        H5Gclose);
     writeNames(materials.get(), "name", header.materialNames);
 
     Handle walls(check(H5Gcreate2(file.get(), "walls", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "creating /walls"),
@@ -283,19 +286,21 @@ struct OutputFile::Impl {
       writeVector(materials.get(), "density", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, header.materialDensity.data(),
                   {header.materialDensity.size()});
 
-    Handle contacts(check(H5Gcreate2(file.get(), "contacts", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "creating /contacts"),
-                    H5Gclose);
+    Handle contacts(
+        check(H5Gcreate2(file.get(), "contacts", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "creating /contacts"),
+        H5Gclose);
     const hsize_t c = header.contactBetween.size();
     writeVector(contacts.get(), "between", H5T_STD_I32LE, H5T_NATIVE_INT32, header.contactBetween.data(), {c, 2});
     writeVector(contacts.get(), "friction", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, header.contactFriction.data(), {c});
 
     if (!header.stressBinEdges.empty()) {
-      Handle stress(check(H5Gcreate2(file.get(), "wall_stress", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                          "creating /wall_stress"),
-                    H5Gclose);
+      Handle stress(
+          check(H5Gcreate2(file.get(), "wall_stress", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "creating /wall_stress"),
+          H5Gclose);
       const hsize_t edges = header.stressBinEdges.size();
       writeVector(stress.get(), "bin_edges", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, header.stressBinEdges.data(), {edges});
-      writeVector(stress.get(), "wall_area", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, header.stressWallArea.data(), {w, edges - 1});
+      writeVector(stress.get(), "wall_area", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, header.stressWallArea.data(),
+                  {w, edges - 1});
       writeVector(stress.get(), "profile_walls", H5T_STD_I32LE, H5T_NATIVE_INT32, header.stressProfileWalls.data(),
                   {header.stressProfileWalls.size()});
       writeAttribute(stress.get(), "window", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &header.stressWindow);
@@ -330,7 +335,9 @@ struct OutputFile::Impl {
       c.doubles = std::move(values);
       columns.push_back(std::move(c));
     };
-    auto scalar = [](double SeriesRow::*field) { return [field](const SeriesRow& row, double* out) { *out = row.*field; }; };
+    auto scalar = [](double SeriesRow::*field) {
+      return [field](const SeriesRow& row, double* out) { *out = row.*field; };
+    };
     auto vectors = [](std::vector<Vec3> SeriesRow::*field) {
       return [field](const SeriesRow& row, double* out) {
         for (const Vec3& v : row.*field)
@@ -372,7 +379,8 @@ struct OutputFile::Impl {
         maxDims.push_back(d);
         chunk.push_back(std::max<hsize_t>(d, 1));
       }
-      c.dataset = createDataset(series.get(), c.name.c_str(), c.integer ? H5T_STD_I64LE : H5T_IEEE_F64LE, dims, maxDims, chunk);
+      c.dataset =
+          createDataset(series.get(), c.name.c_str(), c.integer ? H5T_STD_I64LE : H5T_IEEE_F64LE, dims, maxDims, chunk);
     }
   }
 
@@ -472,13 +480,15 @@ struct OutputFile::Impl {
     writeGathered(g, "pair_id", H5T_STD_U64LE, H5T_NATIVE_UINT64, {2}, c.pairId.data(), pairs, where);
     writeGathered(g, "pair_position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {2, 3}, c.pairPosition.data(), pairs, where);
     writeGathered(g, "pair_radius", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {2}, c.pairRadius.data(), pairs, where);
-    writeGathered(g, "pair_normal_force", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, c.pairNormalForce.data(), pairs, where);
+    writeGathered(g, "pair_normal_force", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, c.pairNormalForce.data(), pairs,
+                  where);
     writeGathered(g, "wall_particle_id", H5T_STD_U64LE, H5T_NATIVE_UINT64, {}, c.wallParticleId.data(), walls, where);
     writeGathered(g, "wall", H5T_STD_I32LE, H5T_NATIVE_INT32, {}, c.wall.data(), walls, where);
     writeGathered(g, "wall_centre", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {3}, c.wallCentre.data(), walls, where);
     writeGathered(g, "wall_radius", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, c.wallRadius.data(), walls, where);
     writeGathered(g, "wall_point", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {3}, c.wallPoint.data(), walls, where);
-    writeGathered(g, "wall_normal_force", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, c.wallNormalForce.data(), walls, where);
+    writeGathered(g, "wall_normal_force", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, c.wallNormalForce.data(), walls,
+                  where);
   }
 
   void writeDomains(hid_t snapshot, const SnapshotDomains& d, const std::string& snapshotPath) {
@@ -491,8 +501,9 @@ struct OutputFile::Impl {
     {
       const hsize_t three = 3;
       Handle space(check(H5Screate_simple(1, &three, nullptr), "writing cell_dims"), H5Sclose);
-      Handle attribute(check(H5Acreate2(g, "cell_dims", H5T_STD_I32LE, space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                             "writing cell_dims"), H5Aclose);
+      Handle attribute(
+          check(H5Acreate2(g, "cell_dims", H5T_STD_I32LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), "writing cell_dims"),
+          H5Aclose);
       check(H5Awrite(attribute.get(), H5T_NATIVE_INT32, d.cellDims.data()), "writing cell_dims");
     }
     const std::uint64_t blocks = d.rank.size();
@@ -517,10 +528,13 @@ struct OutputFile::Impl {
     };
     if (row.wallForce.size() != wallCount) wrong("wall forces", row.wallForce.size(), wallCount);
     if (row.wallNormalForce.size() != wallCount) wrong("wall normal forces", row.wallNormalForce.size(), wallCount);
-    if (row.wallFrictionForce.size() != wallCount) wrong("wall friction forces", row.wallFrictionForce.size(), wallCount);
+    if (row.wallFrictionForce.size() != wallCount)
+      wrong("wall friction forces", row.wallFrictionForce.size(), wallCount);
     if (stressBins > 0) {
-      if (row.wallPressure.size() != wallCount * stressBins) wrong("wall pressures", row.wallPressure.size(), wallCount * stressBins);
-      if (row.wallShear.size() != wallCount * stressBins) wrong("wall shears", row.wallShear.size(), wallCount * stressBins);
+      if (row.wallPressure.size() != wallCount * stressBins)
+        wrong("wall pressures", row.wallPressure.size(), wallCount * stressBins);
+      if (row.wallShear.size() != wallCount * stressBins)
+        wrong("wall shears", row.wallShear.size(), wallCount * stressBins);
       if (row.siloPressure.size() != stressBins) wrong("silo pressures", row.siloPressure.size(), stressBins);
       if (row.siloShear.size() != stressBins) wrong("silo shears", row.siloShear.size(), stressBins);
     }

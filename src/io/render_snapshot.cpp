@@ -171,12 +171,8 @@ RenderSnapshot readRenderSnapshot(const std::string& path, const SnapshotChoice&
   std::vector<std::int32_t> material, contactCount, rank;
   render::FieldInputs inputs;
   switch (view.color) {
-    case ColorField::Speed:
-      velocity = vectors(in.rows<double>(group + "/velocity", first, mine, 3));
-      break;
-    case ColorField::Id:
-      id = in.rows<std::uint64_t>(group + "/id", first, mine, 1);
-      break;
+    case ColorField::Speed: velocity = vectors(in.rows<double>(group + "/velocity", first, mine, 3)); break;
+    case ColorField::Id: id = in.rows<std::uint64_t>(group + "/id", first, mine, 1); break;
     case ColorField::Material:
       material = in.rows<std::int32_t>(group + "/material", first, mine, 1);
       inputs.materialNames = in.names("/materials/name");
@@ -190,11 +186,11 @@ RenderSnapshot readRenderSnapshot(const std::string& path, const SnapshotChoice&
       }
       break;
     case ColorField::Contacts:
-      if (in.exists(group + "/contact_count")) contactCount = in.rows<std::int32_t>(group + "/contact_count", first, mine, 1);
+      if (in.exists(group + "/contact_count"))
+        contactCount = in.rows<std::int32_t>(group + "/contact_count", first, mine, 1);
       break;
     case ColorField::Radius:
-    case ColorField::Grey:
-      break;
+    case ColorField::Grey: break;
   }
   inputs.velocity = velocity;
   inputs.id = id;
@@ -210,8 +206,9 @@ RenderSnapshot readRenderSnapshot(const std::string& path, const SnapshotChoice&
   if (view.forces) {
     const std::string c = group + "/contacts";
     if (!in.exists(c))
-      throw InputError({path}, "snapshot " + std::to_string(result.index) + " has no contacts, which --forces draws: set "
-                               "[output] contacts = true in the scene and run it again");
+      throw InputError({path}, "snapshot " + std::to_string(result.index) +
+                                   " has no contacts, which --forces draws: set "
+                                   "[output] contacts = true in the scene and run it again");
     const std::uint64_t pairs = in.rowCount(c + "/pair_normal_force"), walls = in.rowCount(c + "/wall_normal_force");
     const std::uint64_t pairFirst = pairs * me / ranks, pairCount = pairs * (me + 1) / ranks - pairFirst;
     const auto ends = in.rows<double>(c + "/pair_position", pairFirst, pairCount, 6);
@@ -253,9 +250,9 @@ RenderSnapshot readRenderSnapshot(const std::string& path, const SnapshotChoice&
     const auto origin = in.attributeArray<double, 3>(domains, "cell_origin");
     const auto edge = in.attributeArray<double, 3>(domains, "cell_edge");
     const auto dims = in.attributeArray<std::int32_t, 3>(domains, "cell_dims");
-    frame.cells = render::cellBoxes(Vec3(origin[0], origin[1], origin[2]), Vec3(edge[0], edge[1], edge[2]),
-                                    {dims[0], dims[1], dims[2]}, view.cells, frame.position, context.rank(),
-                                    context.size());
+    frame.cells =
+        render::cellBoxes(Vec3(origin[0], origin[1], origin[2]), Vec3(edge[0], edge[1], edge[2]),
+                          {dims[0], dims[1], dims[2]}, view.cells, frame.position, context.rank(), context.size());
   }
   if (view.domains && context.isRoot()) {
     const std::uint64_t blocks = in.rowCount(domains + "/rank");

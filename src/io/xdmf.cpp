@@ -16,7 +16,7 @@ struct Field {
   const char* name;
   const char* attributeType;  // nullptr: the geometry
   const char* numberType;
-  int precision;              // bytes
+  int precision;  // bytes
   int components;
 };
 constexpr Field fields[] = {
@@ -53,9 +53,9 @@ std::string exact(double value) {
 void appendDataItem(std::string& xml, const Field& field, std::uint64_t count, const std::string& h5FileName,
                     const std::string& group, const char* indent) {
   xml += indent;
-  xml += "<DataItem Dimensions=\"" + std::to_string(count) + (field.components > 1 ? " 3" : "") +
-         "\" NumberType=\"" + field.numberType + "\" Precision=\"" + std::to_string(field.precision) +
-         "\" Format=\"HDF\">" + escaped(h5FileName + ":" + group + "/" + field.name) + "</DataItem>\n";
+  xml += "<DataItem Dimensions=\"" + std::to_string(count) + (field.components > 1 ? " 3" : "") + "\" NumberType=\"" +
+         field.numberType + "\" Precision=\"" + std::to_string(field.precision) + "\" Format=\"HDF\">" +
+         escaped(h5FileName + ":" + group + "/" + field.name) + "</DataItem>\n";
 }
 
 std::string document(const std::string& h5FileName, const std::vector<XdmfSnapshot>& snapshots) {
@@ -102,7 +102,9 @@ void writeXdmf(const std::string& xdmfPath, const std::string& h5FileName, const
   const std::string temporary = xdmfPath + ".tmp";
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("XDMF file '" + xdmfPath + "': cannot create '" + temporary + "': " + std::strerror(errno));
+    if (!out)
+      throw std::runtime_error("XDMF file '" + xdmfPath + "': cannot create '" + temporary +
+                               "': " + std::strerror(errno));
     out.write(xml.data(), static_cast<std::streamsize>(xml.size()));
     out.close();
     if (!out) {

@@ -40,7 +40,8 @@ double Context::max(double value) const {
 
 void Context::maxInPlace(std::span<double> values) const {
   if (size_ > 1 && !values.empty())
-    MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE, MPI_MAX, communicator(*this));
+    MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE, MPI_MAX,
+                  communicator(*this));
 }
 
 void Context::minToRoot(std::span<std::uint64_t> values) const {
@@ -58,7 +59,8 @@ void Context::minToRoot(std::span<std::uint64_t> values) const {
 
 void Context::sumInPlace(std::span<std::int64_t> values) const {
   if (size_ > 1 && !values.empty())
-    MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_INT64_T, MPI_SUM, communicator(*this));
+    MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_INT64_T, MPI_SUM,
+                  communicator(*this));
 }
 
 bool Context::broadcastFromRoot(bool value) const {
@@ -94,8 +96,8 @@ void BackgroundMax::start(std::span<const double> values) {
   send_.assign(values.begin(), values.end());
   result_.resize(send_.size());
   if (context_.size() > 1)
-    MPI_Iallreduce(send_.data(), result_.data(), static_cast<int>(send_.size()), MPI_DOUBLE, MPI_MAX, communicator(context_),
-                   &request_->handle);
+    MPI_Iallreduce(send_.data(), result_.data(), static_cast<int>(send_.size()), MPI_DOUBLE, MPI_MAX,
+                   communicator(context_), &request_->handle);
   else
     result_ = send_;
   running_ = true;

@@ -54,13 +54,13 @@ void Decomposition::partition(std::span<const std::int64_t> blockWork) {
       options[METIS_OPTION_SEED] = 1;
       std::vector<idx_t> part(blocks);
       // Recursive bisection cuts better for a few parts, k-way for many (METIS manual, 5.4).
-      const int status = ranks_ <= 8
-                             ? METIS_PartGraphRecursive(&vertices, &constraints, xadj.data(), adjncy.data(),
-                                                        weight.data(), nullptr, nullptr, &parts, nullptr, nullptr,
-                                                        options, &cut, part.data())
-                             : METIS_PartGraphKway(&vertices, &constraints, xadj.data(), adjncy.data(), weight.data(),
-                                                   nullptr, nullptr, &parts, nullptr, nullptr, options, &cut, part.data());
-      if (status != METIS_OK) throw std::runtime_error("METIS failed to partition " + std::to_string(blocks) + " blocks");
+      const int status =
+          ranks_ <= 8 ? METIS_PartGraphRecursive(&vertices, &constraints, xadj.data(), adjncy.data(), weight.data(),
+                                                 nullptr, nullptr, &parts, nullptr, nullptr, options, &cut, part.data())
+                      : METIS_PartGraphKway(&vertices, &constraints, xadj.data(), adjncy.data(), weight.data(), nullptr,
+                                            nullptr, &parts, nullptr, nullptr, options, &cut, part.data());
+      if (status != METIS_OK)
+        throw std::runtime_error("METIS failed to partition " + std::to_string(blocks) + " blocks");
       for (std::size_t b = 0; b < blocks; ++b) rankOfBlock_[b] = static_cast<int>(part[b]);
     }
     MPI_Bcast(rankOfBlock_.data(), static_cast<int>(blocks), MPI_INT, 0, communicator(*context_));
@@ -90,7 +90,8 @@ void Decomposition::deriveCellTables() {
                 const int nx = x + dx, ny = y + dy, nz = z + dz;
                 if (nx < 0 || ny < 0 || nz < 0 || nx >= dims[0] || ny >= dims[1] || nz >= dims[2]) continue;
                 const int r = rankOfCell(grid_.cellIndex({nx, ny, nz}));
-                if (r == rankOfCell(c) || std::find(haloRanks_.begin() + first, haloRanks_.end(), r) != haloRanks_.end())
+                if (r == rankOfCell(c) ||
+                    std::find(haloRanks_.begin() + first, haloRanks_.end(), r) != haloRanks_.end())
                   continue;
                 haloRanks_.push_back(r);
               }

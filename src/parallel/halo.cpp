@@ -33,8 +33,8 @@ std::vector<std::vector<T>> exchange(MPI_Comm comm, const std::vector<int>& rank
   for (std::size_t k = 0; k < n; ++k) {
     incoming[k].resize(recvCounts[k]);
     requests.emplace_back();
-    MPI_Irecv(incoming[k].data(), static_cast<int>(recvCounts[k] * sizeof(T)), MPI_BYTE, ranks[k], tagRecords,
-              comm, &requests.back());
+    MPI_Irecv(incoming[k].data(), static_cast<int>(recvCounts[k] * sizeof(T)), MPI_BYTE, ranks[k], tagRecords, comm,
+              &requests.back());
     requests.emplace_back();
     MPI_Isend(outgoing[k].data(), static_cast<int>(outgoing[k].size() * sizeof(T)), MPI_BYTE, ranks[k], tagRecords,
               comm, &requests.back());
@@ -70,7 +70,8 @@ void Halo::build(particles::ParticleStore& store, const Decomposition& domains, 
   std::vector<std::vector<std::byte>> outgoing(n);
   for (std::uint32_t i = 0; i < store.owned; ++i)
     for (int r : domains.haloRanksOfCell(grid.cellOf(store.position[i]))) {
-      const std::size_t k = static_cast<std::size_t>(std::lower_bound(plan.ranks.begin(), plan.ranks.end(), r) - plan.ranks.begin());
+      const std::size_t k =
+          static_cast<std::size_t>(std::lower_bound(plan.ranks.begin(), plan.ranks.end(), r) - plan.ranks.begin());
       plan.send[k].push_back(i);
       store.pack(i, outgoing[k]);
     }
@@ -97,16 +98,16 @@ void Halo::start(const particles::ParticleStore& store) {
   const std::size_t n = plan.ranks.size();
   const std::size_t bytes = store.stepPackedSize();
   for (std::size_t k = 0; k < n; ++k)
-    MPI_Irecv(plan.recvBuffer[k].data(), static_cast<int>(plan.recvBuffer[k].size()), MPI_BYTE, plan.ranks[k],
-              tagState, plan.comm, &plan.requests[k]);
+    MPI_Irecv(plan.recvBuffer[k].data(), static_cast<int>(plan.recvBuffer[k].size()), MPI_BYTE, plan.ranks[k], tagState,
+              plan.comm, &plan.requests[k]);
   for (std::size_t k = 0; k < n; ++k) {
     std::byte* out = plan.sendBuffer[k].data();
     for (std::uint32_t i : plan.send[k]) {
       store.packStep(i, out);
       out += bytes;
     }
-    MPI_Isend(plan.sendBuffer[k].data(), static_cast<int>(plan.sendBuffer[k].size()), MPI_BYTE, plan.ranks[k],
-              tagState, plan.comm, &plan.requests[n + k]);
+    MPI_Isend(plan.sendBuffer[k].data(), static_cast<int>(plan.sendBuffer[k].size()), MPI_BYTE, plan.ranks[k], tagState,
+              plan.comm, &plan.requests[n + k]);
   }
 }
 

@@ -55,10 +55,10 @@ struct Camera {
   Projection projection = Projection::Perspective;
   Vec3 position = Vec3::Zero(), forward = Vec3::UnitY(), right = Vec3::UnitX(), up = Vec3::UnitZ();
   int width = 1, height = 1;
-  double cx = 0.5, cy = 0.5;  // the image centre, px
-  double pixel = 1.0;         // parallel: m per px
-  double focal = 1.0;         // perspective: px
-  double nearZ = 1e-9;        // segments and polygons are cut at view z = nearZ
+  double cx = 0.5, cy = 0.5;        // the image centre, px
+  double pixel = 1.0;               // parallel: m per px
+  double focal = 1.0;               // perspective: px
+  double nearZ = 1e-9;              // segments and polygons are cut at view z = nearZ
   Vec3 lightWorld = Vec3::UnitZ();  // towards the light
   Vec3 lightView = Vec3::UnitZ();   // the same in view coordinates (right, up, forward)
 
@@ -89,13 +89,13 @@ Camera makeCamera(const ViewOptions& options, const Box& bounds);
 void drawSphere(const Camera& camera, const Vec3& centre, double radius, Rgb base, DepthBuffer& buffer);
 
 struct SegmentStyle {
-  double width = 1.0;            // px
+  double width = 1.0;  // px
   std::uint32_t rgb = 0;
   double fromRadius = 0.0, toRadius = 0.0;  // the depth is pulled forward by 1.001 × the radius
-  double depthScale = 1.0;       // < 1 to win over a face the segment lies on
-  bool dashed = false;           // 8 px on, 6 px off from the segment's (visible) start
-  bool skipBehind = false;       // true: a segment with an end at z <= 0 is not drawn; false: cut at nearZ
-  const Box* clip = nullptr;     // per fragment: the segment's point inside
+  double depthScale = 1.0;                  // < 1 to win over a face the segment lies on
+  bool dashed = false;                      // 8 px on, 6 px off from the segment's (visible) start
+  bool skipBehind = false;                  // true: a segment with an end at z <= 0 is not drawn; false: cut at nearZ
+  const Box* clip = nullptr;                // per fragment: the segment's point inside
 };
 void drawSegment(const Camera& camera, const Vec3& from, const Vec3& to, const SegmentStyle& style,
                  DepthBuffer& buffer);

@@ -11,9 +11,7 @@ void fillField(FrameData& frame, ColorField field, const FieldInputs& in) {
   frame.field.clear();
   frame.categories.clear();
   switch (field) {
-    case ColorField::Grey:
-      frame.fieldLabel.clear();
-      return;
+    case ColorField::Grey: frame.fieldLabel.clear(); return;
     case ColorField::Speed:
       frame.fieldLabel = "speed [m/s]";
       for (std::size_t i = 0; i < n; ++i) frame.field.push_back(in.velocity[i].norm());
@@ -33,16 +31,18 @@ void fillField(FrameData& frame, ColorField field, const FieldInputs& in) {
       return;
     case ColorField::Rank:
       if (in.rank.size() != n)
-        throw InputError({}, "colour by rank needs each particle's owning rank, which this snapshot does not have "
-                             "(written by an older silodem); choose another color");
+        throw InputError({},
+                         "colour by rank needs each particle's owning rank, which this snapshot does not have "
+                         "(written by an older silodem); choose another color");
       frame.fieldLabel = "rank";
       for (int r = 0; r < in.rankCount; ++r) frame.categories.push_back("rank " + std::to_string(r));
       for (std::size_t i = 0; i < n; ++i) frame.field.push_back(in.rank[i]);
       return;
     case ColorField::Contacts:
       if (in.contactCount.size() != n)
-        throw InputError({}, "colour by contacts needs the snapshot's contact_count: set [output] contacts = true "
-                             "in the scene and run it again, or choose another color");
+        throw InputError({},
+                         "colour by contacts needs the snapshot's contact_count: set [output] contacts = true "
+                         "in the scene and run it again, or choose another color");
       frame.fieldLabel = "contacts";
       for (std::size_t i = 0; i < n; ++i) frame.field.push_back(in.contactCount[i]);
       return;
@@ -58,10 +58,12 @@ std::vector<Box> cellBoxes(const Vec3& origin, const Vec3& edge, const std::arra
   };
   const std::size_t cells = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
   auto coordinates = [&](std::size_t c) {
-    box(static_cast<int>(c % dims[0]), static_cast<int>(c / dims[0] % dims[1]), static_cast<int>(c / dims[0] / dims[1]));
+    box(static_cast<int>(c % dims[0]), static_cast<int>(c / dims[0] % dims[1]),
+        static_cast<int>(c / dims[0] / dims[1]));
   };
   if (style == CellStyle::All) {
-    for (std::size_t c = static_cast<std::size_t>(rank); c < cells; c += static_cast<std::size_t>(ranks)) coordinates(c);
+    for (std::size_t c = static_cast<std::size_t>(rank); c < cells; c += static_cast<std::size_t>(ranks))
+      coordinates(c);
   } else if (style == CellStyle::Occupied) {
     std::vector<std::size_t> occupied;
     for (const Vec3& p : positions) {

@@ -71,7 +71,8 @@ class Canvas {
     std::string s = printable(text);
     if (s.empty()) return;
     std::vector<char> vertices(s.size() * 400 + 256);
-    const int quads = stb_easy_font_print(0.0f, 0.0f, s.data(), nullptr, vertices.data(), static_cast<int>(vertices.size()));
+    const int quads =
+        stb_easy_font_print(0.0f, 0.0f, s.data(), nullptr, vertices.data(), static_cast<int>(vertices.size()));
     for (int q = 0; q < quads; ++q) {
       float lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
       for (int v = 0; v < 4; ++v) {

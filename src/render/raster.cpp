@@ -186,14 +186,14 @@ void drawSegment(const Camera& cam, const Vec3& from, const Vec3& to, const Segm
   cam.project(b, bx, by);
   const double dx = bx - ax, dy = by - ay, length = std::hypot(dx, dy);
   if (!(length > 1e-9) || !std::isfinite(length)) return;  // seen end-on
-  const double ex = dx / length, ey = dy / length;  // along
-  const double nx = -ey, ny = ex;                   // across
+  const double ex = dx / length, ey = dy / length;         // along
+  const double nx = -ey, ny = ex;                          // across
   const double half = 0.5 * style.width;
   const HalfPlane planes[4] = {
-      halfPlane(ex, ey, -(ex * ax + ey * ay), 0.0),    // s >= 0
-      halfPlane(-ex, -ey, ex * bx + ey * by, 0.0),     // s <= 1
-      halfPlane(nx, ny, -(nx * ax + ny * ay), half),   // across >= -half
-      halfPlane(-nx, -ny, nx * ax + ny * ay, half),    // across <= half
+      halfPlane(ex, ey, -(ex * ax + ey * ay), 0.0),   // s >= 0
+      halfPlane(-ex, -ey, ex * bx + ey * by, 0.0),    // s <= 1
+      halfPlane(nx, ny, -(nx * ax + ny * ay), half),  // across >= -half
+      halfPlane(-nx, -ny, nx * ax + ny * ay, half),   // across <= half
   };
   const double hx = std::abs(nx) * half, hy = std::abs(ny) * half;
   const double xLo = std::min(ax, bx) - hx, xHi = std::max(ax, bx) + hx;
@@ -201,7 +201,8 @@ void drawSegment(const Camera& cam, const Vec3& from, const Vec3& to, const Segm
 
   const bool perspective = cam.projection == Projection::Perspective;
   const double za = a.z(), zb = b.z(), invZa = 1.0 / za, invZb = 1.0 / zb;
-  const Vec3 wa = style.clip ? cam.toWorld(a) : Vec3::Zero(), wab = style.clip ? Vec3(cam.toWorld(b) - wa) : Vec3::Zero();
+  const Vec3 wa = style.clip ? cam.toWorld(a) : Vec3::Zero(),
+             wab = style.clip ? Vec3(cam.toWorld(b) - wa) : Vec3::Zero();
   const double invLength = 1.0 / length;
   fillConvex(planes, 4, xLo, xHi, yLo, yHi, cam.width, cam.height, [&](int i, int j, double x, double y) {
     const double s = std::clamp((ex * (x - ax) + ey * (y - ay)) * invLength, 0.0, 1.0);
@@ -289,7 +290,8 @@ void drawPolygon(const Camera& cam, const Vec3* vertices, int count, std::uint32
 
 void drawBoxEdges(const Camera& cam, const Box& box, const SegmentStyle& style, DepthBuffer& buffer) {
   auto corner = [&](int k) {
-    return Vec3(k & 1 ? box.max.x() : box.min.x(), k & 2 ? box.max.y() : box.min.y(), k & 4 ? box.max.z() : box.min.z());
+    return Vec3(k & 1 ? box.max.x() : box.min.x(), k & 2 ? box.max.y() : box.min.y(),
+                k & 4 ? box.max.z() : box.min.z());
   };
   for (int k = 0; k < 8; ++k)
     for (int bit = 1; bit < 8; bit <<= 1)

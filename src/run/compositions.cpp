@@ -19,12 +19,9 @@ std::unique_ptr<Stepper> makeStepper(const scene::Composition& composition, cons
     return makeStepLoop<Law<Normal, CundallTangential, SpinFrictionRolling>>(context);
   };
   switch (composition.normal) {
-    case scene::NormalLaw::Hkk:
-      return pick.template operator()<HkkNormal>();
-    case scene::NormalLaw::Hertz:
-      return pick.template operator()<HertzNormal>();
-    case scene::NormalLaw::Linear:
-      return pick.template operator()<LinearNormal>();
+    case scene::NormalLaw::Hkk: return pick.template operator()<HkkNormal>();
+    case scene::NormalLaw::Hertz: return pick.template operator()<HertzNormal>();
+    case scene::NormalLaw::Linear: return pick.template operator()<LinearNormal>();
   }
   throw std::logic_error("unknown contact law composition");
 }

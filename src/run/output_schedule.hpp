@@ -24,7 +24,8 @@ class OutputSchedule {
   // Series rows and snapshots at the start, at their intervals and at the end; pictures at theirs.
   Due due(std::int64_t step, bool atEnd) const {
     Due d;
-    d.series = lastSeries_ != step && (lastSeries_ < 0 || atEnd || (seriesInterval_ > 0 && step % seriesInterval_ == 0));
+    d.series =
+        lastSeries_ != step && (lastSeries_ < 0 || atEnd || (seriesInterval_ > 0 && step % seriesInterval_ == 0));
     d.snapshot = lastSnapshot_ != step &&
                  (lastSnapshot_ < 0 || atEnd || (snapshotInterval_ > 0 && step % snapshotInterval_ == 0));
     d.picture = renderInterval_ > 0 && lastRender_ != step && step % renderInterval_ == 0;

@@ -42,7 +42,8 @@ void forEachCreated(const scene::CreateAction& action, std::uint64_t seed, Parti
           Vec3 v = lattice->velocity;
           for (int c = 0; c < 3; ++c) {
             if (lattice->jitter > 0.0) x[c] += lattice->jitter * uniform(RandomPurpose::LatticeJitter, c);
-            if (lattice->velocitySpread > 0.0) v[c] += lattice->velocitySpread * uniform(RandomPurpose::LatticeVelocity, c);
+            if (lattice->velocitySpread > 0.0)
+              v[c] += lattice->velocitySpread * uniform(RandomPurpose::LatticeVelocity, c);
           }
           visit({x, v, Vec3::Zero(), lattice->radius, lattice->material});
         }
@@ -113,7 +114,6 @@ void requireRoom(const World& world, const parallel::Context& context, const sce
   throw InputError(where, *context.firstMessage(message));
 }
 
-
 }  // namespace
 
 // Every rank walks the same creation sequence and keeps the particles in its blocks: ids do not depend
@@ -131,8 +131,7 @@ void ParticleFactory::create(const scene::CreateAction& action, std::size_t stag
   } else {
     requireRoom(world_, context_, action, scene_.stages[stageIndex].where, seed, nextId_);
     world_.saveSpringsAndDropGhosts();
-    forEachCreated(action, seed, nextId_,
-                   [&](const NewParticle& p) { add(p.x, p.v, p.omega, p.radius, p.material); });
+    forEachCreated(action, seed, nextId_, [&](const NewParticle& p) { add(p.x, p.v, p.omega, p.radius, p.material); });
   }
   world_.needsRebuild = true;
   world_.forcesStale = true;
@@ -151,21 +150,23 @@ void ParticleFactory::createRandom(const scene::RandomFill& fill, std::size_t st
         auto u = [&](std::uint64_t draw) { return randomUniform(seed, RandomPurpose::RandomFill, index, draw); };
         Candidate c;
         c.r = fill.radiusMin + (fill.radiusMax - fill.radiusMin) * u(3);
-        for (int axis = 0; axis < 3; ++axis) c.x[axis] = fill.box.min[axis] + (fill.box.max[axis] - fill.box.min[axis]) * u(axis);
+        for (int axis = 0; axis < 3; ++axis)
+          c.x[axis] = fill.box.min[axis] + (fill.box.max[axis] - fill.box.min[axis]) * u(axis);
         return c;
       },
       [&](const Candidate&) { return static_cast<std::int64_t>(placement.accepted().size()) < fill.count; });
   const auto& accepted = placement.accepted();
   if (static_cast<std::int64_t>(accepted.size()) < fill.count)
     throw InputError(scene_.stages[stageIndex].where,
-                     "random fill placed only " + std::to_string(accepted.size()) + " of " + std::to_string(fill.count) +
-                         " particles without overlap after " + std::to_string(maxAttempts) +
-                         " attempts; enlarge the region or lower count or radius");
+                     "random fill placed only " + std::to_string(accepted.size()) + " of " +
+                         std::to_string(fill.count) + " particles without overlap after " +
+                         std::to_string(maxAttempts) + " attempts; enlarge the region or lower count or radius");
   for (const auto& c : accepted) add(c.x, fill.velocity, Vec3::Zero(), c.r, fill.material);
 }
 
-
-void ParticleFactory::save(io::CheckpointWriter& out) const { out.attribute("next_id", static_cast<std::int64_t>(nextId_)); }
+void ParticleFactory::save(io::CheckpointWriter& out) const {
+  out.attribute("next_id", static_cast<std::int64_t>(nextId_));
+}
 
 void ParticleFactory::restore(const io::CheckpointReader& in) {
   nextId_ = static_cast<ParticleId>(in.integerAttribute("next_id"));

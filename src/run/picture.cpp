@@ -67,8 +67,8 @@ void Simulation::renderPicture(const render::ViewOptions& view, const std::strin
   const bool needContacts = view.forces || view.color == render::ColorField::Contacts;
   if (needContacts) stepper_->recordContacts(world_, records);
   const std::vector<std::int32_t> owner(view.color == render::ColorField::Rank ? n : 0, context_.rank());
-  render::FieldInputs inputs{{s.velocity.data(), n}, {s.id.data(), n}, {s.material.data(), n}, records.count, owner,
-                             {}, context_.size()};
+  render::FieldInputs inputs{{s.velocity.data(), n}, {s.id.data(), n}, {s.material.data(), n}, records.count, owner, {},
+                             context_.size()};
   for (const auto& m : scene_.materials) inputs.materialNames.push_back(m.name);
   render::fillField(frame, view.color, inputs);
   if (view.forces) {

@@ -53,11 +53,12 @@ bool Placement::overlapsIn(const Candidate& c, const Cells& cells, Position posi
 std::vector<std::uint32_t> Placement::overlapping(const Candidate& c) const {
   std::vector<std::uint32_t> out;
   const auto& st = world_.store;
-  visitOverlaps(c, existing_, [&](std::uint32_t i) { return st.position[i]; }, [&](std::uint32_t i) { return st.radius[i]; },
-                [&](std::uint32_t i) {
-                  out.push_back(i);
-                  return true;
-                });
+  visitOverlaps(
+      c, existing_, [&](std::uint32_t i) { return st.position[i]; }, [&](std::uint32_t i) { return st.radius[i]; },
+      [&](std::uint32_t i) {
+        out.push_back(i);
+        return true;
+      });
   return out;
 }
 
@@ -75,8 +76,8 @@ void Placement::place(std::int64_t attempts, const std::function<Candidate(std::
     for (std::int64_t k = 0; k < count; ++k) {
       const Candidate c = draw(first + k);
       candidates.push_back(c);
-      bool hit = overlapsIn(c, existing_, [&](std::uint32_t i) { return st.position[i]; },
-                            [&](std::uint32_t i) { return st.radius[i]; });
+      bool hit = overlapsIn(
+          c, existing_, [&](std::uint32_t i) { return st.position[i]; }, [&](std::uint32_t i) { return st.radius[i]; });
       for (const auto& wall : world_.walls)
         if (!hit && wall.active()) {
           const auto closest = wall.closestPoint(c.x);
@@ -88,8 +89,9 @@ void Placement::place(std::int64_t attempts, const std::function<Candidate(std::
     for (std::int64_t k = 0; k < count && wanted; ++k) {
       const Candidate& c = candidates[static_cast<std::size_t>(k)];
       if (blocked[static_cast<std::size_t>(k)] ||
-          overlapsIn(c, acceptedCells_, [&](std::uint32_t i) { return accepted_[i].x; },
-                     [&](std::uint32_t i) { return accepted_[i].r; }))
+          overlapsIn(
+              c, acceptedCells_, [&](std::uint32_t i) { return accepted_[i].x; },
+              [&](std::uint32_t i) { return accepted_[i].r; }))
         continue;
       acceptedCells_[grid_.cellOf(c.x)].push_back(static_cast<std::uint32_t>(accepted_.size()));
       accepted_.push_back(c);
@@ -101,10 +103,8 @@ void Placement::place(std::int64_t attempts, const std::function<Candidate(std::
 double drawRadius(const scene::RadiusDistribution& d, const std::function<double(std::uint64_t)>& uniform) {
   using Kind = scene::RadiusDistribution::Kind;
   switch (d.kind) {
-    case Kind::Fixed:
-      return d.min;
-    case Kind::Uniform:
-      return d.min + (d.max - d.min) * uniform(0);
+    case Kind::Fixed: return d.min;
+    case Kind::Uniform: return d.min + (d.max - d.min) * uniform(0);
     case Kind::Normal:
       // Box–Muller; a draw outside [min, max] is drawn again (a truncated normal).
       for (std::uint64_t k = 0; k < 64; ++k) {

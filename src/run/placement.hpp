@@ -48,7 +48,7 @@ class Placement {
   const World& world_;
   const parallel::Context& context_;
   geometry::CellGrid grid_;
-  Cells existing_;          // this rank's particles by cell
+  Cells existing_;  // this rank's particles by cell
   std::vector<Candidate> accepted_;
   Cells acceptedCells_;
 };

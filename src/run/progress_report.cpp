@@ -31,10 +31,10 @@ void ProgressReport::line(bool final, const World& world) {
   const double rate = elapsed > 0 ? doneSteps_ / elapsed : 0.0;
   const double left = rate > 0 ? (plannedSteps_ - doneSteps_) / rate : 0.0;
   char line[320];
-  int length = std::snprintf(line, sizeof line,
-                             "step %lld  t = %.6g s  particles %lld  contacts %lld  KE %.4g J  %.0f steps/s  left %.0f s",
-                             static_cast<long long>(world.step), world.time(), static_cast<long long>(particles),
-                             static_cast<long long>(contacts), energy, rate, left);
+  int length = std::snprintf(
+      line, sizeof line, "step %lld  t = %.6g s  particles %lld  contacts %lld  KE %.4g J  %.0f steps/s  left %.0f s",
+      static_cast<long long>(world.step), world.time(), static_cast<long long>(particles),
+      static_cast<long long>(contacts), energy, rate, left);
   if (context_.size() > 1 && length > 0 && length < static_cast<int>(sizeof line))
     std::snprintf(line + length, sizeof line - length, "  imbalance %.3f", world.imbalance);
   if (onTerminal_) {
@@ -51,7 +51,8 @@ void ProgressReport::line(bool final, const World& world) {
 ProgressReport::StageTimer::StageTimer(const World& world)
     : begin_(Clock::now()), before_(world.times), firstStep_(world.step), rebuildsBefore_(world.rebuildCount) {}
 
-void ProgressReport::StageTimer::print(const World& world, const parallel::Context& context, std::size_t stageIndex) const {
+void ProgressReport::StageTimer::print(const World& world, const parallel::Context& context,
+                                       std::size_t stageIndex) const {
   // Per-phase figures are rank 0's time per global particle-step (on one rank, simply the cost per
   // particle-step); communication includes waiting for slower ranks.
   const double wall = std::chrono::duration<double>(Clock::now() - begin_).count();
@@ -72,12 +73,12 @@ void ProgressReport::StageTimer::print(const World& world, const parallel::Conte
         "timing stage=%zu steps=%lld particles=%lld seconds=%.4f us_per_particle_step=%.5f contacts_per_particle=%.3f "
         "force_us=%.5f integrate_us=%.5f neighbour_us=%.5f other_us=%.5f comm_us=%.5f rebuilds=%lld ranks=%d "
         "imbalance=%.3f peak_imbalance=%.3f rebalances=%lld migrations=%lld\n",
-        stageIndex, static_cast<long long>(world.step - firstStep_), static_cast<long long>(particles), total, total * perStep,
-        particles > 0 ? static_cast<double>(contacts) / particles : 0.0, force * perStep, integrate * perStep,
-        neighbour * perStep, std::max(0.0, wall - force - integrate - neighbour - communication) * perStep,
-        communication * perStep, static_cast<long long>(world.rebuildCount - rebuildsBefore_), context.size(),
-        world.imbalance, world.peakImbalance, static_cast<long long>(world.rebalanceCount),
-        static_cast<long long>(migrations));
+        stageIndex, static_cast<long long>(world.step - firstStep_), static_cast<long long>(particles), total,
+        total * perStep, particles > 0 ? static_cast<double>(contacts) / particles : 0.0, force * perStep,
+        integrate * perStep, neighbour * perStep,
+        std::max(0.0, wall - force - integrate - neighbour - communication) * perStep, communication * perStep,
+        static_cast<long long>(world.rebuildCount - rebuildsBefore_), context.size(), world.imbalance,
+        world.peakImbalance, static_cast<long long>(world.rebalanceCount), static_cast<long long>(migrations));
 }
 
 }  // namespace silodem::run

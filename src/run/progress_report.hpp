@@ -23,7 +23,9 @@ class ProgressReport {
   class StageTimer {
    public:
     explicit StageTimer(const World& world);
-    void stepped(const World& world, std::int64_t steps) { particleSteps_ += static_cast<double>(world.store.owned) * steps; }
+    void stepped(const World& world, std::int64_t steps) {
+      particleSteps_ += static_cast<double>(world.store.owned) * steps;
+    }
     // Collective: the `timing` line (on rank 0).
     void print(const World& world, const parallel::Context& context, std::size_t stageIndex) const;
 

@@ -84,7 +84,8 @@ void World::rebuild(Rebuild mode) {
   inside.reserve(store.owned);
   for (std::uint32_t i = 0; i < store.owned; ++i) {
     const Vec3& x = store.position[i];
-    if (restoring || ((x.array() >= domainMin.array()).all() && (x.array() <= domainMax.array()).all())) inside.push_back(i);
+    if (restoring || ((x.array() >= domainMin.array()).all() && (x.array() <= domainMax.array()).all()))
+      inside.push_back(i);
   }
   if (inside.size() != store.owned) {
     noteRemoved(inside);

@@ -19,7 +19,8 @@ namespace {
 std::int64_t plannedSteps(const scene::Scene& scene) {
   std::int64_t steps = 0;
   for (const auto& stage : scene.stages)
-    if (const auto* r = std::get_if<scene::RunAction>(&stage.action)) steps += stepsFor(r->duration, scene.simulation.dt);
+    if (const auto* r = std::get_if<scene::RunAction>(&stage.action))
+      steps += stepsFor(r->duration, scene.simulation.dt);
   return steps;
 }
 

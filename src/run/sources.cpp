@@ -60,12 +60,14 @@ void Sources::pourDue() {
     const double dueAmount =
         source.rate * (static_cast<double>(world_.step - pour.startStep + pour.intervalSteps) * world_.dt);
     auto withinLimits = [&] {
-      return !(source.count > 0 && pour.opened >= source.count) && !(source.mass > 0.0 && pour.openedMass >= source.mass);
+      return !(source.count > 0 && pour.opened >= source.count) &&
+             !(source.mass > 0.0 && pour.openedMass >= source.mass);
     };
     // A whole number of particles due comes out of rate × time a rounding error above it (100/s ×
     // 3000 × 1e-5 s = 3.0000000000000004): that is not one more particle due.
     const double dueCount = dueAmount * (1.0 - 1e-12);
-    while (withinLimits() && (source.rateIsMass ? pour.openedMass < dueAmount : static_cast<double>(pour.opened) < dueCount)) {
+    while (withinLimits() &&
+           (source.rateIsMass ? pour.openedMass < dueAmount : static_cast<double>(pour.opened) < dueCount)) {
       pour.pending.push_back(pour.opened);
       pour.openedMass += sphereMass(density, radiusOf(pour.opened));
       ++pour.opened;
@@ -86,7 +88,8 @@ void Sources::pourDue() {
               const std::uint64_t first = 1000 + 3 * static_cast<std::uint64_t>(pour.rounds);
               for (int axis = 0; axis < 3; ++axis) {
                 const double low = source.region.min[axis] + c.r, high = source.region.max[axis] - c.r;
-                c.x[axis] = low + (high - low) * randomUniform(seed, RandomPurpose::Source, serialIndex(serial), first + axis);
+                c.x[axis] =
+                    low + (high - low) * randomUniform(seed, RandomPurpose::Source, serialIndex(serial), first + axis);
               }
               return c;
             },
@@ -105,10 +108,11 @@ void Sources::pourDue() {
       world_.needsRebuild = true;
       world_.forcesStale = true;
       if (!pour.pending.empty() && !pour.warnedBehind && context_.isRoot()) {
-        std::fprintf(stderr,
-                     "silodem: warning: t = %.6g s: source '%s' (stage %zu) is behind its rate: its region is full, the "
-                     "particles due wait for room; enlarge the region or lower the rate\n",
-                     world_.time(), source.name.c_str(), static_cast<std::size_t>(pour.stage) + 1);
+        std::fprintf(
+            stderr,
+            "silodem: warning: t = %.6g s: source '%s' (stage %zu) is behind its rate: its region is full, the "
+            "particles due wait for room; enlarge the region or lower the rate\n",
+            world_.time(), source.name.c_str(), static_cast<std::size_t>(pour.stage) + 1);
         pour.warnedBehind = true;
       }
     }
@@ -117,20 +121,16 @@ void Sources::pourDue() {
   }
 }
 
-
 std::int64_t Sources::nextPour(std::int64_t limit) const {
   for (const Pour& pour : pours_)
     if (!pour.done) limit = std::min(limit, pour.nextStep);
   return limit;
 }
 
-// Each source's progress as one row of named columns.
-void Sources::save(io::CheckpointWriter& out) const {
-  auto column = [&](const char* name, auto member) {
-    std::vector<std::int64_t> values;
-    for (const Pour& p : pours_) values.push_back(static_cast<std::int64_t>(p.*member));
-    out.global(name, values);
-  };
+// A source's progress as named columns, one row per source: the integers, then its masses and the
+// serials it waits to place.
+template <class Visit>
+void Sources::forEachIntegerColumn(Visit&& column) {
   column("source_stage", &Pour::stage);
   column("source_start_step", &Pour::startStep);
   column("source_next_step", &Pour::nextStep);
@@ -140,6 +140,15 @@ void Sources::save(io::CheckpointWriter& out) const {
   column("source_rounds", &Pour::rounds);
   column("source_done", &Pour::done);
   column("source_warned_behind", &Pour::warnedBehind);
+}
+
+void Sources::save(io::CheckpointWriter& out) const {
+  auto column = [&](const char* name, auto member) {
+    std::vector<std::int64_t> values;
+    for (const Pour& p : pours_) values.push_back(static_cast<std::int64_t>(p.*member));
+    out.global(name, values);
+  };
+  forEachIntegerColumn(column);
   std::vector<double> insertedMass, openedMass;
   std::vector<std::int64_t> pendingCount, pending;
   for (const Pour& p : pours_) {
@@ -165,15 +174,7 @@ void Sources::restore(const io::CheckpointReader& in) {
     for (std::size_t k = 0; k < pours_.size(); ++k)
       pours_[k].*member = static_cast<std::remove_reference_t<decltype(pours_[k].*member)>>(values[k]);
   };
-  column("source_stage", &Pour::stage);
-  column("source_start_step", &Pour::startStep);
-  column("source_next_step", &Pour::nextStep);
-  column("source_interval_steps", &Pour::intervalSteps);
-  column("source_inserted", &Pour::inserted);
-  column("source_opened", &Pour::opened);
-  column("source_rounds", &Pour::rounds);
-  column("source_done", &Pour::done);
-  column("source_warned_behind", &Pour::warnedBehind);
+  forEachIntegerColumn(column);
   const auto insertedMass = in.doubles("source_inserted_mass");
   const auto openedMass = in.doubles("source_opened_mass");
   const auto pendingCount = in.integers("source_pending_count");

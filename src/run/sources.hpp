@@ -30,15 +30,17 @@ class Sources {
     std::int64_t stage = 0;
     std::int64_t startStep = 0, nextStep = 0, intervalSteps = 1;
     std::int64_t inserted = 0;
-    double insertedMass = 0.0;     // kg, summed in insertion order (the same on every rank)
-    std::int64_t opened = 0;       // serials drawn so far
-    double openedMass = 0.0;       // kg, their mass
+    double insertedMass = 0.0;          // kg, summed in insertion order (the same on every rank)
+    std::int64_t opened = 0;            // serials drawn so far
+    double openedMass = 0.0;            // kg, their mass
     std::vector<std::int64_t> pending;  // serials drawn but not placed yet
-    std::int64_t rounds = 0;       // placement rounds so far: each draws new positions
+    std::int64_t rounds = 0;            // placement rounds so far: each draws new positions
     bool done = false;
     bool warnedBehind = false;
   };
   double intervalOf(const scene::SourceAction& source) const;
+  template <class Visit>
+  static void forEachIntegerColumn(Visit&& column);
 
   const scene::Scene& scene_;
   const parallel::Context& context_;

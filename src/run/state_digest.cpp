@@ -20,7 +20,9 @@ struct Digest {
   }
   void add(const Vec3& v) { add(v.data(), 3 * sizeof(double)); }
   template <class T>
-  void add(const T& x) { add(&x, sizeof x); }
+  void add(const T& x) {
+    add(&x, sizeof x);
+  }
 };
 
 // The arguments with their folders left out, so that two checkouts (and temporary folders) compare.

@@ -102,7 +102,8 @@ class StepLoop final : public Stepper {
     if (report.deepestRatio > 1.0 && !w.trouble) w.trouble = w.describeDeepOverlap(report);
   }
 
-  inline static const std::string name_ = std::string(Law::Normal::name) + "+" + Law::Tangential::name + Law::Rolling::name;
+  inline static const std::string name_ =
+      std::string(Law::Normal::name) + "+" + Law::Tangential::name + Law::Rolling::name;
 };
 
 // What each composition's translation unit instantiates (src/run/compositions/).

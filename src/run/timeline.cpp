@@ -37,7 +37,6 @@ void Simulation::executeStage(std::size_t index) {
       stage.action);
 }
 
-
 // Settled: every source done, and the kinetic energy per particle below the threshold and not rising
 // since the previous check of this stage (particles created at rest and starting to fall have little
 // energy, but more at each check).
@@ -86,8 +85,10 @@ void Simulation::runFor(const scene::RunAction& run, std::size_t stageIndex) {
       std::printf("stage %zu: settled at t = %.6g s (kinetic energy per particle below %.3g J)\n", stageIndex + 1,
                   world_.time(), run.settledEnergy);
     else
-      std::fprintf(stderr, "silodem: warning: stage %zu: not settled after max_time = %.6g s (kinetic energy per particle "
-                   "still above %.3g J); the timeline goes on\n", stageIndex + 1, run.duration, run.settledEnergy);
+      std::fprintf(stderr,
+                   "silodem: warning: stage %zu: not settled after max_time = %.6g s (kinetic energy per particle "
+                   "still above %.3g J); the timeline goes on\n",
+                   stageIndex + 1, run.duration, run.settledEnergy);
   }
   if (options_.timings) timer.print(world_, context_, stageIndex);
 }

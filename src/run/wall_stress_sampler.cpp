@@ -29,7 +29,8 @@ WallStressSampler::WallStressSampler(const scene::WallStress& config, World& wor
     for (int b = 0; b < config.bins; ++b)
       area_[w * config.bins + b] = wall.areaBetweenHeights(config.zMin + b * height, config.zMin + (b + 1) * height);
   }
-  windowRows_ = seriesInterval > 0 ? std::max<std::int64_t>(1, std::llround(config.window / (seriesInterval * world_.dt))) : 1;
+  windowRows_ =
+      seriesInterval > 0 ? std::max<std::int64_t>(1, std::llround(config.window / (seriesInterval * world_.dt))) : 1;
 }
 
 // The sums since the last row, over all ranks, join the window; the row gets the window's means.
@@ -66,7 +67,8 @@ void WallStressSampler::row(const parallel::Context& context, io::SeriesRow& row
   for (std::size_t w = 0; w < walls; ++w)
     for (int b = 0; b < bins; ++b) {
       const double* v = &window[(w * bins + b) * C];
-      stress(v[0], Vec3(v[1], v[2], v[3]), area_[w * bins + b], row.wallPressure[w * bins + b], row.wallShear[w * bins + b]);
+      stress(v[0], Vec3(v[1], v[2], v[3]), area_[w * bins + b], row.wallPressure[w * bins + b],
+             row.wallShear[w * bins + b]);
     }
   row.siloPressure.resize(bins);
   row.siloShear.resize(bins);
@@ -121,7 +123,8 @@ void WallStressSampler::restore(const io::CheckpointReader& in, bool root) {
   window_.clear();
   const std::size_t width = stress.sums.size();
   for (std::size_t k = 0; k < windowSteps.size(); ++k)
-    window_.push_back({std::vector<double>(window.begin() + k * width, window.begin() + (k + 1) * width), windowSteps[k]});
+    window_.push_back(
+        {std::vector<double>(window.begin() + k * width, window.begin() + (k + 1) * width), windowSteps[k]});
   stress.clear();
   if (root)
     for (std::size_t k = 0; k < stress.sums.size(); ++k)

@@ -35,8 +35,8 @@ class WallStressSampler {
   };
   const scene::WallStress& config_;
   World& world_;
-  std::vector<double> area_;        // m², (wall, bin)
-  std::vector<Interval> window_;    // the last windowRows_ intervals, oldest first
+  std::vector<double> area_;      // m², (wall, bin)
+  std::vector<Interval> window_;  // the last windowRows_ intervals, oldest first
   std::int64_t windowRows_ = 1;
 };
 

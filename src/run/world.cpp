@@ -78,8 +78,8 @@ std::string World::describeFastParticle(std::uint32_t i, double step) const {
         << " s is too large for the contact stiffness (run `silodem check` for the stable step), or particles "
            "were created overlapping; reduce dt or soften the contacts.";
   } else {
-    out << " moved " << step << " m in one step at " << store.velocity[i].norm()
-        << " m/s, more than a link cell (" << grid.smallestEdge()
+    out << " moved " << step << " m in one step at " << store.velocity[i].norm() << " m/s, more than a link cell ("
+        << grid.smallestEdge()
         << " m). Likely cause: an explosive contact (dt too large, particles created overlapping) or an "
            "initial velocity too high for dt = "
         << dt << " s; reduce dt or check the create stages.";
@@ -94,14 +94,14 @@ std::string World::describeDeepOverlap(const contact::ForceReport& report) const
   out << "t = " << time() << " s (step " << step << "): particle " << store.id[i] << " at "
       << formatVector(store.position[i]) << " overlaps ";
   if (report.deepestPartnerKind == contact::ForceReport::Partner::Particle)
-    out << "particle " << store.id[report.deepestPartner] << " at " << formatVector(store.position[report.deepestPartner])
-        << " by " << report.deepestRatio << " of its radius (more than a radius deep).";
+    out << "particle " << store.id[report.deepestPartner] << " at "
+        << formatVector(store.position[report.deepestPartner]) << " by " << report.deepestRatio
+        << " of its radius (more than a radius deep).";
   else
-    out << "wall '" << wallNames[report.deepestPartner] << "' by "
-        << report.deepestRatio * contact::wallPassThrough
+    out << "wall '" << wallNames[report.deepestPartner] << "' by " << report.deepestRatio * contact::wallPassThrough
         << " of its radius (about to pass through the wall).";
-  out << " Likely cause: contacts too soft for the load or the impact speed, or dt = "
-      << dt << " s too large; raise youngs_modulus / normal_stiffness or reduce dt.";
+  out << " Likely cause: contacts too soft for the load or the impact speed, or dt = " << dt
+      << " s too large; raise youngs_modulus / normal_stiffness or reduce dt.";
   return out.str();
 }
 

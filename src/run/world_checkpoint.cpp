@@ -110,7 +110,8 @@ void World::restore(const io::CheckpointReader& in, const std::vector<double>& m
     store.appendOwned(mine.size());
     store.forEachField([&](const auto& field, auto& column) {
       if (!field.checkpointed) return;
-      const auto values = readColumn<particles::detail::ValueOf<decltype(column)>>(in, field.name, first, particleChunk);
+      const auto values =
+          readColumn<particles::detail::ValueOf<decltype(column)>>(in, field.name, first, particleChunk);
       for (std::size_t k = 0; k < mine.size(); ++k) column[start + k] = values[mine[k]];
     });
     for (std::size_t k = start; k < store.size(); ++k) store.deriveMass(k, materialDensity[store.material[k]]);

@@ -20,8 +20,9 @@ contact::ParamTable paramTable(const scene::Scene& s) {
       const scene::Contact* c = s.contactBetween(a, b);
       if (!c) continue;
       contact::PairParams& p = table.entries[static_cast<std::size_t>(a) * m + b];
-      p.stiffness = c->normal == scene::NormalLaw::Linear ? c->normalStiffness
-                                                          : 4.0 / 3.0 * scene::effectiveModulus(s.materials[a], s.materials[b]);
+      p.stiffness = c->normal == scene::NormalLaw::Linear
+                        ? c->normalStiffness
+                        : 4.0 / 3.0 * scene::effectiveModulus(s.materials[a], s.materials[b]);
       p.normalDamping = c->normal == scene::NormalLaw::Hertz ? 0.0 : c->normalDamping;
       if (c->tangential == scene::TangentialLaw::Cundall) {
         p.tangentialStiffness = c->tangentialStiffness;

@@ -118,8 +118,9 @@ void SceneParser::checkContactCoverage() const {
       const std::size_t later = aLater ? a : b, earlier = aLater ? b : a;
       std::string message = "no [[contact]] between \"" + mats[later].name + "\" and \"" + mats[earlier].name +
                             "\": \"" + mats[later].name + "\" particles created here can touch ";
-      message += a == b ? "each other" : "\"" + mats[earlier].name + "\" particles (created at " +
-                                             lineOf(particleUse_[earlier].first) + ")";
+      message +=
+          a == b ? "each other"
+                 : "\"" + mats[earlier].name + "\" particles (created at " + lineOf(particleUse_[earlier].first) + ")";
       message += "; add a [[contact]] with between = [\"" + mats[later].name + "\", \"" + mats[earlier].name + "\"]";
       src_.fail(particleUse_[later].first, message);
     }
@@ -129,11 +130,10 @@ void SceneParser::checkContactCoverage() const {
     for (const auto& w : scene_.walls) {
       if (scene_.contactBetween(static_cast<int>(a), w.material)) continue;
       const std::string& wm = mats[w.material].name;
-      src_.fail(particleUse_[a].first, "no [[contact]] between \"" + mats[a].name + "\" and \"" + wm + "\": \"" +
-                                           mats[a].name + "\" particles created here can touch wall \"" + w.name +
-                                           "\" (material \"" + wm + "\", " + lineOf(w.where) +
-                                           "); add a [[contact]] with between = [\"" + mats[a].name + "\", \"" +
-                                           wm + "\"]");
+      src_.fail(particleUse_[a].first,
+                "no [[contact]] between \"" + mats[a].name + "\" and \"" + wm + "\": \"" + mats[a].name +
+                    "\" particles created here can touch wall \"" + w.name + "\" (material \"" + wm + "\", " +
+                    lineOf(w.where) + "); add a [[contact]] with between = [\"" + mats[a].name + "\", \"" + wm + "\"]");
     }
   }
 }
@@ -150,9 +150,11 @@ void SceneParser::checkTimeStep() {
         w.line == 0 ? w.file : w.file + ":" + std::to_string(w.line) + ":" + std::to_string(w.column);
     scene_.warnings.push_back(where + ": warning: dt = " + formatNumber(dt, 6) + " s is above " +
                               formatNumber(severalContacts, 2) + " of the stability limit of one contact (" +
-                              formatNumberDown(est.stabilityLimit) + " s); a sphere with several contacts in a "
+                              formatNumberDown(est.stabilityLimit) +
+                              " s); a sphere with several contacts in a "
                               "row is unstable near there (three between two walls at 0.77 of it): for dense "
-                              "packings use dt <= " + formatNumberDown(severalContacts * est.stabilityLimit) + " s");
+                              "packings use dt <= " +
+                              formatNumberDown(severalContacts * est.stabilityLimit) + " s");
   }
   if (!(dt > est.stabilityLimit)) return;
   // Rounded down: a dt that passes the printed bound passes the check.
@@ -217,7 +219,8 @@ void applyOverride(toml::table& root, const std::string& spec) {
       if (!chosen)
         fail(byIndex ? "[[" + segment + "]] has " + std::to_string(array->size()) + " tables (0 to " +
                            std::to_string(array->size() - 1) + "), not " + *select
-                     : "no [[" + segment + "]] is named '" + *select + "'" + (names.empty() ? "" : " (the names: " + names + ")"));
+                     : "no [[" + segment + "]] is named '" + *select + "'" +
+                           (names.empty() ? "" : " (the names: " + names + ")"));
       if (last) fail("'" + path + "' names a whole [[" + segment + "]] table; name one of its keys after a dot");
       table = chosen;
     } else {
@@ -250,7 +253,8 @@ Scene parseSceneText(const std::string& text, const std::string& path, const std
 
 Scene parseSceneFile(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(SourceLocation{path, 0, 0}, std::string("cannot open the scene file: ") + std::strerror(errno));
+  if (!in)
+    throw InputError(SourceLocation{path, 0, 0}, std::string("cannot open the scene file: ") + std::strerror(errno));
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw InputError(SourceLocation{path, 0, 0}, "cannot read the scene file");

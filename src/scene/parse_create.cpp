@@ -106,8 +106,8 @@ std::vector<ParticleInit> SceneParser::parseParticleList(const TableReader& c, c
   for (const auto& e : list) {
     const auto* table = e.as_table();
     if (!table)
-      src_.fail(src_.at(e), "each particle must be a table { position, radius, material, ... }, got " +
-                                detail::typeName(e));
+      src_.fail(src_.at(e),
+                "each particle must be a table { position, radius, material, ... }, got " + detail::typeName(e));
     const TableReader t(src_, *table, "particle");
     t.allowOnly({"position", "velocity", "angular_velocity", "radius", "material"});
     ParticleInit p;
@@ -170,8 +170,8 @@ LatticeFill SceneParser::parseLattice(const TableReader& c, const SourceLocation
     c.fail(c.has("jitter") ? "jitter" : "radius",
            "lattice particles would overlap: 2 × (radius + jitter) = " + formatNumber(2 * (f.radius + f.jitter)) +
                " m exceeds lattice.spacing = " + formatNumber(f.spacing) + " m: neighbouring sites 0 at " +
-               formatVec(first) + " m and 1 at " + formatVec(second) + " m are " +
-               formatNumber(f.spacing) + " m apart, so their particles " + (jitter ? "can overlap by up to " : "overlap by ") +
+               formatVec(first) + " m and 1 at " + formatVec(second) + " m are " + formatNumber(f.spacing) +
+               " m apart, so their particles " + (jitter ? "can overlap by up to " : "overlap by ") +
                formatNumber(2 * (f.radius + f.jitter) - f.spacing) + " m" + (jitter ? " after jitter" : "") +
                "; particles may touch but not overlap: use lattice.spacing >= 2 × (radius + jitter)" +
                (jitter ? ", or a smaller radius or jitter" : ", or a smaller radius"));

@@ -42,8 +42,8 @@ void SceneParser::parseMaterial(const TableReader& t) {
   m.youngsModulus = t.positive("youngs_modulus", "Pa");
   m.poissonRatio = t.number("poisson_ratio", "");
   if (!(m.poissonRatio > -1.0 && m.poissonRatio < 0.5))
-    t.fail("poisson_ratio", "poisson_ratio must be in the open interval (-1, 0.5), got " +
-                                formatNumber(m.poissonRatio, 6));
+    t.fail("poisson_ratio",
+           "poisson_ratio must be in the open interval (-1, 0.5), got " + formatNumber(m.poissonRatio, 6));
   scene_.materials.push_back(std::move(m));
   particleUse_.emplace_back();
 }
@@ -78,14 +78,13 @@ void SceneParser::parseContact(const TableReader& t) {
   c.where = t.where();
   const toml::array& between = t.array("between", "an array of 2 material names");
   if (between.size() != 2)
-    t.fail("between", "between must name exactly 2 materials, e.g. [\"glass\", \"steel\"], got " +
-                          std::to_string(between.size()));
+    t.fail("between",
+           "between must name exactly 2 materials, e.g. [\"glass\", \"steel\"], got " + std::to_string(between.size()));
   c.materialA = materialIndex(between[0], "between[0]");
   c.materialB = materialIndex(between[1], "between[1]");
   if (const Contact* earlier = scene_.contactBetween(c.materialA, c.materialB))
     t.fail("between", "duplicate [[contact]] for \"" + scene_.materials[c.materialA].name + "\" and \"" +
-                          scene_.materials[c.materialB].name + "\" (first defined at " + lineOf(earlier->where) +
-                          ")");
+                          scene_.materials[c.materialB].name + "\" (first defined at " + lineOf(earlier->where) + ")");
 
   const std::string normal = choiceOf(t, "normal", {"hkk", "hertz", "linear"});
   c.normal = normal == "hkk" ? NormalLaw::Hkk : normal == "hertz" ? NormalLaw::Hertz : NormalLaw::Linear;
@@ -119,9 +118,10 @@ void SceneParser::parseContact(const TableReader& t) {
     c.tangential = TangentialLaw::None;
     for (const char* key : {"tangential_stiffness", "tangential_damping", "friction", "rolling_friction"})
       if (t.has(key))
-        src_.fail(t.whereKey(key), std::string(key) + " needs tangential = \"cundall\"; this contact has "
-                                                      "tangential = \"none\" (the default), which has no "
-                                                      "tangential force");
+        src_.fail(t.whereKey(key), std::string(key) +
+                                       " needs tangential = \"cundall\"; this contact has "
+                                       "tangential = \"none\" (the default), which has no "
+                                       "tangential force");
   }
   scene_.contacts.push_back(std::move(c));
 }

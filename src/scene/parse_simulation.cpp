@@ -65,8 +65,10 @@ void SceneParser::parseSimulation(const TableReader& t) {
   if (t.has("skin")) {
     s.skin = t.number("skin", "m");
     if (s.skin < 0)
-      t.fail("skin", "skin must be >= 0 m (omit it for the default, 0.1 × the largest diameter, at most the smallest diameter), got " +
-                         formatNumber(s.skin, 6));
+      t.fail("skin",
+             "skin must be >= 0 m (omit it for the default, 0.1 × the largest diameter, at most the smallest "
+             "diameter), got " +
+                 formatNumber(s.skin, 6));
   }
 }
 
@@ -81,10 +83,12 @@ void SceneParser::parseOutput(const TableReader& t) {
   o.seriesEvery = t.nonNegative("series_every", "s", 0.0);
   o.checkpointEvery = t.nonNegative("checkpoint_every", "s", 0.0);
   o.checkpointFile = t.string("checkpoint_file", "");
-  if (t.has("checkpoint_file") && o.checkpointFile.empty()) t.fail("checkpoint_file", "checkpoint_file must not be empty");
+  if (t.has("checkpoint_file") && o.checkpointFile.empty())
+    t.fail("checkpoint_file", "checkpoint_file must not be empty");
   if (o.checkpointFile == o.file)
     t.fail("checkpoint_file", "checkpoint_file must differ from file (\"" + o.file + "\")");
-  if (t.has("wall_stress")) wallStressTable_ = &t.subTable("wall_stress", "[output.wall_stress]", "wall_stress.").table();
+  if (t.has("wall_stress"))
+    wallStressTable_ = &t.subTable("wall_stress", "[output.wall_stress]", "wall_stress.").table();
   o.contacts = t.boolean("contacts", false);
   o.renderEvery = t.nonNegative("render_every", "s", 0.0);
   const std::string stem = o.file.size() > 3 && o.file.ends_with(".h5") ? o.file.substr(0, o.file.size() - 3) : o.file;
@@ -94,7 +98,8 @@ void SceneParser::parseOutput(const TableReader& t) {
     o.renderFile = readView(r, o.renderView, false).value_or(o.renderFile);
     if (o.renderEvery == 0.0) t.fail("render", "[output.render] needs [output] render_every > 0 (s between pictures)");
   } else if (o.renderEvery > 0.0) {
-    t.fail("render_every", "render_every needs an [output.render] table (the view: camera, color, ...; {} for the defaults)");
+    t.fail("render_every",
+           "render_every needs an [output.render] table (the view: camera, color, ...; {} for the defaults)");
   }
 }
 
@@ -136,17 +141,20 @@ void SceneParser::parseWallStress() {
   w.zMax = t.number("z_max", "m", high);
   if (!(w.zMax > w.zMin))
     t.fail(t.has("z_max") ? "z_max" : "z_min", "wall_stress.z_max = " + formatNumber(w.zMax, 6) +
-                                                     " m must be above wall_stress.z_min = " + formatNumber(w.zMin, 6) + " m");
+                                                   " m must be above wall_stress.z_min = " + formatNumber(w.zMin, 6) +
+                                                   " m");
   const double series = scene_.output.seriesEvery;
   w.window = t.nonNegative("window", "s", series);
   if (t.has("window")) {
     if (!(series > 0))
-      t.fail("window", "wall_stress.window needs [output] series_every > 0 (the window is a whole number of series "
-                       "intervals)");
+      t.fail("window",
+             "wall_stress.window needs [output] series_every > 0 (the window is a whole number of series "
+             "intervals)");
     const double ratio = w.window / series;
     if (ratio < 0.5 || std::abs(ratio - std::round(ratio)) > 1e-6 * ratio)
       t.fail("window", "wall_stress.window = " + formatNumber(w.window, 6) +
-                           " s must be a whole number of series intervals (series_every = " + formatNumber(series, 6) + " s)");
+                           " s must be a whole number of series intervals (series_every = " + formatNumber(series, 6) +
+                           " s)");
   }
   if (t.has("profile_walls")) {
     const SwitchWallsAction named = parseSwitch(t, "profile_walls");

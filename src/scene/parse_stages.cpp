@@ -12,8 +12,8 @@
 namespace silodem::scene::detail {
 
 void SceneParser::parseStage(const TableReader& t) {
-  static const std::vector<std::string_view> actions = {"create", "source", "remove", "activate", "deactivate", "run",
-                                                        "render"};
+  static const std::vector<std::string_view> actions = {"create",     "source", "remove", "activate",
+                                                        "deactivate", "run",    "render"};
   t.allowOnly({"create", "source", "remove", "activate", "deactivate", "run", "render"});
   std::vector<std::string_view> present;
   for (auto a : actions)
@@ -64,8 +64,9 @@ RunAction SceneParser::parseRun(const TableReader& t) const {
     return run;
   }
   if (!value.is_number())
-    src_.fail(src_.at(value), "run must be a time in s or a table { until_settled = J per particle, max_time = s }, got " +
-                                  detail::typeName(value));
+    src_.fail(src_.at(value),
+              "run must be a time in s or a table { until_settled = J per particle, max_time = s }, got " +
+                  detail::typeName(value));
   run.duration = t.number("run", "s");
   if (!(run.duration > 0))
     t.fail("run", "run must be > 0 s (the simulated time to advance), got " + formatNumber(run.duration, 6));
@@ -80,8 +81,10 @@ RadiusDistribution SceneParser::parseRadiusDistribution(const TableReader& c) co
   const auto* table = radius.as_table();
   if (!table) {
     if (!radius.is_number())
-      src_.fail(src_.at(radius), "radius must be a number (m) or a table ({ min, max }, { mean, std, min, max } or "
-                                 "{ sizes, fractions }), got " + detail::typeName(radius));
+      src_.fail(src_.at(radius),
+                "radius must be a number (m) or a table ({ min, max }, { mean, std, min, max } or "
+                "{ sizes, fractions }), got " +
+                    detail::typeName(radius));
     d.min = d.max = c.positive("radius", "m");
     return d;
   }
@@ -107,7 +110,8 @@ RadiusDistribution SceneParser::parseRadiusDistribution(const TableReader& c) co
       const double size = detail::numberOf(src_, sizes[i], "radius.sizes[" + std::to_string(i) + "]", "m");
       if (!(size > 0)) src_.fail(src_.at(sizes[i]), "radius.sizes[" + std::to_string(i) + "] must be > 0 m");
       double f = detail::numberOf(src_, fractions[i], "radius." + fractionsKey + "[" + std::to_string(i) + "]", "");
-      if (!(f >= 0)) src_.fail(src_.at(fractions[i]), "radius." + fractionsKey + "[" + std::to_string(i) + "] must be >= 0");
+      if (!(f >= 0))
+        src_.fail(src_.at(fractions[i]), "radius." + fractionsKey + "[" + std::to_string(i) + "] must be >= 0");
       d.sizes.push_back(size);
       if (byMass) f /= size * size * size;  // a particle's mass grows as r³
       weights.push_back(f);
@@ -124,7 +128,8 @@ RadiusDistribution SceneParser::parseRadiusDistribution(const TableReader& c) co
   d.min = r.positive("min", "m");
   d.max = r.positive("max", "m");
   if (d.min > d.max)
-    r.fail("min", "radius.min = " + formatNumber(d.min, 6) + " m is larger than radius.max = " + formatNumber(d.max, 6) + " m");
+    r.fail("min", "radius.min = " + formatNumber(d.min, 6) +
+                      " m is larger than radius.max = " + formatNumber(d.max, 6) + " m");
   if (r.has("mean") || r.has("std")) {
     d.kind = RadiusDistribution::Kind::Normal;
     d.mean = r.positive("mean", "m");
@@ -201,8 +206,7 @@ SwitchWallsAction SceneParser::parseSwitch(const TableReader& t, std::string_vie
     named[wall] = true;
   };
   for (std::size_t i = 0; i < names.size(); ++i) {
-    const std::string name =
-        detail::stringOf(src_, names[i], std::string(action) + "[" + std::to_string(i) + "]");
+    const std::string name = detail::stringOf(src_, names[i], std::string(action) + "[" + std::to_string(i) + "]");
     if (const auto it = std::find(known.begin(), known.end(), name); it != known.end()) {
       add(static_cast<int>(it - known.begin()));
     } else if (const auto g = std::find(groups.begin(), groups.end(), name); g != groups.end()) {

@@ -13,11 +13,12 @@ void forEachParticleKind(const Scene& scene, const std::function<void(const Part
     const auto& action = scene.stages[k].action;
     if (const auto* source = std::get_if<SourceAction>(&action)) {
       const double r = 0.5 * (source->radius.min + source->radius.max);
-      const double byMass = source->mass > 0 ? source->mass / sphereMass(scene.materials[source->material].density, r) : 0.0;
+      const double byMass =
+          source->mass > 0 ? source->mass / sphereMass(scene.materials[source->material].density, r) : 0.0;
       const std::int64_t count =
-          source->count > 0 ? (byMass > 0 ? std::min<std::int64_t>(source->count, static_cast<std::int64_t>(byMass))
-                                          : source->count)
-                            : static_cast<std::int64_t>(byMass);
+          source->count > 0
+              ? (byMass > 0 ? std::min<std::int64_t>(source->count, static_cast<std::int64_t>(byMass)) : source->count)
+              : static_cast<std::int64_t>(byMass);
       visit({k, source->material, source->radius.min, source->radius.max, source->velocity.norm(), count});
       continue;
     }

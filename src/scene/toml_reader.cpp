@@ -91,16 +91,16 @@ double numberOf(const Source& src, const toml::node& node, std::string_view labe
     src.fail(src.at(node), std::string(label) + " must be a number" + unitSuffix(unit) + ", got " + typeName(node));
   }
   if (!std::isfinite(x))
-    src.fail(src.at(node), std::string(label) + " must be a finite number" + unitSuffix(unit) + ", got " +
-                               formatNumber(x));
+    src.fail(src.at(node),
+             std::string(label) + " must be a finite number" + unitSuffix(unit) + ", got " + formatNumber(x));
   return x;
 }
 
 Vec3 vec3Of(const Source& src, const toml::node& node, std::string_view label, std::string_view unit) {
   const auto* arr = node.as_array();
   if (!arr)
-    src.fail(src.at(node), std::string(label) + " must be an array of 3 numbers" + unitSuffix(unit) + ", got " +
-                               typeName(node));
+    src.fail(src.at(node),
+             std::string(label) + " must be an array of 3 numbers" + unitSuffix(unit) + ", got " + typeName(node));
   if (arr->size() != 3)
     src.fail(src.at(node), std::string(label) + " must be an array of 3 numbers" + unitSuffix(unit) +
                                ", got an array of " + std::to_string(arr->size()) +
@@ -182,17 +182,13 @@ std::optional<double> TableReader::optionalNumber(std::string_view key, std::str
 
 double TableReader::positive(std::string_view key, std::string_view unit) const {
   const double x = number(key, unit);
-  if (!(x > 0))
-    fail(key, label(key) + " must be > 0" + unitAfter(unit) + ", got " +
-                  formatNumber(x, 6));
+  if (!(x > 0)) fail(key, label(key) + " must be > 0" + unitAfter(unit) + ", got " + formatNumber(x, 6));
   return x;
 }
 
 double TableReader::nonNegative(std::string_view key, std::string_view unit, double fallback) const {
   const double x = number(key, unit, fallback);
-  if (x < 0)
-    fail(key, label(key) + " must be >= 0" + unitAfter(unit) + ", got " +
-                  formatNumber(x, 6));
+  if (x < 0) fail(key, label(key) + " must be >= 0" + unitAfter(unit) + ", got " + formatNumber(x, 6));
   return x;
 }
 

@@ -11,8 +11,8 @@
 namespace silodem::scene {
 namespace {
 
-using render::ViewOptions;
 using detail::formatNumber;
+using render::ViewOptions;
 
 std::string trim(std::string_view text) {
   const auto first = text.find_first_not_of(" \t");
@@ -53,8 +53,7 @@ std::string expect(std::string_view accepts) { return "must be " + std::string(a
 template <class Enum>
 Entry choice(std::string_view name, std::string_view accepts, std::vector<std::pair<std::string_view, Enum>> values,
              Enum ViewOptions::*member) {
-  return {{name, accepts},
-          [values, member, accepts](ViewOptions& v, const std::string& text) -> std::string {
+  return {{name, accepts}, [values, member, accepts](ViewOptions& v, const std::string& text) -> std::string {
             for (const auto& [word, value] : values)
               if (text == word) {
                 v.*member = value;
@@ -93,9 +92,12 @@ Entry vector3(std::string_view name, std::optional<Vec3> ViewOptions::*member) {
 
 Entry flag(std::string_view name, bool ViewOptions::*member) {
   return {{name, "true or false", true}, [member](ViewOptions& v, const std::string& text) {
-            if (text == "true" || text == "yes" || text == "on") v.*member = true;
-            else if (text == "false" || text == "no" || text == "off") v.*member = false;
-            else return std::string("must be true or false");
+            if (text == "true" || text == "yes" || text == "on")
+              v.*member = true;
+            else if (text == "false" || text == "no" || text == "off")
+              v.*member = false;
+            else
+              return std::string("must be true or false");
             return std::string();
           }};
 }
@@ -134,8 +136,7 @@ const std::vector<Entry>& entries() {
          v.height = static_cast<int>((*value)[1]);
          return std::string();
        }},
-      choice<ColorField>("color",
-                         "\"speed\", \"radius\", \"material\", \"id\", \"rank\", \"contacts\" or \"grey\"",
+      choice<ColorField>("color", "\"speed\", \"radius\", \"material\", \"id\", \"rank\", \"contacts\" or \"grey\"",
                          {{"speed", ColorField::Speed},
                           {"radius", ColorField::Radius},
                           {"material", ColorField::Material},
@@ -206,8 +207,7 @@ void applyViewOption(render::ViewOptions& view, std::string_view name, std::stri
     if (e.info.name != name) continue;
     const std::string value = trim(text);
     const std::string problem = e.set(view, value);
-    if (!problem.empty())
-      throw InputError(where, std::string(spelled) + " " + problem + ", got \"" + value + "\"");
+    if (!problem.empty()) throw InputError(where, std::string(spelled) + " " + problem + ", got \"" + value + "\"");
     return;
   }
   std::vector<std::string_view> names;

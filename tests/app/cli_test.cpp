@@ -307,7 +307,8 @@ TEST_F(CliRender, BadViewOptionsSayWhatIsWrong) {
     std::string args, fragment;
   };
   const Case cases[] = {
-      {"--color velocity", "--color must be \"speed\", \"radius\", \"material\", \"id\", \"rank\", \"contacts\" or \"grey\""},
+      {"--color velocity",
+       "--color must be \"speed\", \"radius\", \"material\", \"id\", \"rank\", \"contacts\" or \"grey\""},
       {"--colour speed", "unknown view option '--colour' (did you mean 'color'?)"},
       {"--clip 0,0,0,0.1,0.1,0", "--clip is an empty box"},
       {"--clip 0.05,0.05,0.05,0.06,0.06,0.06", "nothing to draw"},
@@ -351,7 +352,8 @@ TEST_F(Cli, SetOverridesSceneValues) {
   };
   const Case cases[] = {
       {"simulation.dt=-1", "--set simulation.dt=-1: dt must be > 0 s, got -1"},
-      {"'material[sand].density=1'", "--set material[sand].density=1: no [[material]] is named 'sand' (the names: glass)"},
+      {"'material[sand].density=1'",
+       "--set material[sand].density=1: no [[material]] is named 'sand' (the names: glass)"},
       {"stage[5].run=1", "--set stage[5].run=1: [[stage]] has 2 tables (0 to 1), not 5"},
       {"contact[0].normal=banana", "--set contact[0].normal=banana: normal must be \"hkk\", \"hertz\" or \"linear\""},
       {"simulation", "--set simulation: expected KEY=VALUE"},

@@ -127,8 +127,9 @@ TEST(WallContacts, SharedFeaturesGiveOneContactCornersTwo) {
   testing::addWall(s, "floor", m, {{0.5, -0.2, 0}, {0.9, -0.2, 0}, {0.9, 0.2, 0}, {0.5, 0.2, 0}});
   testing::addWall(s, "side", m, {{0.5, -0.2, 0}, {0.5, 0.2, 0}, {0.5, 0.2, 0.4}, {0.5, -0.2, 0.4}});
   const double r = 0.01;
-  testing::addParticles(s, {testing::particle(Vec3(0, 0, 0.4 + 0.99 * r), Vec3::Zero(), r, m),        // on the ridge
-                            testing::particle(Vec3(0.5 + 0.99 * r, 0, 0.99 * r), Vec3::Zero(), r, m)}); // in the corner
+  testing::addParticles(s,
+                        {testing::particle(Vec3(0, 0, 0.4 + 0.99 * r), Vec3::Zero(), r, m),           // on the ridge
+                         testing::particle(Vec3(0.5 + 0.99 * r, 0, 0.99 * r), Vec3::Zero(), r, m)});  // in the corner
   parallel::Context context;
   run::Simulation sim(s, context);
   sim.executeStage(0);

@@ -85,7 +85,8 @@ TEST(Mixtures, SmallSpheresDoNotPassLargeOnesOrWalls) {
     testing::addBox(s, m, Vec3(0, 0, 0), Vec3(side, side, 8 * R));
     std::vector<scene::ParticleInit> ps;
     for (int i = 0; i < 2; ++i)
-      for (int j = 0; j < 2; ++j) ps.push_back(testing::particle(Vec3((1.05 + 2.1 * i) * R, (1.05 + 2.1 * j) * R, R), Vec3::Zero(), R, m));
+      for (int j = 0; j < 2; ++j)
+        ps.push_back(testing::particle(Vec3((1.05 + 2.1 * i) * R, (1.05 + 2.1 * j) * R, R), Vec3::Zero(), R, m));
     const int perSide = static_cast<int>(side / (2.6 * r));
     for (int i = 0; i < perSide; ++i)
       for (int j = 0; j < perSide; ++j)
@@ -94,7 +95,8 @@ TEST(Mixtures, SmallSpheresDoNotPassLargeOnesOrWalls) {
     testing::addParticles(s, ps);
     // dt from the small spheres' contact time; damping from the hkk law (e about 0.5 at 0.5 m/s).
     const double mass = 2500 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
-    s.contacts[0].normalDamping = 0.3 * std::pow(mass, 0.4) * std::pow(4.0 / 3.0 * 1e7 / (2 * (1 - 0.09)) * std::sqrt(r / 2), 0.6);
+    s.contacts[0].normalDamping =
+        0.3 * std::pow(mass, 0.4) * std::pow(4.0 / 3.0 * 1e7 / (2 * (1 - 0.09)) * std::sqrt(r / 2), 0.6);
     s.simulation.dt = 0.05 * 2.868 * std::pow(mass * mass / (r * std::pow(1e7 / (1 - 0.09), 2) * 0.5), 0.2);
     parallel::Context context;
     run::Simulation sim(s, context);

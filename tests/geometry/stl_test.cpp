@@ -27,7 +27,6 @@ std::string errorOf(const std::string& bytes, const std::string& name = "part.st
   return "";
 }
 
-
 TEST(StlRead, AsciiFile) {
   const auto t = readStl(stlDataFile("square_fan.stl"));
   ASSERT_EQ(t.size(), 4u);

@@ -37,7 +37,8 @@ TEST(WallArea, InclinedQuadIsSqrtTwoWidthPerHeight) {
   const int bins = 7;
   const double dz = 1.0 / bins;
   for (int b = 0; b < bins; ++b)
-    EXPECT_NEAR(w.areaBetweenHeights(b * dz, (b + 1) * dz), std::sqrt(2.0) * width * dz, std::sqrt(2.0) * width * dz * kRelative)
+    EXPECT_NEAR(w.areaBetweenHeights(b * dz, (b + 1) * dz), std::sqrt(2.0) * width * dz,
+                std::sqrt(2.0) * width * dz * kRelative)
         << "bin " << b;
 }
 

@@ -77,7 +77,8 @@ TEST(Checkpoint, RefusesAFileThatIsNotOne) {
     ADD_FAILURE() << "a text file was read as a checkpoint";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("plain.txt"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("damaged, truncated or not a silodem checkpoint"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("damaged, truncated or not a silodem checkpoint"), std::string::npos)
+        << e.what();
   }
   MPI_Barrier(MPI_COMM_WORLD);
   if (rank == 0) fs::remove_all(dir);

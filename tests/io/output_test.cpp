@@ -138,7 +138,9 @@ int worldSize() {
 }
 
 // Values derived from the id, so rank 0 can check rows written by any rank.
-Vec3 positionOf(ParticleId id) { return {0.001 * static_cast<double>(id), -0.5 * static_cast<double>(id), 1.0 / (1.0 + id)}; }
+Vec3 positionOf(ParticleId id) {
+  return {0.001 * static_cast<double>(id), -0.5 * static_cast<double>(id), 1.0 / (1.0 + id)};
+}
 Vec3 velocityOf(ParticleId id) { return {std::sqrt(static_cast<double>(id)), 2.0, -3.25 * static_cast<double>(id)}; }
 Vec3 spinOf(ParticleId id) { return {1.0e3 + id, 0.125, -static_cast<double>(id)}; }
 double radiusOf(ParticleId id) { return 1.0e-3 * (1.0 + static_cast<double>(id % 7)); }
@@ -248,7 +250,8 @@ void expectSnapshot(hid_t file, const std::string& group, double time, std::int6
   const auto material = readAll<std::int32_t>(file, group + "/material", H5T_NATIVE_INT32);
   ASSERT_EQ(id.size(), n);
   std::map<ParticleId, std::size_t> rowOf;
-  for (std::size_t row = 0; row < n; ++row) EXPECT_TRUE(rowOf.emplace(id[row], row).second) << "duplicate id " << id[row];
+  for (std::size_t row = 0; row < n; ++row)
+    EXPECT_TRUE(rowOf.emplace(id[row], row).second) << "duplicate id " << id[row];
   for (ParticleId p : expected) {
     const auto found = rowOf.find(p);
     ASSERT_NE(found, rowOf.end()) << "missing id " << p;

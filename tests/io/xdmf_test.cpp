@@ -66,7 +66,8 @@ class XdmfTest : public ::testing::Test {
     const std::vector<std::size_t> counts = {5, 0, 3};
     const std::vector<double> times = {0.0, 0.05, 0.1};
     std::vector<XdmfSnapshot> snapshots;
-    OutputFile output(parallel::Context(), h5Path.string(), FileHeader{});  // no materials or walls: XDMF reads snapshots only
+    OutputFile output(parallel::Context(), h5Path.string(),
+                      FileHeader{});  // no materials or walls: XDMF reads snapshots only
     for (std::size_t s = 0; s < counts.size(); ++s) {
       char group[32];
       std::snprintf(group, sizeof group, "/snapshots/%06d", output.snapshotCount());
@@ -107,8 +108,9 @@ TEST_F(XdmfTest, EveryDataItemNamesADatasetOfTheFileWithItsShapeAndType) {
 
   const hid_t file = H5Fopen(h5Path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(file, 0);
-  const std::regex item("<DataItem Dimensions=\"([0-9 ]+)\" NumberType=\"(\\w+)\" Precision=\"([0-9]+)\" "
-                        "Format=\"HDF\">([^<:]+):([^<]+)</DataItem>");
+  const std::regex item(
+      "<DataItem Dimensions=\"([0-9 ]+)\" NumberType=\"(\\w+)\" Precision=\"([0-9]+)\" "
+      "Format=\"HDF\">([^<:]+):([^<]+)</DataItem>");
   int items = 0;
   for (auto match = std::sregex_iterator(xml.begin(), xml.end(), item); match != std::sregex_iterator(); ++match) {
     ++items;

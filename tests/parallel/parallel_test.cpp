@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <set>
 #include <vector>
 
@@ -21,6 +22,19 @@ constexpr int blockEdge = 4;
 const Vec3 lo(0, 0, 0), hi(0.16, 0.08, 0.04);
 
 geometry::CellGrid grid() { return geometry::CellGrid(lo, hi, 0.01); }
+
+// visit(cell index) for the cells within one cell of c (c among them), inside the grid.
+template <class Visit>
+void forEachCellAround(const geometry::CellGrid& cells, const std::array<int, 3>& c, Visit&& visit) {
+  const auto& dims = cells.dims();
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const std::array<int, 3> n{c[0] + dx, c[1] + dy, c[2] + dz};
+        if (n[0] < 0 || n[1] < 0 || n[2] < 0 || n[0] >= dims[0] || n[1] >= dims[1] || n[2] >= dims[2]) continue;
+        visit(cells.cellIndex(n));
+      }
+}
 
 // The global particle set: n particles spread over the box, their state a function of the id.
 constexpr int particleCount = 600;
@@ -57,14 +71,9 @@ TEST(Decomposition, EveryCellHasOneOwnerAndHaloRanksAreTheOtherOwnersAround) {
         ASSERT_LT(owner, context.size());
         owners.insert(owner);
         std::set<int> around;
-        for (int dz = -1; dz <= 1; ++dz)
-          for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) {
-              const int nx = x + dx, ny = y + dy, nz = z + dz;
-              if (nx < 0 || ny < 0 || nz < 0 || nx >= dims[0] || ny >= dims[1] || nz >= dims[2]) continue;
-              const int other = domains.rankOfCell(cells.cellIndex({nx, ny, nz}));
-              if (other != owner) around.insert(other);
-            }
+        forEachCellAround(cells, {x, y, z}, [&](std::uint32_t n) {
+          if (domains.rankOfCell(n) != owner) around.insert(domains.rankOfCell(n));
+        });
         const auto halo = domains.haloRanksOfCell(c);
         EXPECT_EQ(std::set<int>(halo.begin(), halo.end()), around) << "cell " << x << " " << y << " " << z;
         if (owner == context.rank()) neighbours.insert(around.begin(), around.end());
@@ -136,17 +145,10 @@ TEST(Halo, GhostsAreTheOtherRanksParticlesBesideMineAndFollowThemEveryStep) {
 
   // Brute force: another rank's particle is my ghost when its cell touches one of my cells.
   auto beside = [&](const Vec3& x) {
-    const auto c = cells.cellCoordinates(x);
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const std::array<int, 3> n{c[0] + dx, c[1] + dy, c[2] + dz};
-          if (n[0] < 0 || n[1] < 0 || n[2] < 0 || n[0] >= cells.dims()[0] || n[1] >= cells.dims()[1] ||
-              n[2] >= cells.dims()[2])
-            continue;
-          if (domains.rankOfCell(cells.cellIndex(n)) == context.rank()) return true;
-        }
-    return false;
+    bool mine = false;
+    forEachCellAround(cells, cells.cellCoordinates(x),
+                      [&](std::uint32_t n) { mine = mine || domains.rankOfCell(n) == context.rank(); });
+    return mine;
   };
   std::multiset<ParticleId> expected;
   for (int k = 0; k < particleCount; ++k)

@@ -18,8 +18,9 @@ TEST(Conservation, FrictionalPairKeepsMomentumAndAngularMomentum) {
   auto& c = testing::addContact(s, m, m, NormalLaw::Hkk, 5.0);
   testing::addFriction(c, 2e5, 1.0, 0.4);
   // Oblique, with spin, unequal sizes.
-  testing::addParticles(s, {testing::particle(Vec3(-0.0061, 0.002, 0.001), Vec3(1.0, 0.3, -0.2), 0.006, m, Vec3(5, -20, 30)),
-                            testing::particle(Vec3(0.0041, -0.001, 0), Vec3(-0.8, 0.0, 0.4), 0.004, m, Vec3(-40, 10, 0))});
+  testing::addParticles(
+      s, {testing::particle(Vec3(-0.0061, 0.002, 0.001), Vec3(1.0, 0.3, -0.2), 0.006, m, Vec3(5, -20, 30)),
+          testing::particle(Vec3(0.0041, -0.001, 0), Vec3(-0.8, 0.0, 0.4), 0.004, m, Vec3(-40, 10, 0))});
   parallel::Context context;
   run::Simulation sim(s, context);
   sim.executeStage(0);
@@ -51,7 +52,9 @@ double elasticEnergy(const run::World& w, double Estar, double EstarWall, double
   for (std::size_t i = 0; i < st.size(); ++i) {
     for (std::size_t j = i + 1; j < st.size(); ++j) {
       const double xi = st.radius[i] + st.radius[j] - (st.position[i] - st.position[j]).norm();
-      if (xi > 0) u += 0.4 * 4.0 / 3.0 * Estar * std::sqrt(st.radius[i] * st.radius[j] / (st.radius[i] + st.radius[j])) * std::pow(xi, 2.5);
+      if (xi > 0)
+        u += 0.4 * 4.0 / 3.0 * Estar * std::sqrt(st.radius[i] * st.radius[j] / (st.radius[i] + st.radius[j])) *
+             std::pow(xi, 2.5);
     }
     for (int k = 0; k < 3; ++k)
       for (double gap : {st.position[i][k], L - st.position[i][k]}) {

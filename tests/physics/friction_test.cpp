@@ -68,8 +68,8 @@ TEST(SlidingToRolling, SlipEndsAtTsThenRollsAtFiveSevenths) {
 
 struct InclineCase {
   double mu;
-  double acceleration;       // m/s²
-  double angularTimesRadius; // m/s², α R
+  double acceleration;        // m/s²
+  double angularTimesRadius;  // m/s², α R
 };
 
 // θ = 30°: μ = 0.2 rolls (tan θ ≤ 3.5 μ) at a = 5/7 g sin θ = 3.504; μ = 0.1 slides at

@@ -98,9 +98,7 @@ scene::Scene sphereOnWall(double E, double nu, double rho, Target target, double
   const double a = 0.5;
   Vec3 hit(0.2, 0.1, 0.0);  // inside one face
   switch (target) {
-    case Target::Face:
-      testing::addWall(s, "floor", rigid, {{-a, -a, 0}, {a, -a, 0}, {a, a, 0}, {-a, a, 0}});
-      break;
+    case Target::Face: testing::addWall(s, "floor", rigid, {{-a, -a, 0}, {a, -a, 0}, {a, a, 0}, {-a, a, 0}}); break;
     case Target::SharedEdge:  // a square split along its diagonal; hit the diagonal
       testing::addWall(s, "t0", rigid, {{-a, -a, 0}, {a, -a, 0}, {a, a, 0}});
       testing::addWall(s, "t1", rigid, {{-a, -a, 0}, {a, a, 0}, {-a, a, 0}});
@@ -119,8 +117,9 @@ scene::Scene sphereOnWall(double E, double nu, double rho, Target target, double
 }
 
 TEST(ChungOoi, Test2SphereOnWallFaceEdgeVertex) {
-  for (const ChungOoiTwoSpheres c : {ChungOoiTwoSpheres{"aluminium", 7.0e10, 0.30, 2699, 49.72e-6, 11.37e3, 731.6e-6},
-                                     ChungOoiTwoSpheres{"magnesium", 4.0e10, 0.35, 1800, 52.12e-6, 7.233e3, 767.0e-6}}) {
+  for (const ChungOoiTwoSpheres c :
+       {ChungOoiTwoSpheres{"aluminium", 7.0e10, 0.30, 2699, 49.72e-6, 11.37e3, 731.6e-6},
+        ChungOoiTwoSpheres{"magnesium", 4.0e10, 0.35, 1800, 52.12e-6, 7.233e3, 767.0e-6}}) {
     SCOPED_TRACE(c.name);
     const double dt = c.time / 2000;
     const auto face = measure(sphereOnWall(c.E, c.nu, c.rho, Target::Face, dt), true, 0.2);

@@ -88,7 +88,8 @@ TEST(Render, ParallelSphereLandsWhereProjected) {
     ASSERT_EQ(image.height, 100);
     double x, y;
     int count;
-    coverage(image, [](Pixel p) { return !background(p); }, x, y, count);
+    coverage(
+        image, [](Pixel p) { return !background(p); }, x, y, count);
     const double expectedX = 100 + c.centre.x() / s, expectedY = 50 - c.centre.z() / s;
     EXPECT_NEAR(x, expectedX, 1.0);
     EXPECT_NEAR(y, expectedY, 1.0);
@@ -120,7 +121,8 @@ TEST(Render, PerspectiveSizeFallsWithDistance) {
     const Image image = render(o, data, context);
     double x, y;
     int count;
-    coverage(image, [](Pixel p) { return !background(p); }, x, y, count);
+    coverage(
+        image, [](Pixel p) { return !background(p); }, x, y, count);
     EXPECT_NEAR(x, 200.0, 1.0);
     EXPECT_NEAR(y, 200.0, 1.0);
     measured[k] = std::sqrt(count / std::numbers::pi);
@@ -339,7 +341,7 @@ TEST(Render, ForceLinesWidthAndColour) {
   l.force = 1.0;
   joined.pairLines = {l};
   EXPECT_EQ(at(render(o, joined, context), 75, 100), blue);  // over the left sphere's centre
-  addParticle(joined, Vec3(-0.5, -2, 0), 0.2);                // a sphere in front of it
+  addParticle(joined, Vec3(-0.5, -2, 0), 0.2);               // a sphere in front of it
   EXPECT_NE(at(render(o, joined, context), 75, 100), blue);
 }
 
@@ -415,7 +417,8 @@ TEST(Render, ErrorsNameTheProblem) {
   for (const Projection projection : {Projection::Perspective, Projection::Parallel}) {
     o.projection = projection;
     const std::string m = messageOf(o, d);
-    EXPECT_NE(m.find("the camera at (0.2, 0.1, 0) is inside the particle at (0, 0, 0) of radius 1"), std::string::npos) << m;
+    EXPECT_NE(m.find("the camera at (0.2, 0.1, 0) is inside the particle at (0, 0, 0) of radius 1"), std::string::npos)
+        << m;
     EXPECT_NE(m.find("move the camera"), std::string::npos) << m;
   }
 
@@ -582,8 +585,8 @@ TEST(Render, ClipBoxCutsTheFrame) {
   d.walls.push_back(squareWall(1.0));
   const Image image = render(o, d, context);
   auto grey = [](Pixel p) { return !background(p) && p.r == p.g && p.g == p.b; };
-  EXPECT_TRUE(grey(at(image, 75, 100)));    // the left sphere
-  EXPECT_FALSE(grey(at(image, 125, 100)));  // the right one is gone
+  EXPECT_TRUE(grey(at(image, 75, 100)));        // the left sphere
+  EXPECT_FALSE(grey(at(image, 125, 100)));      // the right one is gone
   EXPECT_FALSE(background(at(image, 60, 60)));  // the wall's left half
   EXPECT_TRUE(background(at(image, 140, 60)));  // its right half is cut away
 }

@@ -82,7 +82,8 @@ TEST(CreateOverlap, LatticeOverlappingAnExistingParticleStopsTheRun) {
 TEST(CreateOverlap, TouchingAndFreeSpaceAreAllowed) {
   // Touching particle 1 (12 mm + 10 mm), and far from both; then a random fill, which finds room.
   EXPECT_EQ(runError(kHead + kFirst + "[[stage]]\ncreate = { particles = [ " + sphere("[0.022, 0, 0]") + ", " +
-                     sphere("[0, 0, 0.05]") + " ] }\n[[stage]]\ncreate = { random = { min = [-0.05, -0.05, -0.05], "
+                     sphere("[0, 0, 0.05]") +
+                     " ] }\n[[stage]]\ncreate = { random = { min = [-0.05, -0.05, -0.05], "
                      "max = [0.05, 0.05, 0.05], count = 20 }, radius = 0.005, material = \"glass\" }\n"
                      "[[stage]]\nrun = 1e-4\n"),
             "");
@@ -90,9 +91,10 @@ TEST(CreateOverlap, TouchingAndFreeSpaceAreAllowed) {
 
 // After a remove stage clears the region, the same create finds room.
 TEST(CreateOverlap, RemoveStageMakesRoom) {
-  EXPECT_EQ(runError(kHead + kFirst + "[[stage]]\nremove = { region = { min = [-0.01, -0.01, -0.01], "
-                     "max = [0.01, 0.01, 0.01] } }\n[[stage]]\ncreate = { particles = [ " + sphere("[0.002, 0, 0]") +
-                     " ] }\n"),
+  EXPECT_EQ(runError(kHead + kFirst +
+                     "[[stage]]\nremove = { region = { min = [-0.01, -0.01, -0.01], "
+                     "max = [0.01, 0.01, 0.01] } }\n[[stage]]\ncreate = { particles = [ " +
+                     sphere("[0.002, 0, 0]") + " ] }\n"),
             "");
 }
 

@@ -32,7 +32,8 @@ scene::Scene pourScene(double dt, const Vec3& gravity) {
   return s;
 }
 
-scene::SourceAction source(const Vec3& lo, const Vec3& hi, double rate, std::int64_t count, scene::RadiusDistribution radius) {
+scene::SourceAction source(const Vec3& lo, const Vec3& hi, double rate, std::int64_t count,
+                           scene::RadiusDistribution radius) {
   scene::SourceAction a;
   a.name = "feed";
   a.region = {lo, hi};
@@ -284,7 +285,8 @@ TEST(SourcePour, WarnsWhenBehindItsRate) {
   sim.executeStage(1);
   sim.executeStage(2);
   const std::string err = ::testing::internal::GetCapturedStderr();
-  EXPECT_NE(err.find("silodem: warning: t = 0.001 s: source 'tiny' (stage 2) is behind its rate"), std::string::npos) << err;
+  EXPECT_NE(err.find("silodem: warning: t = 0.001 s: source 'tiny' (stage 2) is behind its rate"), std::string::npos)
+      << err;
   EXPECT_EQ(err.find("behind its rate", err.find("behind its rate") + 1), std::string::npos) << "warned once: " << err;
   const auto n = static_cast<std::int64_t>(sim.world().store.owned);
   EXPECT_GE(n, 1);

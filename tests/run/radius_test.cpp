@@ -80,7 +80,8 @@ void expectTruncatedNormal(double mean, double sd, double min, double max) {
   const double a = (min - mean) / sd, b = (max - mean) / sd;
   const double z = normalCdf(b) - normalCdf(a);
   const double expectedMean = mean + sd * (normalPdf(a) - normalPdf(b)) / z;
-  const double expectedVar = sd * sd * (1 + (a * normalPdf(a) - b * normalPdf(b)) / z - std::pow((normalPdf(a) - normalPdf(b)) / z, 2));
+  const double expectedVar =
+      sd * sd * (1 + (a * normalPdf(a) - b * normalPdf(b)) / z - std::pow((normalPdf(a) - normalPdf(b)) / z, 2));
   const double sampleMean = sum / kDraws;
   const double sampleSd = std::sqrt(sum2 / kDraws - sampleMean * sampleMean);
   const double expectedSd = std::sqrt(expectedVar);

@@ -42,7 +42,8 @@ scene::Scene dropScene(const scene::RunAction& run) {
   testing::addWall(s, "floor", m, {{-0.05, -0.05, 0}, {0.05, -0.05, 0}, {0.05, 0.05, 0}, {-0.05, 0.05, 0}});
   std::vector<scene::ParticleInit> ps;
   const double gaps[] = {0.003, 0.005, 0.004, 0.006};
-  for (int i = 0; i < 4; ++i) ps.push_back(testing::particle(Vec3(-0.015 + 0.01 * i, 0, R + gaps[i]), Vec3::Zero(), R, m));
+  for (int i = 0; i < 4; ++i)
+    ps.push_back(testing::particle(Vec3(-0.015 + 0.01 * i, 0, R + gaps[i]), Vec3::Zero(), R, m));
   testing::addParticles(s, ps);
   addStage(s, run);
   return s;

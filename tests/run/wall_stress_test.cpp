@@ -34,7 +34,9 @@ struct Output {
   double window = 0;
   std::size_t walls = 0, bins = 0;
   std::size_t rows() const { return time.values.size(); }
-  double p(std::size_t row, std::size_t wall, std::size_t bin) const { return pressure.values[(row * walls + wall) * bins + bin]; }
+  double p(std::size_t row, std::size_t wall, std::size_t bin) const {
+    return pressure.values[(row * walls + wall) * bins + bin];
+  }
   double a(std::size_t wall, std::size_t bin) const { return area.values[wall * bins + bin]; }
 };
 
@@ -105,7 +107,8 @@ int material(scene::Scene& s, double ratio) {
 // over the four side walls.
 TEST(WallStress, BedAtRestCarriesItsWeightOnTheFloor) {
   const double R = 0.002, L = 12 * R, H = 0.04;
-  auto s = testing::emptyScene(1e-5, Vec3(-0.001, -0.001, -0.001), Vec3(L + 0.001, L + 0.001, H + 0.001), Vec3(0, 0, -g));
+  auto s =
+      testing::emptyScene(1e-5, Vec3(-0.001, -0.001, -0.001), Vec3(L + 0.001, L + 0.001, H + 0.001), Vec3(0, 0, -g));
   const int m = material(s, 0.5);
   testing::addBox(s, m, Vec3(0, 0, 0), Vec3(L, L, H));  // walls x0, x1, y0, y1, z0 (floor), z1 (lid)
   std::vector<scene::ParticleInit> ps;
@@ -114,7 +117,8 @@ TEST(WallStress, BedAtRestCarriesItsWeightOnTheFloor) {
     const double offset = layer % 2 == 0 ? R : 2 * R;
     const double z = R + layer * (std::sqrt(2.0) * R + 0.1 * R);
     for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) ps.push_back(testing::particle(Vec3(offset + 2 * R * i, offset + 2 * R * j, z), Vec3::Zero(), R, m));
+      for (int j = 0; j < n; ++j)
+        ps.push_back(testing::particle(Vec3(offset + 2 * R * i, offset + 2 * R * j, z), Vec3::Zero(), R, m));
   }
   const double weight = static_cast<double>(ps.size()) * 2500 * 4.0 / 3.0 * std::numbers::pi * R * R * R * g;
   testing::addParticles(s, ps);
@@ -167,7 +171,8 @@ TEST(WallStress, BedAtRestCarriesItsWeightOnTheFloor) {
       force += out.p(last, w, b) * out.a(w, b);
       area += out.a(w, b);
     }
-    EXPECT_NEAR(out.siloPressure.values[last * out.bins + b], force / area, 1e-12 * std::abs(force / area) + 1e-300) << "bin " << b;
+    EXPECT_NEAR(out.siloPressure.values[last * out.bins + b], force / area, 1e-12 * std::abs(force / area) + 1e-300)
+        << "bin " << b;
   }
 }
 

@@ -42,13 +42,15 @@ TEST(SceneErrors, UnknownKeyAtEveryLevelSuggestsTheNearest) {
                       "unknown key 'gravty' in [simulation]; did you mean 'gravity'?"));
   EXPECT_TRUE(failsAt(replaced(kHead, "max = [1, 1, 1] }", "max = [1, 1, 1], maxx = [2, 2, 2] }"), 3, 49,
                       "unknown key 'maxx' in domain; did you mean 'max'?"));
-  EXPECT_TRUE(failsAt(kHead + "frction = 0.3\n", 12, 1, "unknown key 'frction' in [[contact]]; did you mean 'friction'?"));
+  EXPECT_TRUE(
+      failsAt(kHead + "frction = 0.3\n", 12, 1, "unknown key 'frction' in [[contact]]; did you mean 'friction'?"));
   EXPECT_TRUE(failsAt(stage("create = { particles = [ { position = [0, 0, 0], radius = 0.01, material = \"glass\", "
                             "velocty = [1, 0, 0] } ] }"),
                       13, 85, "unknown key 'velocty' in particle; did you mean 'velocity'?"));
   // Nothing close: no suggestion, but the allowed keys.
-  EXPECT_TRUE(failsAt(kHead + "[[stage]]\nrun = 1\nbanana = 2\n", 14, 1,
-                      "unknown key 'banana' in [[stage]] (allowed: create, source, remove, activate, deactivate, run, render)"));
+  EXPECT_TRUE(failsAt(
+      kHead + "[[stage]]\nrun = 1\nbanana = 2\n", 14, 1,
+      "unknown key 'banana' in [[stage]] (allowed: create, source, remove, activate, deactivate, run, render)"));
   // A key of another create form.
   EXPECT_TRUE(failsAt(stage("create = { random = { min = [0, 0, 0], max = [1, 1, 1], count = 5 }, radius = 0.01, "
                             "material = \"glass\", jitter = 0.001 }"),
@@ -61,13 +63,14 @@ TEST(SceneErrors, WrongType) {
                       "gravity must be an array of 3 numbers (m/s²), got an array of 2 elements"));
   EXPECT_TRUE(failsAt(replaced(kHead, "dt = 1e-6\n", "dt = 1e-6\ngravity = [0, 0, \"down\"]\n"), 3, 18,
                       "gravity[2] must be a number (m/s²), got a string"));
-  EXPECT_TRUE(failsAt(replaced(kHead, "dt = 1e-6\n", "dt = 1e-6\nseed = 1.5\n"), 3, 8,
-                      "seed must be an integer, got a float"));
+  EXPECT_TRUE(
+      failsAt(replaced(kHead, "dt = 1e-6\n", "dt = 1e-6\nseed = 1.5\n"), 3, 8, "seed must be an integer, got a float"));
   EXPECT_TRUE(failsAt(kHead + kFloor + "active = \"yes\"\n", 16, 10, "active must be true or false, got a string"));
   EXPECT_TRUE(failsAt(stage("create = 5"), 13, 10, "create must be a table { ... }, got an integer"));
   EXPECT_TRUE(failsAt(replaced(kHead, "[[material]]", "[material]"), 4, 1,
                       "material must be an array of tables ([[material]]), got a table"));
-  EXPECT_TRUE(failsAt(replaced(kHead, "normal = \"hertz\"", "normal = 1"), 11, 10, "normal must be a string, got an integer"));
+  EXPECT_TRUE(
+      failsAt(replaced(kHead, "normal = \"hertz\"", "normal = 1"), 11, 10, "normal must be a string, got an integer"));
 }
 
 TEST(SceneErrors, MissingRequiredKeyIsReportedAtTheTable) {
@@ -84,8 +87,9 @@ TEST(SceneErrors, MissingRequiredKeyIsReportedAtTheTable) {
 }
 
 TEST(SceneErrors, UnknownMaterialOrWallNameListsTheKnownOnes) {
-  EXPECT_TRUE(failsAt(stage("create = { particles = [ { position = [0, 0, 0], radius = 0.01, material = \"glas\" } ] }"),
-                      13, 76, "unknown material \"glas\"; did you mean \"glass\"? (materials defined: \"glass\")"));
+  EXPECT_TRUE(
+      failsAt(stage("create = { particles = [ { position = [0, 0, 0], radius = 0.01, material = \"glas\" } ] }"), 13,
+              76, "unknown material \"glas\"; did you mean \"glass\"? (materials defined: \"glass\")"));
   EXPECT_TRUE(failsAt(replaced(kHead, "[\"glass\", \"glass\"]", "[\"glass\", \"steel\"]"), 10, 21,
                       "unknown material \"steel\" (materials defined: \"glass\")"));
   EXPECT_TRUE(failsAt(kHead + kFloor + "[[stage]]\ndeactivate = [\"flor\"]\n", 17, 15,
@@ -150,8 +154,9 @@ TEST(SceneErrors, DuplicateMaterialWallOrContact) {
 }
 
 TEST(SceneErrors, ParticleOrBoxOutsideTheDomain) {
-  EXPECT_TRUE(failsAt(stage("create = { particles = [ { position = [0, 0, 1.5], radius = 0.01, material = \"glass\" } ] }"),
-                      13, 39, "particle centre [0, 0, 1.5] m is outside the domain [-1, -1, -1] to [1, 1, 1]"));
+  EXPECT_TRUE(
+      failsAt(stage("create = { particles = [ { position = [0, 0, 1.5], radius = 0.01, material = \"glass\" } ] }"), 13,
+              39, "particle centre [0, 0, 1.5] m is outside the domain [-1, -1, -1] to [1, 1, 1]"));
   EXPECT_TRUE(failsAt(stage("create = { lattice = { min = [0, 0, 0], max = [1, 1, 2], spacing = 0.1 }, radius = 0.01, "
                             "material = \"glass\" }"),
                       13, 22, "the lattice box is not inside the domain: max.z = 2 m > domain max.z = 1 m"));
@@ -161,8 +166,9 @@ TEST(SceneErrors, ParticleOrBoxOutsideTheDomain) {
 }
 
 TEST(SceneErrors, DomainMinNotBelowMax) {
-  EXPECT_TRUE(failsAt(replaced(kHead, "min = [-1, -1, -1]", "min = [-1, -1, 1]"), 3, 37,
-                      "domain.max must be greater than domain.min in x, y and z; got domain.min.z = 1 >= domain.max.z = 1"));
+  EXPECT_TRUE(
+      failsAt(replaced(kHead, "min = [-1, -1, -1]", "min = [-1, -1, 1]"), 3, 37,
+              "domain.max must be greater than domain.min in x, y and z; got domain.min.z = 1 >= domain.max.z = 1"));
   EXPECT_TRUE(failsAt(stage("remove = { region = { min = [0, 0, 0], max = [1, -1, 1] } }"), 13, 46,
                       "region.max must be greater than region.min"));
 }
@@ -170,9 +176,11 @@ TEST(SceneErrors, DomainMinNotBelowMax) {
 TEST(SceneErrors, StageNeedsExactlyOneAction) {
   EXPECT_TRUE(failsAt(kHead + kFloor + "[[stage]]\nrun = 0.1\ndeactivate = [\"floor\"]\n", 18, 1,
                       "[[stage]] has two actions, 'run' and 'deactivate'"));
-  EXPECT_TRUE(failsAt(kHead + "[[stage]]\n[[stage]]\nrun = 1\n", 12, 1, "[[stage]] has no action; give exactly one of"));
-  EXPECT_TRUE(failsAt(stage("create = { lattice = { min = [0, 0, 0], max = [1, 1, 1], spacing = 0.1 }, particles = [] }"),
-                      13, 75, "create has both lattice and particles"));
+  EXPECT_TRUE(
+      failsAt(kHead + "[[stage]]\n[[stage]]\nrun = 1\n", 12, 1, "[[stage]] has no action; give exactly one of"));
+  EXPECT_TRUE(
+      failsAt(stage("create = { lattice = { min = [0, 0, 0], max = [1, 1, 1], spacing = 0.1 }, particles = [] }"), 13,
+              75, "create has both lattice and particles"));
   EXPECT_TRUE(failsAt(stage("create = { radius = 0.01 }"), 13, 10, "create needs one of particles, lattice or random"));
   EXPECT_TRUE(failsAt(stage("source = { name = \"hopper\" }"), 13, 10, "source is missing required key 'region'"));
 }
@@ -183,8 +191,10 @@ TEST(SceneErrors, SourceKeys) {
                       "source needs exactly one of rate (particles/s) or mass_rate (kg/s)"));
   EXPECT_TRUE(failsAt(stage("source = { " + region + ", rate = 10, radius = 0.01, material = \"glass\" }"), 13, 10,
                       "source needs a limit: count (particles) or mass (kg)"));
-  EXPECT_TRUE(failsAt(stage("source = { " + region + ", rate = 10, count = 5, radius = { sizes = [0.01, 0.02], fractions = [1] }, material = \"glass\" }"),
-                      13, 138, "radius.fractions has 1 entries but radius.sizes has 2"));
+  EXPECT_TRUE(failsAt(
+      stage("source = { " + region +
+            ", rate = 10, count = 5, radius = { sizes = [0.01, 0.02], fractions = [1] }, material = \"glass\" }"),
+      13, 138, "radius.fractions has 1 entries but radius.sizes has 2"));
   EXPECT_TRUE(failsAt(stage("source = { " + region + ", rate = 10, count = 5, radius = 0.5, material = \"glass\" }"),
                       13, 52, "not wider than the largest diameter"));
   EXPECT_TRUE(failsAt(stage("run = { until_settled = 1e-6 }"), 13, 7, "missing required key 'max_time'"));
@@ -222,37 +232,41 @@ TEST(SceneErrors, MissingContactForMaterialsThatCanTouch) {
                                "material = \"glass\" } ] }\n"
                                "[[stage]]\ncreate = { particles = [ { position = [0, 0, 0.5], radius = 0.01, "
                                "material = \"steel\" } ] }\n";
-  EXPECT_TRUE(failsAt(twoKinds, 23, 10,
-                      "no [[contact]] between \"steel\" and \"glass\": \"steel\" particles created here can touch "
-                      "\"glass\" particles (created at line 21); add a [[contact]] with between = [\"steel\", \"glass\"]"));
+  EXPECT_TRUE(
+      failsAt(twoKinds, 23, 10,
+              "no [[contact]] between \"steel\" and \"glass\": \"steel\" particles created here can touch "
+              "\"glass\" particles (created at line 21); add a [[contact]] with between = [\"steel\", \"glass\"]"));
   const std::string onWall = kHead + kSteel +
                              "[[wall]]\nname = \"floor\"\nmaterial = \"steel\"\n"
                              "vertices = [[-1, -1, 0], [1, -1, 0], [1, 1, 0]]\n"
                              "[[stage]]\ncreate = { lattice = { min = [0, 0, 0], max = [1, 1, 1], spacing = 0.1 }, "
                              "radius = 0.01, material = \"glass\" }\n";
   EXPECT_TRUE(failsAt(onWall, 22, 10, "\"glass\" particles created here can touch wall \"floor\" (material \"steel\""));
-  const std::string alone = replaced(replaced(kHead, "\"glass\", \"glass\"", "\"steel\", \"steel\""),
-                                     "[[contact]]", kSteel + "[[contact]]") +
-                            "[[stage]]\ncreate = { random = { min = [0, 0, 0], max = [1, 1, 1], count = 3 }, "
-                            "radius = 0.01, material = \"glass\" }\n";
-  EXPECT_TRUE(failsAt(alone, 18, 10, "no [[contact]] between \"glass\" and \"glass\": \"glass\" particles created here "
-                                     "can touch each other"));
+  const std::string alone =
+      replaced(replaced(kHead, "\"glass\", \"glass\"", "\"steel\", \"steel\""), "[[contact]]", kSteel + "[[contact]]") +
+      "[[stage]]\ncreate = { random = { min = [0, 0, 0], max = [1, 1, 1], count = 3 }, "
+      "radius = 0.01, material = \"glass\" }\n";
+  EXPECT_TRUE(failsAt(alone, 18, 10,
+                      "no [[contact]] between \"glass\" and \"glass\": \"glass\" particles created here "
+                      "can touch each other"));
 }
 
 TEST(SceneErrors, MixingLinearWithHertzFamily) {
-  const std::string scene = kHead + kSteel +
-                            "[[contact]]\nbetween = [\"glass\", \"steel\"]\nnormal = \"linear\"\nnormal_stiffness = 1e5\n";
+  const std::string scene =
+      kHead + kSteel + "[[contact]]\nbetween = [\"glass\", \"steel\"]\nnormal = \"linear\"\nnormal_stiffness = 1e5\n";
   EXPECT_TRUE(failsAt(scene, 19, 10,
                       "normal = \"linear\" cannot be mixed with normal = \"hertz\" (the [[contact]] at line 9): the "
                       "engine compiles one normal law family per scene"));
   // hertz and hkk are one family.
-  EXPECT_NO_THROW((void)parseSceneText(replaced(replaced(scene, "\"linear\"", "\"hkk\""), "normal_stiffness = 1e5\n", ""),
-                                       "scene.toml"));
+  EXPECT_NO_THROW((void)parseSceneText(
+      replaced(replaced(scene, "\"linear\"", "\"hkk\""), "normal_stiffness = 1e5\n", ""), "scene.toml"));
 }
 
 TEST(SceneErrors, NegativeOutputInterval) {
-  EXPECT_TRUE(failsAt(kHead + "[output]\nfile = \"a.h5\"\nsnapshot_every = -1\n", 14, 18, "snapshot_every must be >= 0 s"));
-  EXPECT_TRUE(failsAt(kHead + "[output]\nfile = \"a.h5\"\nseries_every = -1e-5\n", 14, 16, "series_every must be >= 0 s"));
+  EXPECT_TRUE(
+      failsAt(kHead + "[output]\nfile = \"a.h5\"\nsnapshot_every = -1\n", 14, 18, "snapshot_every must be >= 0 s"));
+  EXPECT_TRUE(
+      failsAt(kHead + "[output]\nfile = \"a.h5\"\nseries_every = -1e-5\n", 14, 16, "series_every must be >= 0 s"));
 }
 
 TEST(SceneErrors, NonPositiveRun) {
@@ -282,7 +296,8 @@ TEST(SceneErrors, NonPositiveLatticeSpacing) {
 }
 
 TEST(SceneErrors, ContactKeysThatDoNotApply) {
-  EXPECT_TRUE(failsAt(kHead + "normal_stiffness = 1e5\n", 12, 1, "normal_stiffness is only used by normal = \"linear\""));
+  EXPECT_TRUE(
+      failsAt(kHead + "normal_stiffness = 1e5\n", 12, 1, "normal_stiffness is only used by normal = \"linear\""));
   EXPECT_TRUE(failsAt(kHead + "friction = 0.3\n", 12, 1, "friction needs tangential = \"cundall\""));
   EXPECT_TRUE(failsAt(replaced(kHead, "\"hertz\"", "\"hertzz\""), 11, 10,
                       "normal must be \"hkk\", \"hertz\" or \"linear\", got \"hertzz\"; did you mean \"hertz\"?"));
@@ -290,12 +305,14 @@ TEST(SceneErrors, ContactKeysThatDoNotApply) {
 }
 
 TEST(SceneErrors, LatticeThatCannotBeBuilt) {
-  EXPECT_TRUE(failsAt(stage("create = { lattice = { min = [0, 0, 0], max = [1, 1, 1], spacing = 0.02 }, radius = 0.011, "
-                            "material = \"glass\" }"),
-                      13, 85, "lattice particles would overlap: 2 × (radius + jitter) = 0.022 m exceeds"));
-  EXPECT_TRUE(failsAt(stage("create = { lattice = { min = [0, 0, 0], max = [1, 1, 0.07], spacing = 0.1 }, radius = 0.01, "
-                            "material = \"glass\" }"),
-                      13, 71, "the lattice has no sites"));
+  EXPECT_TRUE(
+      failsAt(stage("create = { lattice = { min = [0, 0, 0], max = [1, 1, 1], spacing = 0.02 }, radius = 0.011, "
+                    "material = \"glass\" }"),
+              13, 85, "lattice particles would overlap: 2 × (radius + jitter) = 0.022 m exceeds"));
+  EXPECT_TRUE(
+      failsAt(stage("create = { lattice = { min = [0, 0, 0], max = [1, 1, 0.07], spacing = 0.1 }, radius = 0.01, "
+                    "material = \"glass\" }"),
+              13, 71, "the lattice has no sites"));
 }
 
 TEST(SceneErrors, UnreadableFile) {

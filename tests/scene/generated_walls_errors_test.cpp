@@ -89,7 +89,6 @@ std::string mesh(const std::string& file, const std::string& name = "funnel") {
   return kHead + "[[mesh]]\nname = \"" + name + "\"\nfile = \"" + file + "\"\nmaterial = \"glass\"\n";
 }
 
-
 TEST(MeshErrors, MissingFile) {
   EXPECT_TRUE(failsAt(mesh("no/such/funnel.stl"), 14, 8,
                       "no/such/funnel.stl: cannot open the STL file: No such file or directory"));

@@ -27,7 +27,6 @@ Vec3 rightHandNormal(const Wall& w) {
   return (w.vertices[1] - w.vertices[0]).cross(w.vertices[2] - w.vertices[0]).normalized();
 }
 
-
 std::string facet(const std::string& normal, const std::string& vertices = "") {
   std::string f = silodem::testing::kFacet;
   f.replace(f.find("0 0 1"), 5, normal);

@@ -32,8 +32,9 @@ TEST(OverlapErrors, ParticleListOverlapNamesBothParticlesAndTheDepth) {
   EXPECT_TRUE(failsAt(list(sphere("[0, 0, 0]") + ", " + sphere("[0, 0.0149, 0]", "0.005")), 13, 100,
                       "are 0.0149 m apart, less than the sum of their radii 0.015 m (overlap 0.0001 m)"));
   // The same place twice.
-  EXPECT_TRUE(failsAt(list(sphere("[0.5, 0.5, 0.5]") + ", " + sphere("[0.5, 0.5, 0.5]")), 13, 106,
-                      "particles[1] overlaps particles[0]: centres [0.5, 0.5, 0.5] m and [0.5, 0.5, 0.5] m are 0 m apart"));
+  EXPECT_TRUE(
+      failsAt(list(sphere("[0.5, 0.5, 0.5]") + ", " + sphere("[0.5, 0.5, 0.5]")), 13, 106,
+              "particles[1] overlaps particles[0]: centres [0.5, 0.5, 0.5] m and [0.5, 0.5, 0.5] m are 0 m apart"));
 }
 
 // The error is at the first particle (in list order) that overlaps an earlier one, and names the
@@ -101,16 +102,19 @@ TEST(OverlapErrors, LatticeJitterMustNotMakeNeighboursOverlap) {
 
 TEST(OverlapErrors, LatticesThatDoNotOverlapAreAllowed) {
   // Touching neighbours: spacing = 2 × radius, and 2 × (radius + jitter).
-  EXPECT_NO_THROW(parseSceneText(stage("create = { lattice = { min = [0, 0, 0], max = [0.1, 0.1, 0.1], spacing = 0.02 }, "
-                                       "radius = 0.01, material = \"glass\" }"),
-                                 "scene.toml"));
-  EXPECT_NO_THROW(parseSceneText(stage("create = { lattice = { min = [0, 0, 0], max = [0.1, 0.1, 0.1], spacing = 0.02 }, "
-                                       "radius = 0.0075, material = \"glass\", jitter = 0.0025 }"),
-                                 "scene.toml"));
+  EXPECT_NO_THROW(
+      parseSceneText(stage("create = { lattice = { min = [0, 0, 0], max = [0.1, 0.1, 0.1], spacing = 0.02 }, "
+                           "radius = 0.01, material = \"glass\" }"),
+                     "scene.toml"));
+  EXPECT_NO_THROW(
+      parseSceneText(stage("create = { lattice = { min = [0, 0, 0], max = [0.1, 0.1, 0.1], spacing = 0.02 }, "
+                           "radius = 0.0075, material = \"glass\", jitter = 0.0025 }"),
+                     "scene.toml"));
   // A single site has no neighbour to overlap.
-  EXPECT_NO_THROW(parseSceneText(stage("create = { lattice = { min = [0, 0, 0], max = [0.02, 0.02, 0.02], spacing = 0.02 }, "
-                                       "radius = 0.05, material = \"glass\" }"),
-                                 "scene.toml"));
+  EXPECT_NO_THROW(
+      parseSceneText(stage("create = { lattice = { min = [0, 0, 0], max = [0.02, 0.02, 0.02], spacing = 0.02 }, "
+                           "radius = 0.05, material = \"glass\" }"),
+                     "scene.toml"));
 }
 
 }  // namespace

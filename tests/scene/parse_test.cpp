@@ -317,7 +317,8 @@ skin = 0
 }
 
 TEST(SceneParse, ArraysOfInlineTablesAndSubTablesAreEquivalent) {
-  const Scene s = parseSceneText(R"(material = [ { name = "a", density = 1000, youngs_modulus = 1e7, poisson_ratio = 0.3 },
+  const Scene s =
+      parseSceneText(R"(material = [ { name = "a", density = 1000, youngs_modulus = 1e7, poisson_ratio = 0.3 },
              { name = "b", density = 2000, youngs_modulus = 1e8, poisson_ratio = -0.1 } ]
 [simulation]
 dt = 1e-6
@@ -333,7 +334,7 @@ normal_stiffness = 1000
 min = [0, 0, 0]
 max = [1, 1, 1]
 )",
-                                 "scene.toml");
+                     "scene.toml");
   EXPECT_EQ(s.simulation.domain.max, Vec3(1, 1, 1));
   ASSERT_EQ(s.materials.size(), 2u);
   EXPECT_DOUBLE_EQ(s.materials[1].poissonRatio, -0.1);
@@ -418,7 +419,9 @@ TEST(SceneParse, ErrorCarriesItsLocation) {
     EXPECT_EQ(e.where().file, "scene.toml");
     EXPECT_EQ(e.where().line, 13);
     EXPECT_EQ(e.where().column, 7);
-    EXPECT_STREQ(e.what(), "scene.toml:13:7: run must be a time in s or a table { until_settled = J per particle, max_time = s }, got a string");
+    EXPECT_STREQ(e.what(),
+                 "scene.toml:13:7: run must be a time in s or a table { until_settled = J per particle, max_time = s "
+                 "}, got a string");
   }
 }
 

@@ -28,16 +28,19 @@ vertices = [[-1, -1, 0], [-1, 1, 0], [-1, 1, 1], [-1, -1, 1]]
 [output]
 file = "a.h5"
 series_every = 0.01
-)" + line + "\n";
+)" + line +
+         "\n";
 }
 
 TEST(SceneErrors, WallStressKeys) {
-  EXPECT_TRUE(failsAt(withWallStress("wall_stress = { bins = 4, window = 0.025 }"), 23, 36,
-                      "wall_stress.window = 0.025 s must be a whole number of series intervals (series_every = 0.01 s)"));
+  EXPECT_TRUE(
+      failsAt(withWallStress("wall_stress = { bins = 4, window = 0.025 }"), 23, 36,
+              "wall_stress.window = 0.025 s must be a whole number of series intervals (series_every = 0.01 s)"));
   EXPECT_TRUE(failsAt(withWallStress("wall_stress = { bins = 4, window = 0.004 }"), 23, 36,
                       "must be a whole number of series intervals"));
   EXPECT_NO_THROW((void)parseSceneText(withWallStress("wall_stress = { bins = 4, window = 0.03 }"), "scene.toml"));
-  EXPECT_TRUE(failsAt(withWallStress("wall_stress = { bins = 0 }"), 23, 24, "wall_stress.bins must be in 1..100000, got 0"));
+  EXPECT_TRUE(
+      failsAt(withWallStress("wall_stress = { bins = 0 }"), 23, 24, "wall_stress.bins must be in 1..100000, got 0"));
   EXPECT_TRUE(failsAt(withWallStress("wall_stress = { bins = 100001 }"), 23, 24,
                       "wall_stress.bins must be in 1..100000, got 100001"));
   EXPECT_TRUE(failsAt(withWallStress("wall_stress = { bins = 4, z_min = 0.5, z_max = 0.5 }"), 23, 48,
@@ -52,9 +55,10 @@ TEST(SceneErrors, WallStressKeys) {
 
 TEST(SceneErrors, WallStressNeedsSeriesAndWalls) {
   // A side wall (lines 12-15) and [output] without series_every (16-17); the wall_stress line is 18.
-  const std::string noSeries = kHead +
-                               "[[wall]]\nname = \"side\"\nmaterial = \"glass\"\n"
-                               "vertices = [[-1, -1, 0], [-1, 1, 0], [-1, 1, 1], [-1, -1, 1]]\n[output]\nfile = \"a.h5\"\n";
+  const std::string noSeries =
+      kHead +
+      "[[wall]]\nname = \"side\"\nmaterial = \"glass\"\n"
+      "vertices = [[-1, -1, 0], [-1, 1, 0], [-1, 1, 1], [-1, -1, 1]]\n[output]\nfile = \"a.h5\"\n";
   EXPECT_TRUE(failsAt(noSeries + "wall_stress = { bins = 4, window = 0.02 }\n", 18, 36,
                       "wall_stress.window needs [output] series_every > 0"));
   EXPECT_TRUE(failsAt(kHead + "[output]\nfile = \"a.h5\"\nwall_stress = { bins = 4 }\n", 14, 15,
@@ -62,9 +66,10 @@ TEST(SceneErrors, WallStressNeedsSeriesAndWalls) {
 }
 
 TEST(SceneErrors, RadiusTableWithBothFractionForms) {
-  EXPECT_TRUE(failsAt(kHead + "[[stage]]\nsource = { region = { min = [0.1, 0.1, 0.1], max = [0.9, 0.9, 0.9] }, rate = 10, "
-                              "count = 5, radius = { sizes = [0.01, 0.02], fractions = [1, 1], mass_fractions = [1, 1] }, "
-                              "material = \"glass\" }\n",
+  EXPECT_TRUE(failsAt(kHead +
+                          "[[stage]]\nsource = { region = { min = [0.1, 0.1, 0.1], max = [0.9, 0.9, 0.9] }, rate = 10, "
+                          "count = 5, radius = { sizes = [0.01, 0.02], fractions = [1, 1], mass_fractions = [1, 1] }, "
+                          "material = \"glass\" }\n",
                       13, 163, "give either radius.fractions (by number) or radius.mass_fractions, not both"));
 }
 

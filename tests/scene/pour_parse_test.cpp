@@ -18,8 +18,10 @@ using testing::kHead;
 
 // A source stage with `radius` (lines 12-13 of the scene).
 Scene withSource(const std::string& keys) {
-  return parseSceneText(kHead + "[[stage]]\nsource = { region = { min = [-0.5, -0.5, 0.2], max = [0.5, 0.5, 0.6] }, "
-                                    "material = \"glass\", " + keys + " }\n",
+  return parseSceneText(kHead +
+                            "[[stage]]\nsource = { region = { min = [-0.5, -0.5, 0.2], max = [0.5, 0.5, 0.6] }, "
+                            "material = \"glass\", " +
+                            keys + " }\n",
                         "scene.toml");
 }
 
@@ -34,19 +36,23 @@ TEST(SceneParse, SourceRadiusForms) {
     EXPECT_EQ(d.max, 0.002);
   }
   {
-    const RadiusDistribution d = sourceOf(withSource("rate = 10, count = 5, radius = { min = 0.001, max = 0.002 }")).radius;
+    const RadiusDistribution d =
+        sourceOf(withSource("rate = 10, count = 5, radius = { min = 0.001, max = 0.002 }")).radius;
     EXPECT_EQ(d.kind, Kind::Uniform);
     EXPECT_EQ(d.min, 0.001);
     EXPECT_EQ(d.max, 0.002);
   }
   {  // min = max is a fixed radius
-    const RadiusDistribution d = sourceOf(withSource("rate = 10, count = 5, radius = { min = 0.002, max = 0.002 }")).radius;
+    const RadiusDistribution d =
+        sourceOf(withSource("rate = 10, count = 5, radius = { min = 0.002, max = 0.002 }")).radius;
     EXPECT_EQ(d.kind, Kind::Fixed);
     EXPECT_EQ(d.min, 0.002);
   }
   {
     const RadiusDistribution d =
-        sourceOf(withSource("rate = 10, count = 5, radius = { mean = 0.002, std = 0.0003, min = 0.0015, max = 0.0025 }")).radius;
+        sourceOf(
+            withSource("rate = 10, count = 5, radius = { mean = 0.002, std = 0.0003, min = 0.0015, max = 0.0025 }"))
+            .radius;
     EXPECT_EQ(d.kind, Kind::Normal);
     EXPECT_EQ(d.mean, 0.002);
     EXPECT_EQ(d.stddev, 0.0003);
@@ -64,8 +70,8 @@ TEST(SceneParse, SourceRadiusForms) {
   }
   {  // mass fractions: number fraction ∝ mass fraction / r³. Sizes 2^-10, 2^-9, 2^-8 m with mass fractions
      // 1/4, 1/4, 1/2 give weights 2^28, 2^25, 2^23: number fractions 32/37, 4/37, 1/37.
-    const RadiusDistribution d = sourceOf(withSource(
-        "rate = 10, count = 5, radius = { sizes = [0.0009765625, 0.001953125, 0.00390625], mass_fractions = [0.25, 0.25, 0.5] }"))
+    const RadiusDistribution d = sourceOf(withSource("rate = 10, count = 5, radius = { sizes = [0.0009765625, "
+                                                     "0.001953125, 0.00390625], mass_fractions = [0.25, 0.25, 0.5] }"))
                                      .radius;
     EXPECT_EQ(d.kind, Kind::Table);
     ASSERT_EQ(d.cumulative.size(), 3u);
@@ -96,8 +102,9 @@ TEST(SceneParse, SourceRateLimitsVelocityInterval) {
     EXPECT_EQ(s.stages[0].where.column, 10);
   }
   {
-    const SourceAction a = sourceOf(withSource(
-        "name = \"feed\", mass_rate = 0.5, mass = 1.25, count = 7, radius = 0.002, velocity = [0, 0.1, -0.5], interval = 0.004"));
+    const SourceAction a =
+        sourceOf(withSource("name = \"feed\", mass_rate = 0.5, mass = 1.25, count = 7, radius = 0.002, velocity = [0, "
+                            "0.1, -0.5], interval = 0.004"));
     EXPECT_EQ(a.name, "feed");
     EXPECT_EQ(a.rate, 0.5);
     EXPECT_TRUE(a.rateIsMass);
@@ -114,8 +121,8 @@ TEST(SceneParse, SourceRateLimitsVelocityInterval) {
 }
 
 TEST(SceneParse, RunForms) {
-  const Scene s = parseSceneText(kHead + "[[stage]]\nrun = 0.5\n[[stage]]\nrun = { until_settled = 1e-7, max_time = 2.0 }\n",
-                                 "scene.toml");
+  const Scene s = parseSceneText(
+      kHead + "[[stage]]\nrun = 0.5\n[[stage]]\nrun = { until_settled = 1e-7, max_time = 2.0 }\n", "scene.toml");
   ASSERT_EQ(s.stages.size(), 2u);
   const auto& plain = std::get<RunAction>(s.stages[0].action);
   EXPECT_EQ(plain.duration, 0.5);
@@ -130,8 +137,8 @@ TEST(SceneParse, OutputCheckpoints) {
   EXPECT_EQ(defaults.output.checkpointEvery, 0.0);
   EXPECT_EQ(defaults.output.checkpointFile, "");  // the engine derives a.checkpoint.h5
   EXPECT_EQ(defaults.output.wallStress.bins, 0);  // not sampled
-  const Scene s =
-      parseSceneText(kHead + "[output]\nfile = \"a.h5\"\ncheckpoint_every = 0.25\ncheckpoint_file = \"b.h5\"\n", "scene.toml");
+  const Scene s = parseSceneText(
+      kHead + "[output]\nfile = \"a.h5\"\ncheckpoint_every = 0.25\ncheckpoint_file = \"b.h5\"\n", "scene.toml");
   EXPECT_EQ(s.output.checkpointEvery, 0.25);
   EXPECT_EQ(s.output.checkpointFile, "b.h5");
 }
@@ -163,13 +170,13 @@ TEST(SceneParse, WallStressValues) {
   EXPECT_EQ(w.zMax, 0.4);
   EXPECT_EQ(w.window, 0.05);
   EXPECT_EQ(w.profileWalls, (std::vector<int>{2, 1}));  // a wall named twice is summed once
-  EXPECT_EQ(w.where.line, 27);  // the [output.wall_stress] header
+  EXPECT_EQ(w.where.line, 27);                          // the [output.wall_stress] header
 }
 
 TEST(SceneParse, WallStressDefaults) {
   // The z range is the walls' z extent, the window one series interval, the profile every wall.
-  const Scene s = parseSceneText(kHead + kWalls + "[output]\nfile = \"a.h5\"\nseries_every = 0.01\nwall_stress = { bins = 3 }\n",
-                                 "scene.toml");
+  const Scene s = parseSceneText(
+      kHead + kWalls + "[output]\nfile = \"a.h5\"\nseries_every = 0.01\nwall_stress = { bins = 3 }\n", "scene.toml");
   const WallStress& w = s.output.wallStress;
   EXPECT_EQ(w.bins, 3);
   EXPECT_EQ(w.zMin, -0.2);
@@ -177,7 +184,8 @@ TEST(SceneParse, WallStressDefaults) {
   EXPECT_EQ(w.window, 0.01);
   EXPECT_EQ(w.profileWalls, (std::vector<int>{0, 1, 2}));
   // Without series_every the window is 0: the rows (at the start and the end) average since the last one.
-  const Scene once = parseSceneText(kHead + kWalls + "[output]\nfile = \"a.h5\"\nwall_stress = { bins = 3 }\n", "scene.toml");
+  const Scene once =
+      parseSceneText(kHead + kWalls + "[output]\nfile = \"a.h5\"\nwall_stress = { bins = 3 }\n", "scene.toml");
   EXPECT_EQ(once.output.wallStress.window, 0.0);
 }
 

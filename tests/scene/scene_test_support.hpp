@@ -39,7 +39,8 @@ inline ::testing::AssertionResult failsAt(const std::string& text, int line, int
   } catch (const InputError& e) {
     const std::string what = e.what();
     if (what.rfind(prefix, 0) == 0 && what.find(fragment) != std::string::npos) return ::testing::AssertionSuccess();
-    return ::testing::AssertionFailure() << "\n  got:      " << what << "\n  expected: " << prefix << "... " << fragment;
+    return ::testing::AssertionFailure() << "\n  got:      " << what << "\n  expected: " << prefix << "... "
+                                         << fragment;
   }
   return ::testing::AssertionFailure() << "parsed without error; expected " << prefix << "... " << fragment;
 }

@@ -71,7 +71,8 @@ TEST(ViewOptions, BadValuesSayWhatIsAllowed) {
                       "render.size must be width and height in pixels, 16 to 16384 each"));
   EXPECT_TRUE(failsAt(stage("render = { file = \"a.png\", position = [0, 0] }"), 13, 39,
                       "render.position must be three numbers x, y, z"));
-  EXPECT_TRUE(failsAt(stage("render = { color = \"speed\" }"), 13, 10, "render is missing required key 'file' (the PNG file to write)"));
+  EXPECT_TRUE(failsAt(stage("render = { color = \"speed\" }"), 13, 10,
+                      "render is missing required key 'file' (the PNG file to write)"));
   EXPECT_TRUE(failsAt(kHead + "[output]\nfile = \"a.h5\"\nrender_every = 0.1\n", 14, 16,
                       "render_every needs an [output.render] table"));
 }

@@ -118,10 +118,10 @@ void linearImpact(bool wall) {
     expectNoTunnelling(r);
     EXPECT_NEAR(r.maxOverlap / peak, 1.0, 0.01);
     EXPECT_NEAR(r.restitution / e, 1.0, 0.01);
-    std::printf("[ measured ] linear %s damped: overlap %.6f of closed form, e = %.6f (closed form %.6f; "
-                "exp(-beta pi/omega) = %.6f)\n",
-                wall ? "wall" : "pair", r.maxOverlap / peak, r.restitution, e,
-                std::exp(-beta * std::numbers::pi / omega));
+    std::printf(
+        "[ measured ] linear %s damped: overlap %.6f of closed form, e = %.6f (closed form %.6f; "
+        "exp(-beta pi/omega) = %.6f)\n",
+        wall ? "wall" : "pair", r.maxOverlap / peak, r.restitution, e, std::exp(-beta * std::numbers::pi / omega));
   }
 }
 

@@ -120,32 +120,32 @@ struct Case {
   bool gravity = true;
   double dt = 0;
   std::int64_t steps = 0;
-  double oscillationEnergy = 0;   // J, E_osc
-  double omegaMax = 0;            // 1/s
+  double oscillationEnergy = 0;           // J, E_osc
+  double omegaMax = 0;                    // 1/s
   std::function<bool(const Vec3&)> near;  // the centre is near the shared feature
-  bool trace = false;             // print the steps on which a wall's contact starts or ends
+  bool trace = false;                     // print the steps on which a wall's contact starts or ends
 };
 
 struct Measured {
   double maxGain = 0, maxLoss = 0;  // J, largest E(n) - E(0) and E(0) - E(n)
   double tolerance = 0;             // J
   std::int64_t maxContacts = 0;
-  std::int64_t doubleSteps = 0;     // steps with two contacts
-  bool doubleOffFace = false;       // two contacts at once, one of them not a face contact
+  std::int64_t doubleSteps = 0;       // steps with two contacts
+  bool doubleOffFace = false;         // two contacts at once, one of them not a face contact
   double jumpNear = 0, jumpAway = 0;  // N, largest |F(n) - F(n-1)| with the centre near / away from the feature
   std::int64_t nearSteps = 0, awaySteps = 0;
-  double forceError = 0;            // largest |F_w| - F(R - d_w), relative to the largest force
-  double overlapExcess = 0;         // m, largest d_w - min_w' d_w' over the reported walls
-  double maxForce = 0;              // N
-  double largestOverlap = 0;        // m
-  double finalDrift = 0;            // J, E(end) - E(0)
+  double forceError = 0;                                  // largest |F_w| - F(R - d_w), relative to the largest force
+  double overlapExcess = 0;                               // m, largest d_w - min_w' d_w' over the reported walls
+  double maxForce = 0;                                    // N
+  double largestOverlap = 0;                              // m
+  double finalDrift = 0;                                  // J, E(end) - E(0)
   Vec3 position = Vec3::Zero(), velocity = Vec3::Zero();  // at the end
-  std::vector<Vec3> forces;         // F(n), for comparisons between runs
+  std::vector<Vec3> forces;                               // F(n), for comparisons between runs
 };
 
 scene::Scene sceneOf(const Case& c) {
-  auto s = testing::emptyScene(c.dt, Vec3(-0.2, -0.2, -0.2), Vec3(0.2, 0.2, 0.2),
-                               c.gravity ? Vec3(0, 0, -g) : Vec3::Zero());
+  auto s =
+      testing::emptyScene(c.dt, Vec3(-0.2, -0.2, -0.2), Vec3(0.2, 0.2, 0.2), c.gravity ? Vec3(0, 0, -g) : Vec3::Zero());
   const int ball = testing::addMaterial(s, "ball", density, youngs, poisson);
   const int rigid = testing::addMaterial(s, "rigid", 7800, rigidYoungs, poisson);
   auto& contact = testing::addContact(s, ball, rigid, c.law);
@@ -247,11 +247,12 @@ Measured measure(const Case& c) {
 void print(const Case& c, const Measured& m) {
   char jump[16] = "   n/a";
   if (c.near && m.jumpAway > 0) std::snprintf(jump, sizeof jump, "%6.3f", m.jumpNear / m.jumpAway);
-  std::printf("[ measured ] %-44s %-6s gain %8.2e loss %8.2e end %9.2e tol %8.2e J (%7.3f of tol) |"
-              " contacts <= %lld (two on %lld steps) | jump near/away %s | force err %7.1e\n",
-              c.name.c_str(), lawOf(c.law).name(), m.maxGain, m.maxLoss, m.finalDrift, m.tolerance,
-              std::max(m.maxGain, m.maxLoss) / m.tolerance, static_cast<long long>(m.maxContacts),
-              static_cast<long long>(m.doubleSteps), jump, m.forceError);
+  std::printf(
+      "[ measured ] %-44s %-6s gain %8.2e loss %8.2e end %9.2e tol %8.2e J (%7.3f of tol) |"
+      " contacts <= %lld (two on %lld steps) | jump near/away %s | force err %7.1e\n",
+      c.name.c_str(), lawOf(c.law).name(), m.maxGain, m.maxLoss, m.finalDrift, m.tolerance,
+      std::max(m.maxGain, m.maxLoss) / m.tolerance, static_cast<long long>(m.maxContacts),
+      static_cast<long long>(m.doubleSteps), jump, m.forceError);
 }
 
 // ---- Floors --------------------------------------------------------------------------------------------
@@ -262,7 +263,8 @@ Polygon square() { return {{-half, -half, 0}, {half, -half, 0}, {half, half, 0},
 
 // Split along the diagonal y = x.
 std::vector<Polygon> splitSquare() {
-  return {{{-half, -half, 0}, {half, -half, 0}, {half, half, 0}}, {{-half, -half, 0}, {half, half, 0}, {-half, half, 0}}};
+  return {{{-half, -half, 0}, {half, -half, 0}, {half, half, 0}},
+          {{-half, -half, 0}, {half, half, 0}, {-half, half, 0}}};
 }
 
 // `count` triangles around the centre, their outer vertices on the square's boundary at equal angles.
@@ -301,8 +303,8 @@ Case slide(std::string name, NormalLaw lawKind, std::vector<Polygon> walls, cons
 
 // A grazing impact without gravity at `angle` to the floor, speed v: the centre passes over `target` at the
 // middle of the contact; dt = t_c / 100 at the normal speed.
-Case graze(std::string name, NormalLaw lawKind, std::vector<Polygon> walls, const Vec3& target,
-           const Vec3& direction, double angle, double v) {
+Case graze(std::string name, NormalLaw lawKind, std::vector<Polygon> walls, const Vec3& target, const Vec3& direction,
+           double angle, double v) {
   const Law law = lawOf(lawKind);
   const double vn = v * std::sin(angle), vt = v * std::cos(angle);
   const double tc = law.contactTime(vn);
@@ -471,7 +473,8 @@ TEST(GrazingVertex, SlidingOverTheVertexOfAFan) {
   for (NormalLaw law : laws)
     for (int count : {4, 8})
       for (const SlidePath& p : paths)
-        slideAndCompare(slide("fan of " + std::to_string(count) + ": " + p.name, law, fan(count), p.start, p.velocity, 0.4));
+        slideAndCompare(
+            slide("fan of " + std::to_string(count) + ": " + p.name, law, fan(count), p.start, p.velocity, 0.4));
 }
 
 // 2b. Grazing impacts (no gravity, 5 degrees) centred on the fan's vertex. Stable: as in 1b.
@@ -499,7 +502,8 @@ std::vector<Polygon> kink(double angle, bool concave) {
 // the edge itself), widened by 1 mm (twice the contact radius) on each side.
 std::function<bool(const Vec3&)> nearKink(double angle, bool concave) {
   const double reach = R * std::sin(angle) * (concave ? -1 : 1), margin = 1e-3;
-  return [=](const Vec3& x) { return x.x() >= std::min(0.0, reach) - margin && x.x() <= std::max(0.0, reach) + margin; };
+  return
+      [=](const Vec3& x) { return x.x() >= std::min(0.0, reach) - margin && x.x() <= std::max(0.0, reach) + margin; };
 }
 
 // Slides towards the kink's edge (the y axis) at `crossing` to it: 90 degrees straight across, or a
@@ -573,23 +577,22 @@ TEST(GrazingKink, SlidingIntoAConcaveKink) {
     }
 }
 
-// Known limitation, left alone (findWallTouches): at a concave kink a contact is dropped because its point, on the shared
-// edge, lies on the other wall, which is nearer, although the sphere really cuts into its wall there.
-// Floor (x <= 0) and ramp rising at angle a: with the centre over the floor, beyond the ramp's normal
-// through the edge, the ramp's nearest point is the edge, at distance |c| < R once the sphere is pressed
-// in deeper than about R (1 - cos a); the floor is nearer and holds the edge, so the ramp contact is
-// dropped. It starts only when the centre crosses the ramp's normal, at the overlap R - |c| it already
-// had (about ξ_floor - R (1 - cos a)), and the floor contact ends likewise, at its full overlap, when the
-// centre crosses x = 0. Each switch adds or removes U(ξ) at once: a force step of the law's force at that
-// overlap. At 10 degrees R (1 - cos a) = 1.5e-4 m exceeds every overlap of the slide, so the sphere lifts
-// off the floor before it gets there and nothing shows (3b). The rule is right at convex edges (both
+// Known limitation, left alone (findWallTouches): at a concave kink a contact is dropped because its point, on the
+// shared edge, lies on the other wall, which is nearer, although the sphere really cuts into its wall there. Floor (x
+// <= 0) and ramp rising at angle a: with the centre over the floor, beyond the ramp's normal through the edge, the
+// ramp's nearest point is the edge, at distance |c| < R once the sphere is pressed in deeper than about R (1 - cos a);
+// the floor is nearer and holds the edge, so the ramp contact is dropped. It starts only when the centre crosses the
+// ramp's normal, at the overlap R - |c| it already had (about ξ_floor - R (1 - cos a)), and the floor contact ends
+// likewise, at its full overlap, when the centre crosses x = 0. Each switch adds or removes U(ξ) at once: a force step
+// of the law's force at that overlap. At 10 degrees R (1 - cos a) = 1.5e-4 m exceeds every overlap of the slide, so the
+// sphere lifts off the floor before it gets there and nothing shows (3b). The rule is right at convex edges (both
 // nearest points are the edge) but at concave ones it would need to keep an edge contact whose wall
 // rises above the nearer wall's plane.
 //
 // 3c. Into a gently concave kink, 1 degree: R (1 - cos 1°) = 1.5e-6 m, less than the slide's overlap
 // (1.2 to 2.6e-5 m). Stable: as in 3b (energy, at most two contacts, each force the law's for its own
-// wall's overlap). Disabled until concave edges are handled (energy gained 1e-6 J, 2700 to 5200 times the tolerance; force jumps
-// 29 to 35 times the oscillation's).
+// wall's overlap). Disabled until concave edges are handled (energy gained 1e-6 J, 2700 to 5200 times the tolerance;
+// force jumps 29 to 35 times the oscillation's).
 TEST(GrazingKink, DISABLED_SlidingIntoAGentleConcaveKink) {
   for (NormalLaw law : laws) {
     Case c = kinkSlide(law, 1 * degree, true, 90 * degree, -0.01, 1.5);

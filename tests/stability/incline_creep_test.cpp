@@ -75,10 +75,11 @@ TEST(InclineCreep, HeldSphereDoesNotCreepOverAMillionSteps) {
   EXPECT_LT(std::abs(st.velocity[0].dot(along)), 1e-9);
   EXPECT_LT(st.angularVelocity[0].norm() * R, 1e-9);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  std::printf("[ measured ] spring %.9f of zeta_s; offset from the release %.4g m; creep %.3g m over 1e6 steps "
-              "(%.3g m per step); %.1f s\n",
-              sim.world().wallContacts.spring[0].norm() / springStretch, x1, creep, creep / static_cast<double>(steps),
-              seconds);
+  std::printf(
+      "[ measured ] spring %.9f of zeta_s; offset from the release %.4g m; creep %.3g m over 1e6 steps "
+      "(%.3g m per step); %.1f s\n",
+      sim.world().wallContacts.spring[0].norm() / springStretch, x1, creep, creep / static_cast<double>(steps),
+      seconds);
 }
 
 }  // namespace

@@ -38,7 +38,7 @@ namespace {
 
 constexpr int nx = 10, ny = 10, nz = 100;
 constexpr double R = 1e-3, density = 2500, youngs = 1e7, poisson = 0.3, g = 9.81;
-constexpr double gammaN = 10.0;             // hkk: damping ratio 0.1 (top) to 0.3 (bottom)
+constexpr double gammaN = 10.0;              // hkk: damping ratio 0.1 (top) to 0.3 (bottom)
 constexpr double kt = 200.0, gammaT = 3e-3;  // about 2/7 of the normal stiffness; 0.1 of critical
 constexpr double mu = 0.5;
 constexpr double dt = 5e-6;  // ω_max dt = 0.22 (below)
@@ -167,11 +167,11 @@ TEST(StaticColumn, TenThousandSpheresShowNoJitterGrowth) {
   EXPECT_LT(moved, 1e-3 * R) << "a sphere left its site";  // loose: the stir moves them by ~1e-8 m
   EXPECT_EQ(sim.world().contactCount, contacts);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  std::printf("[ measured ] KE(0) = %.4g J, largest KE %.4g J; window: E - U0 from %.4g to %.4g J, largest KE "
-              "%.4g J, worst change of E between samples %+.3g of E - U0 (allowed +%.3g); largest displacement "
-              "%.3g m; %.1f s\n",
-              first.kinetic, largestKinetic, windowStart, previous - u0, largestInWindow, worstRise, rise, moved,
-              seconds);
+  std::printf(
+      "[ measured ] KE(0) = %.4g J, largest KE %.4g J; window: E - U0 from %.4g to %.4g J, largest KE "
+      "%.4g J, worst change of E between samples %+.3g of E - U0 (allowed +%.3g); largest displacement "
+      "%.3g m; %.1f s\n",
+      first.kinetic, largestKinetic, windowStart, previous - u0, largestInWindow, worstRise, rise, moved, seconds);
 }
 
 }  // namespace

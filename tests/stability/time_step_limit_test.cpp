@@ -67,12 +67,14 @@ std::string restingSphereToml(const std::string& law, double dt) {
   return "[simulation]\ndt = " + num(dt) +
          "\ngravity = [0, 0, -9.81]\n"
          "domain = { min = [-0.02, -0.02, -0.005], max = [0.02, 0.02, 0.025] }\n"
-         "[[material]]\nname = \"ball\"\ndensity = 2500\nyoungs_modulus = " + num(ballE) +
+         "[[material]]\nname = \"ball\"\ndensity = 2500\nyoungs_modulus = " +
+         num(ballE) +
          "\npoisson_ratio = 0.3\n"
-         "[[material]]\nname = \"steel\"\ndensity = 7800\nyoungs_modulus = " + num(floorE) +
+         "[[material]]\nname = \"steel\"\ndensity = 7800\nyoungs_modulus = " +
+         num(floorE) +
          "\npoisson_ratio = 0.3\n"
-         "[[contact]]\nbetween = [\"ball\", \"steel\"]\nnormal = \"" + law + "\"\n" +
-         (isLinear(law) ? "normal_stiffness = " + num(linearKn) + "\n" : std::string()) +
+         "[[contact]]\nbetween = [\"ball\", \"steel\"]\nnormal = \"" +
+         law + "\"\n" + (isLinear(law) ? "normal_stiffness = " + num(linearKn) + "\n" : std::string()) +
          "[[wall]]\nname = \"floor\"\nmaterial = \"steel\"\n"
          "vertices = [[-0.02, -0.02, 0], [0.02, -0.02, 0], [0.02, 0.02, 0], [-0.02, 0.02, 0]]\n"
          "[[stage]]\ncreate = { particles = [ { position = [0, 0, 0.01], radius = 0.01, material = \"ball\" } ] }\n"
@@ -142,10 +144,11 @@ void expectStableJustBelow(const std::string& law) {
   EXPECT_NEAR(orbit.firstMax / orbit.initial, 1.0, 0.01) << "the orbit's top is the release point";
   EXPECT_GT(orbit.smallestOverlap, 0.0) << "the sphere must stay on the floor";
   const double xs = staticOverlap(law);
-  std::printf("[ measured ] %s, dt = 0.98 x %.6g s: largest excitation last/first 10 %% = %.8f, first/release "
-              "%.8f; overlap %.4f..%.4f of xi_s\n",
-              law.c_str(), limit, orbit.lastMax / orbit.firstMax, orbit.firstMax / orbit.initial,
-              orbit.smallestOverlap / xs, orbit.largestOverlap / xs);
+  std::printf(
+      "[ measured ] %s, dt = 0.98 x %.6g s: largest excitation last/first 10 %% = %.8f, first/release "
+      "%.8f; overlap %.4f..%.4f of xi_s\n",
+      law.c_str(), limit, orbit.lastMax / orbit.firstMax, orbit.firstMax / orbit.initial, orbit.smallestOverlap / xs,
+      orbit.largestOverlap / xs);
 }
 
 TEST(TimeStepLimit, HertzJustBelowTheLimitKeepsTheEnergyBounded) { expectStableJustBelow("hertz"); }
@@ -208,7 +211,7 @@ TEST(TimeStepLimit, JustAboveTheLimitIsRefusedByTheParser) {
 // first 10 % (as above). At 0.98 × 2/ω_N it is; at 0.98 × the parser's limit ω_N dt = 2.56 > 2 and the
 // run diverges (×4.3 per step) although the parser accepts it: DISABLED_, a defect of the limit
 // (reported), not of the test. About 0.1 s.
-constexpr double chainKn = 1000, chainDelta = 1e-4;             // N/m; m, the overlap of each contact
+constexpr double chainKn = 1000, chainDelta = 1e-4;                           // N/m; m, the overlap of each contact
 constexpr double chainTop = 2 * (R - chainDelta) + 2 * (2 * R - chainDelta);  // the ceiling's height
 
 // Written touching (ceiling at 6 R); the squeeze is set in the parsed scene, as above.
@@ -216,7 +219,8 @@ std::string chainToml(double dt) {
   return "[simulation]\ndt = " + num(dt) +
          "\ndomain = { min = [-0.02, -0.02, -0.01], max = [0.02, 0.02, 0.08] }\n"
          "[[material]]\nname = \"ball\"\ndensity = 2500\nyoungs_modulus = 1e7\npoisson_ratio = 0.3\n"
-         "[[contact]]\nbetween = [\"ball\", \"ball\"]\nnormal = \"linear\"\nnormal_stiffness = " + num(chainKn) +
+         "[[contact]]\nbetween = [\"ball\", \"ball\"]\nnormal = \"linear\"\nnormal_stiffness = " +
+         num(chainKn) +
          "\n[[wall]]\nname = \"floor\"\nmaterial = \"ball\"\n"
          "vertices = [[-0.02, -0.02, 0], [0.02, -0.02, 0], [0.02, 0.02, 0], [-0.02, 0.02, 0]]\n"
          "[[wall]]\nname = \"ceiling\"\nmaterial = \"ball\"\n"
@@ -279,9 +283,10 @@ TEST(TimeStepLimit, LinearChainBetweenWallsIsStableBelowTwoOverItsFastestMode) {
   const Orbit orbit = runChain(dt);
   ASSERT_TRUE(orbit.finite);
   EXPECT_NEAR(orbit.lastMax / orbit.firstMax, 1.0, 0.01);
-  std::printf("[ measured ] chain at 0.98 x 2/omega_N = %.6g s (%.4f of the parser's limit): largest excitation "
-              "last/first 10 %% = %.8f, first/initial %.4f\n",
-              dt, dt / stabilityLimit(chainToml(1e-9)), orbit.lastMax / orbit.firstMax, orbit.firstMax / orbit.initial);
+  std::printf(
+      "[ measured ] chain at 0.98 x 2/omega_N = %.6g s (%.4f of the parser's limit): largest excitation "
+      "last/first 10 %% = %.8f, first/initial %.4f\n",
+      dt, dt / stabilityLimit(chainToml(1e-9)), orbit.lastMax / orbit.firstMax, orbit.firstMax / orbit.initial);
 }
 
 // The parser cannot know how many contacts a sphere will have, so between 0.7 of the one-contact limit

@@ -18,19 +18,19 @@ struct PairList {
   // Each pair once, lower id first: a pair's force is a pure function of the two states, evaluated in
   // one order whatever rank or slot the particles are in.
   std::vector<std::uint32_t> a, b;
-  std::vector<double> stiffness;      // kn of the pair (its radii do not change)
+  std::vector<double> stiffness;  // kn of the pair (its radii do not change)
   // Whether the pair touched at the last evaluation: a pair apart stays zeroed without being rewritten
   // each step (memory traffic is what limits two ranks sharing a machine).
   std::vector<std::uint8_t> touching;
-  std::vector<Vec3> spring;           // tangential history, only for laws with history
-  std::vector<Vec3> force;            // on a, this step (b gets the opposite); laws without torque
+  std::vector<Vec3> spring;  // tangential history, only for laws with history
+  std::vector<Vec3> force;   // on a, this step (b gets the opposite); laws without torque
   // Laws with torque keep force and both torques side by side: the per-particle sum reads them
   // together, so one cache line instead of three.
   struct Action {
     Vec3 force, torqueA, torqueB;
   };
   std::vector<Action> action;
-  std::vector<double> rollingLimit;   // μr R* Fn of the pair this step; laws with rolling resistance only
+  std::vector<double> rollingLimit;  // μr R* Fn of the pair this step; laws with rolling resistance only
   // Per particle, its pairs in partner-id order (the canonical summation order, summation_order.hpp).
   std::vector<std::uint32_t> start;
   std::vector<PairSide> entries;
@@ -46,15 +46,14 @@ struct WallList {
   // Per particle, candidate walls in wall-index order.
   std::vector<std::uint32_t> start;
   std::vector<std::uint32_t> wall;
-  std::vector<Vec3> spring;           // only for laws with history
+  std::vector<Vec3> spring;  // only for laws with history
 };
 
 // Builds the pair candidates of the particles; `grid` must have been binned with them. Spheres of
 // similar size search the link cells; when the largest is more than about twice the smallest, the
 // search goes by levels of cells sized to each particle (Ogarko & Luding 2012, a hierarchical grid), so
 // that the cost stays near O(N) for any size ratio.
-void buildPairList(const particles::ParticleStore& store, const geometry::CellGrid& grid, double skin,
-                   PairList& pairs);
+void buildPairList(const particles::ParticleStore& store, const geometry::CellGrid& grid, double skin, PairList& pairs);
 
 // Builds the wall candidates of every particle against the active walls.
 void buildWallList(const particles::ParticleStore& store, const geometry::CellGrid& grid,
@@ -63,8 +62,15 @@ void buildWallList(const particles::ParticleStore& store, const geometry::CellGr
 // Moves tangential springs from the previous lists onto the new ones, matched by ids: the spring
 // belongs to the contact, not to the slots the particles happen to be in.
 struct SavedSprings {
-  struct PairSpring { ParticleId a, b; Vec3 spring; };
-  struct WallSpring { ParticleId particle; std::uint32_t wall; Vec3 spring; };
+  struct PairSpring {
+    ParticleId a, b;
+    Vec3 spring;
+  };
+  struct WallSpring {
+    ParticleId particle;
+    std::uint32_t wall;
+    Vec3 spring;
+  };
   std::vector<PairSpring> pairs;
   std::vector<WallSpring> walls;
 };
@@ -73,7 +79,6 @@ void sortSprings(SavedSprings& saved);  // by ids, as restoreSprings expects
 // owned particles' wall contacts.
 SavedSprings saveSprings(const particles::ParticleStore& store, const PairList& pairs, const WallList& walls,
                          bool ownedOnly = false);
-void restoreSprings(const particles::ParticleStore& store, const SavedSprings& saved, PairList& pairs,
-                    WallList& walls);
+void restoreSprings(const particles::ParticleStore& store, const SavedSprings& saved, PairList& pairs, WallList& walls);
 
 }  // namespace silodem::contact

@@ -9,8 +9,8 @@
 namespace silodem::contact {
 
 struct ContactForce {
-  double normal = 0.0;          // N, Fn >= 0, pressing A and B apart
-  Vec3 onA = Vec3::Zero();      // N, the whole contact force on A; B gets the opposite
+  double normal = 0.0;      // N, Fn >= 0, pressing A and B apart
+  Vec3 onA = Vec3::Zero();  // N, the whole contact force on A; B gets the opposite
   // n × ft (laws with friction): the torque on a body is its lever arm to the contact point times this.
   Vec3 turning = Vec3::Zero();
 };

@@ -96,9 +96,8 @@ void computePairStiffness(const particles::ParticleStore& s, PairList& pairs, co
 // slipDuration (see evaluateContact); pairs [first, last) only, so that interior pairs can go while the
 // ghosts are on their way.
 template <class Law>
-void computePairForces(const particles::ParticleStore& s, PairList& pairs, const ParamTable& table,
-                       double slipDuration, ForceReport& report, std::size_t first = 0,
-                       std::size_t last = static_cast<std::size_t>(-1)) {
+void computePairForces(const particles::ParticleStore& s, PairList& pairs, const ParamTable& table, double slipDuration,
+                       ForceReport& report, std::size_t first = 0, std::size_t last = static_cast<std::size_t>(-1)) {
   const std::size_t count = std::min(last, pairs.size());
   std::int64_t contacts = 0;
   for (std::size_t p = first; p < count; ++p) {
@@ -128,7 +127,8 @@ void computePairForces(const particles::ParticleStore& s, PairList& pairs, const
                              slipDuration, Law::hasHistory ? &pairs.spring[p] : nullptr);
     if constexpr (Law::needsRotation) {
       pairs.action[p] = {f.onA, c.armA * f.turning, c.armB * f.turning};
-      if constexpr (Law::Rolling::active) pairs.rollingLimit[p] = Law::Rolling::capacity(params, ri * rj / sumR, f.normal);
+      if constexpr (Law::Rolling::active)
+        pairs.rollingLimit[p] = Law::Rolling::capacity(params, ri * rj / sumR, f.normal);
     } else {
       pairs.force[p] = f.onA;
     }
@@ -197,8 +197,8 @@ inline int findWallTouches(const Vec3& x, double r, const WallList& walls, std::
 // spin within one step).
 template <class Law, bool sampleStress = false>
 void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& walls,
-                  const std::vector<geometry::Wall>& geometry, const ParamTable& table, double slipDuration,
-                  double dt, std::vector<std::array<ExactSum, 3>>& wallForce, ForceReport& report,
+                  const std::vector<geometry::Wall>& geometry, const ParamTable& table, double slipDuration, double dt,
+                  std::vector<std::array<ExactSum, 3>>& wallForce, ForceReport& report,
                   WallStressSums* stress = nullptr) {
   using Normal = typename Law::Normal;
   WallTouch touches[maxWallContacts];
@@ -231,20 +231,20 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
     if (walls.start[i] != walls.start[i + 1]) {
       const Vec3& x = s.position[i];
       const double r = s.radius[i];
-      const int touching = findWallTouches(x, r, walls, walls.start[i], walls.start[i + 1], geometry, touches,
-                                           [&](std::uint32_t slot) {
-                                             if constexpr (Law::hasHistory) walls.spring[slot].setZero();
-                                           });
+      const int touching =
+          findWallTouches(x, r, walls, walls.start[i], walls.start[i + 1], geometry, touches, [&](std::uint32_t slot) {
+            if constexpr (Law::hasHistory) walls.spring[slot].setZero();
+          });
       for (int t = 0; t < touching; ++t) {
         const WallTouch& c = touches[t];
         const std::uint32_t w = walls.wall[c.slot];
         const Vec3 n = (c.closest.point - x) / c.distance;  // from the centre towards the wall
         const double overlap = r - c.distance;
         const PairParams& params = table.of(s.material[i], geometry[w].material());
-        const ContactForce fw = evaluateContact<Law>(
-            params, Normal::pairStiffness(params, r), n, overlap,
-            wallRelativeVelocity<Law>(s, static_cast<std::uint32_t>(i), n, c.distance), slipDuration,
-            Law::hasHistory ? &walls.spring[c.slot] : nullptr);
+        const ContactForce fw =
+            evaluateContact<Law>(params, Normal::pairStiffness(params, r), n, overlap,
+                                 wallRelativeVelocity<Law>(s, static_cast<std::uint32_t>(i), n, c.distance),
+                                 slipDuration, Law::hasHistory ? &walls.spring[c.slot] : nullptr);
         if constexpr (Law::needsRotation) torque += c.distance * fw.turning;
         if constexpr (Law::Rolling::active) rollingCapacity += Law::Rolling::capacity(params, r, fw.normal);
         f += fw.onA;
@@ -255,7 +255,8 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
         // pressed through a wall slowly would never show a deeper one: it counts as trouble within a
         // tenth of a radius of that (the ratio 1 at overlap = wallPassThrough r).
         if (overlap > wallPassThrough * r) [[unlikely]]
-          report.noteOverlap(overlap / (wallPassThrough * r), static_cast<std::uint32_t>(i), ForceReport::Partner::Wall, w);
+          report.noteOverlap(overlap / (wallPassThrough * r), static_cast<std::uint32_t>(i), ForceReport::Partner::Wall,
+                             w);
       }
     }
     s.force[i] = f;
@@ -308,8 +309,8 @@ void recordContacts(const particles::ParticleStore& s, const PairList& pairs, co
   for (std::uint32_t i = 0; i < s.owned; ++i) {
     const Vec3& x = s.position[i];
     const double r = s.radius[i];
-    const int touching = findWallTouches(x, r, walls, walls.start[i], walls.start[i + 1], geometry, touches,
-                                         [](std::uint32_t) {});
+    const int touching =
+        findWallTouches(x, r, walls, walls.start[i], walls.start[i + 1], geometry, touches, [](std::uint32_t) {});
     for (int t = 0; t < touching; ++t) {
       const WallTouch& c = touches[t];
       const std::uint32_t w = walls.wall[c.slot];

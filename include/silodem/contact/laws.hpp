@@ -24,7 +24,8 @@ struct PairParams {
 // kn from pairStiffness (fixed for a pair's life, so computed when the contact list is built);
 // overlapRate = dξ/dt > 0 while approaching.
 template <class T>
-concept NormalPart = requires(const PairParams& p, double kn, double overlap, double overlapRate, double reducedRadius) {
+concept NormalPart = requires(const PairParams& p, double kn, double overlap, double overlapRate,
+                              double reducedRadius) {
   { T::pairStiffness(p, reducedRadius) } -> std::same_as<double>;
   { T::force(p, kn, overlap, overlapRate) } -> std::same_as<double>;
 };
@@ -33,7 +34,9 @@ concept NormalPart = requires(const PairParams& p, double kn, double overlap, do
 // kn = 4/3 E* √R* (Hertz 1882; Johnson, Contact Mechanics, 1985, eq. 4.23).
 struct HkkNormal {
   static constexpr const char* name = "hkk";
-  static double pairStiffness(const PairParams& p, double reducedRadius) { return p.stiffness * std::sqrt(reducedRadius); }
+  static double pairStiffness(const PairParams& p, double reducedRadius) {
+    return p.stiffness * std::sqrt(reducedRadius);
+  }
   static double force(const PairParams& p, double kn, double overlap, double overlapRate) {
     return std::max(0.0, std::sqrt(overlap) * (kn * overlap + p.normalDamping * overlapRate));
   }
@@ -42,8 +45,12 @@ struct HkkNormal {
 // Hertz (1882): F = kn ξ^{3/2}, elastic.
 struct HertzNormal {
   static constexpr const char* name = "hertz";
-  static double pairStiffness(const PairParams& p, double reducedRadius) { return p.stiffness * std::sqrt(reducedRadius); }
-  static double force(const PairParams&, double kn, double overlap, double) { return kn * std::sqrt(overlap) * overlap; }
+  static double pairStiffness(const PairParams& p, double reducedRadius) {
+    return p.stiffness * std::sqrt(reducedRadius);
+  }
+  static double force(const PairParams&, double kn, double overlap, double) {
+    return kn * std::sqrt(overlap) * overlap;
+  }
 };
 
 // Linear spring–dashpot (Cundall & Strack 1979): F = kn ξ + γn ξ̇, clipped at 0.
@@ -78,8 +85,8 @@ struct CundallTangential {
   static constexpr bool hasHistory = true;
   static constexpr bool needsRotation = true;
 
-  static Vec3 force(const PairParams& p, const Vec3& normal, const Vec3& slip, double normalForce,
-                    double springDt, Vec3& spring) {
+  static Vec3 force(const PairParams& p, const Vec3& normal, const Vec3& slip, double normalForce, double springDt,
+                    Vec3& spring) {
     // Turning by a small angle per step: the length is restored by the series 1/√(1-x) ≈ 1 + x/2
     // (error x², below round-off for x < 1e-8); larger turns take the exact square root.
     const double along = spring.dot(normal);

@@ -14,9 +14,9 @@ struct WallStressSums {
   static constexpr int components = 4;  // normal, in-plane x, y, z
   int bins = 0;
   double zMin = 0.0, binsPerMetre = 0.0;
-  std::vector<Vec3> normals;            // per wall, unit, towards the active side
-  std::vector<ForceSum> sums;           // (wall, bin, component)
-  std::int64_t steps = 0;               // steps summed
+  std::vector<Vec3> normals;   // per wall, unit, towards the active side
+  std::vector<ForceSum> sums;  // (wall, bin, component)
+  std::int64_t steps = 0;      // steps summed
 
   void setUp(int binCount, double low, double high, std::vector<Vec3> wallNormals) {
     bins = binCount;

@@ -25,9 +25,9 @@ class BasicExactSum {
     const int biased = static_cast<int>((bits >> 52) & 0x7ff);
     std::uint64_t m = bits & ((std::uint64_t{1} << 52) - 1);
     if (biased == 0 && m == 0) return;
-    if (biased != 0) m |= std::uint64_t{1} << 52;                  // normal: the hidden bit
+    if (biased != 0) m |= std::uint64_t{1} << 52;               // normal: the hidden bit
     int shift = (biased == 0 ? 1 : biased) - 1075 - lowestBit;  // bit position of m's lowest bit
-    if constexpr (lowestBit > -1074) {  // a narrow sum: the lowest doubles fall below its range
+    if constexpr (lowestBit > -1074) {                          // a narrow sum: the lowest doubles fall below its range
       if (shift < 0) {
         if (shift <= -53) return;
         m >>= -shift;  // below the range: dropped the same way whatever the order

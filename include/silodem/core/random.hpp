@@ -15,8 +15,7 @@ constexpr std::uint64_t mix64(std::uint64_t z) {
   return z ^ (z >> 31);
 }
 
-constexpr std::uint64_t randomBits(std::uint64_t seed, RandomPurpose purpose, std::uint64_t index,
-                                   std::uint64_t draw) {
+constexpr std::uint64_t randomBits(std::uint64_t seed, RandomPurpose purpose, std::uint64_t index, std::uint64_t draw) {
   return mix64(mix64(mix64(mix64(seed) ^ static_cast<std::uint64_t>(purpose)) ^ index) ^ draw);
 }
 

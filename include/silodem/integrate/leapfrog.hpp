@@ -13,7 +13,7 @@
 namespace silodem::integrate {
 
 struct DriftReport {
-  double largestStep2 = 0.0;          // m², largest squared displacement this step
+  double largestStep2 = 0.0;  // m², largest squared displacement this step
   std::uint32_t largestStepParticle = 0;
   double largestSinceRebuild2 = 0.0;  // m², for the neighbour-list skin criterion
 };

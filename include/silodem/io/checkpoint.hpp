@@ -52,7 +52,8 @@ class CheckpointReader {
   std::string text(const std::string& name) const;
   // Rows [first, first + count) (whole dataset by default), flattened.
   std::vector<double> doubles(const std::string& name, std::uint64_t first = 0, std::uint64_t count = ~0ull) const;
-  std::vector<std::int64_t> integers(const std::string& name, std::uint64_t first = 0, std::uint64_t count = ~0ull) const;
+  std::vector<std::int64_t> integers(const std::string& name, std::uint64_t first = 0,
+                                     std::uint64_t count = ~0ull) const;
   std::vector<std::uint64_t> unsignedIntegers(const std::string& name, std::uint64_t first = 0,
                                               std::uint64_t count = ~0ull) const;
   std::vector<std::int32_t> smallIntegers(const std::string& name, std::uint64_t first = 0,

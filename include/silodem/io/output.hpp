@@ -16,14 +16,14 @@ namespace silodem::io {
 
 // This rank's share of a snapshot's contacts (each contact once over all ranks).
 struct SnapshotContacts {
-  std::vector<std::array<ParticleId, 2>> pairId;      // lower id first
-  std::vector<std::array<Vec3, 2>> pairPosition;      // the two centres, m
-  std::vector<std::array<double, 2>> pairRadius;      // m
-  std::vector<double> pairNormalForce;                // N
+  std::vector<std::array<ParticleId, 2>> pairId;  // lower id first
+  std::vector<std::array<Vec3, 2>> pairPosition;  // the two centres, m
+  std::vector<std::array<double, 2>> pairRadius;  // m
+  std::vector<double> pairNormalForce;            // N
   std::vector<ParticleId> wallParticleId;
-  std::vector<std::int32_t> wall;                     // index into /walls
-  std::vector<Vec3> wallCentre, wallPoint;            // the particle's centre, the contact point, m
-  std::vector<double> wallRadius, wallNormalForce;    // m, N
+  std::vector<std::int32_t> wall;                   // index into /walls
+  std::vector<Vec3> wallCentre, wallPoint;          // the particle's centre, the contact point, m
+  std::vector<double> wallRadius, wallNormalForce;  // m, N
 };
 
 // The link cells and the blocks of them each rank owns (root passes the blocks, the others none).
@@ -39,7 +39,7 @@ struct ParticleColumn {
   enum class Type { UInt64, Float64, Int32 };
   std::string name;
   Type type = Type::Float64;
-  int components = 1;          // 1, or 3 for a vector
+  int components = 1;  // 1, or 3 for a vector
   std::size_t rows = 0;
   const void* data = nullptr;  // nullptr: written as zeros (a field the scene's law does not have)
 
@@ -62,12 +62,12 @@ struct ParticleColumn {
 struct SnapshotRows {
   double time = 0.0;
   std::int64_t step = 0;
-  std::vector<ParticleColumn> columns;             // each with the same number of rows
-  std::int32_t rank = 0;                           // the owner of these rows, written per particle
-  std::span<const std::int32_t> contactCount;      // with contacts
-  const SnapshotContacts* contacts = nullptr;      // nullptr: no contacts in this snapshot
-  const SnapshotDomains* domains = nullptr;        // nullptr: none
-  std::span<const std::int32_t> wallActive;        // per wall, 1 on, 0 off (the same on every rank)
+  std::vector<ParticleColumn> columns;         // each with the same number of rows
+  std::int32_t rank = 0;                       // the owner of these rows, written per particle
+  std::span<const std::int32_t> contactCount;  // with contacts
+  const SnapshotContacts* contacts = nullptr;  // nullptr: no contacts in this snapshot
+  const SnapshotDomains* domains = nullptr;    // nullptr: none
+  std::span<const std::int32_t> wallActive;    // per wall, 1 on, 0 off (the same on every rank)
 };
 
 // One row of the series; values are global (already summed over ranks), identical on every rank.
@@ -77,28 +77,28 @@ struct SeriesRow {
   std::int64_t particleCount = 0;
   std::int64_t contactCount = 0;
   double kineticEnergy = 0.0;
-  std::vector<Vec3> wallForce;            // one per wall, N
+  std::vector<Vec3> wallForce;  // one per wall, N
   std::int64_t removedCount = 0;
-  double removedMass = 0.0;               // kg
-  std::vector<double> wallNormalForce;    // one per wall, N, pressing into it
-  std::vector<Vec3> wallFrictionForce;    // one per wall, N, in its plane
+  double removedMass = 0.0;             // kg
+  std::vector<double> wallNormalForce;  // one per wall, N, pressing into it
+  std::vector<Vec3> wallFrictionForce;  // one per wall, N, in its plane
   // With wall stress: (wall, bin) and (bin), Pa, means over the window ending at this row.
   std::vector<double> wallPressure, wallShear, siloPressure, siloShear;
 };
 
 struct FileHeader {
   std::vector<std::string> materialNames;
-  std::vector<double> materialDensity;          // kg/m³
+  std::vector<double> materialDensity;  // kg/m³
   std::vector<std::string> wallNames;
   std::vector<std::vector<Vec3>> wallVertices;  // 3 or 4 each
   std::vector<std::int32_t> wallMaterial;
   std::vector<std::array<std::int32_t, 2>> contactBetween;  // material pairs with a contact law
-  std::vector<double> contactFriction;          // Coulomb μ of each
+  std::vector<double> contactFriction;                      // Coulomb μ of each
   // Wall stress (empty edges: none): bin edges in z (m), (wall, bin) areas (m²), the profile's walls.
   std::vector<double> stressBinEdges;
   std::vector<double> stressWallArea;
   std::vector<std::int32_t> stressProfileWalls;
-  double stressWindow = 0.0;                    // s
+  double stressWindow = 0.0;  // s
 };
 
 class OutputFile {
@@ -124,9 +124,9 @@ class OutputFile {
   void appendSeries(const SeriesRow& row);       // collective; buffered, flushed by flush() and on close
   void flush();                                  // collective
   const std::string& path() const;
-  int snapshotCount() const;                     // snapshots written so far; the next is /snapshots/NNNNNN
-  std::uint64_t seriesRows() const;              // rows appended so far (written or buffered)
-  const std::string& xdmfPath() const;           // the ParaView description beside the file
+  int snapshotCount() const;            // snapshots written so far; the next is /snapshots/NNNNNN
+  std::uint64_t seriesRows() const;     // rows appended so far (written or buffered)
+  const std::string& xdmfPath() const;  // the ParaView description beside the file
 
  private:
   struct Impl;

@@ -8,8 +8,8 @@
 namespace silodem::io {
 
 struct XdmfSnapshot {
-  std::string group;    // the snapshot's group in the HDF5 file, e.g. "/snapshots/000003"
-  double time = 0.0;    // s
+  std::string group;        // the snapshot's group in the HDF5 file, e.g. "/snapshots/000003"
+  double time = 0.0;        // s
   std::uint64_t count = 0;  // particles (rows of its datasets)
 };
 

@@ -18,13 +18,13 @@ namespace silodem::particles {
 
 struct ParticleStore {
   std::vector<ParticleId> id;
-  std::vector<Vec3> position;          // m
-  std::vector<Vec3> velocity;          // m/s
-  std::vector<double> radius;          // m
-  std::vector<double> inverseMass;     // 1/kg
+  std::vector<Vec3> position;       // m
+  std::vector<Vec3> velocity;       // m/s
+  std::vector<double> radius;       // m
+  std::vector<double> inverseMass;  // 1/kg
   std::vector<std::int32_t> material;
-  std::vector<Vec3> force;             // N, sum of contact forces (gravity added by the integrator)
-  std::vector<Vec3> positionAtRebuild; // for the skin criterion of the neighbour list
+  std::vector<Vec3> force;              // N, sum of contact forces (gravity added by the integrator)
+  std::vector<Vec3> positionAtRebuild;  // for the skin criterion of the neighbour list
   // Rotation fields stay empty in scenes whose contact law exerts no torque.
   std::vector<Vec3> angularVelocity;   // rad/s
   std::vector<double> inverseInertia;  // 1/(kg m²)
@@ -88,27 +88,25 @@ struct Field {
   const char* name;  // its dataset in checkpoints and snapshots
   std::vector<T> ParticleStore::*column;
   Travel travel = Travel::Never;
-  bool rotational = false;    // only in stores that rotate
-  bool checkpointed = true;   // false: derived from the others when restored (deriveMass)
-  bool inSnapshots = false;   // written as zeros where the store does not have it
+  bool rotational = false;   // only in stores that rotate
+  bool checkpointed = true;  // false: derived from the others when restored (deriveMass)
+  bool inSnapshots = false;  // written as zeros where the store does not have it
 };
 
+// clang-format off
 inline const auto particleFields = std::make_tuple(
-    Field<ParticleId>{.name = "id", .column = &ParticleStore::id, .travel = Travel::WithParticle, .inSnapshots = true},
-    Field<Vec3>{.name = "position", .column = &ParticleStore::position, .travel = Travel::EveryStep, .inSnapshots = true},
-    Field<Vec3>{.name = "velocity", .column = &ParticleStore::velocity, .travel = Travel::EveryStep, .inSnapshots = true},
-    Field<double>{.name = "radius", .column = &ParticleStore::radius, .travel = Travel::WithParticle, .inSnapshots = true},
-    Field<double>{.name = "inverse_mass", .column = &ParticleStore::inverseMass, .travel = Travel::WithParticle,
-                  .checkpointed = false},
-    Field<std::int32_t>{.name = "material", .column = &ParticleStore::material, .travel = Travel::WithParticle,
-                        .inSnapshots = true},
-    Field<Vec3>{.name = "force", .column = &ParticleStore::force},
-    Field<Vec3>{.name = "position_at_rebuild", .column = &ParticleStore::positionAtRebuild},
-    Field<Vec3>{.name = "angular_velocity", .column = &ParticleStore::angularVelocity, .travel = Travel::EveryStep,
-                .rotational = true, .inSnapshots = true},
-    Field<double>{.name = "inverse_inertia", .column = &ParticleStore::inverseInertia, .travel = Travel::WithParticle,
-                  .rotational = true, .checkpointed = false},
-    Field<Vec3>{.name = "torque", .column = &ParticleStore::torque, .rotational = true});
+  Field<ParticleId>  {.name = "id",                  .column = &ParticleStore::id,                .travel = Travel::WithParticle,                       .inSnapshots = true},
+  Field<Vec3>        {.name = "position",            .column = &ParticleStore::position,          .travel = Travel::EveryStep,                          .inSnapshots = true},
+  Field<Vec3>        {.name = "velocity",            .column = &ParticleStore::velocity,          .travel = Travel::EveryStep,                          .inSnapshots = true},
+  Field<double>      {.name = "radius",              .column = &ParticleStore::radius,            .travel = Travel::WithParticle,                       .inSnapshots = true},
+  Field<double>      {.name = "inverse_mass",        .column = &ParticleStore::inverseMass,       .travel = Travel::WithParticle, .checkpointed = false},
+  Field<std::int32_t>{.name = "material",            .column = &ParticleStore::material,          .travel = Travel::WithParticle,                       .inSnapshots = true},
+  Field<Vec3>        {.name = "force",               .column = &ParticleStore::force},
+  Field<Vec3>        {.name = "position_at_rebuild", .column = &ParticleStore::positionAtRebuild},
+  Field<Vec3>        {.name = "angular_velocity",    .column = &ParticleStore::angularVelocity,   .travel = Travel::EveryStep,    .rotational = true,   .inSnapshots = true},
+  Field<double>      {.name = "inverse_inertia",     .column = &ParticleStore::inverseInertia,    .travel = Travel::WithParticle, .rotational = true,   .checkpointed = false},
+  Field<Vec3>        {.name = "torque",              .column = &ParticleStore::torque,                                            .rotational = true});
+// clang-format on
 
 namespace detail {
 // A field's value as bytes (Eigen vectors by their coefficients) and a zero of its type.
@@ -140,14 +138,16 @@ static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 travels as its three coe
 
 template <class Visit>
 void ParticleStore::forEachField(Visit&& visit) {
-  std::apply([&](const auto&... field) { ((!field.rotational || rotates ? visit(field, this->*field.column) : void()), ...); },
-             particleFields);
+  std::apply(
+      [&](const auto&... field) { ((!field.rotational || rotates ? visit(field, this->*field.column) : void()), ...); },
+      particleFields);
 }
 
 template <class Visit>
 void ParticleStore::forEachField(Visit&& visit) const {
-  std::apply([&](const auto&... field) { ((!field.rotational || rotates ? visit(field, this->*field.column) : void()), ...); },
-             particleFields);
+  std::apply(
+      [&](const auto&... field) { ((!field.rotational || rotates ? visit(field, this->*field.column) : void()), ...); },
+      particleFields);
 }
 
 inline void ParticleStore::resize(std::size_t n) {

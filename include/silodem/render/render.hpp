@@ -21,34 +21,34 @@ namespace silodem::render {
 // What this rank draws. Particles, lines and cells: each once over all ranks (a duplicate is harmless,
 // only slower). Walls and domains: the same on every rank, drawn by root.
 struct FrameData {
-  std::vector<Vec3> position;     // particle centres, m
-  std::vector<double> radius;     // m
+  std::vector<Vec3> position;  // particle centres, m
+  std::vector<double> radius;  // m
   // The value of ViewOptions::color per particle (for Material and Rank the category index); empty for Grey.
   std::vector<double> field;
-  std::string fieldLabel;                // for the legend, "speed [m/s]"
-  std::vector<std::string> categories;   // names of a categorical field's values (materials, ranks)
+  std::string fieldLabel;               // for the legend, "speed [m/s]"
+  std::vector<std::string> categories;  // names of a categorical field's values (materials, ranks)
 
   struct Line {
     Vec3 from = Vec3::Zero(), to = Vec3::Zero();
     double fromRadius = 0.0, toRadius = 0.0;  // of the particles at the ends (0 at a wall contact point)
     double force = 0.0;                       // N, normal force magnitude
   };
-  std::vector<Line> pairLines;   // particle–particle, centre to centre, from the lower id
-  std::vector<Line> wallLines;   // particle–wall, centre to the contact point
+  std::vector<Line> pairLines;  // particle–particle, centre to centre, from the lower id
+  std::vector<Line> wallLines;  // particle–wall, centre to the contact point
 
   struct WallShape {
     std::array<Vec3, 4> vertices{};
-    int vertexCount = 4;          // 3 or 4; the active side is where the right-hand-rule normal points
+    int vertexCount = 4;  // 3 or 4; the active side is where the right-hand-rule normal points
     bool active = true;
   };
   std::vector<WallShape> walls;
 
-  std::vector<Box> cells;         // link cells to outline
+  std::vector<Box> cells;  // link cells to outline
   struct Domain {
     Box box;
     int rank = 0;
   };
-  std::vector<Domain> domains;    // blocks of cells and their owning rank
+  std::vector<Domain> domains;  // blocks of cells and their owning rank
 };
 
 struct Image {

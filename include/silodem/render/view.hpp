@@ -22,24 +22,24 @@ struct Box {
 struct ViewOptions {
   Preset preset = Preset::Iso;
   Projection projection = Projection::Perspective;
-  std::optional<Vec3> position;   // default: from the preset's direction, far enough to fit the view
-  std::optional<Vec3> target;     // default: the centre of what is shown
-  std::optional<Vec3> up;         // default: +z (+y for top)
-  double fov = 30.0;              // degrees across the image height, perspective
-  double zoom = 1.0;              // magnification over the fitted view
+  std::optional<Vec3> position;      // default: from the preset's direction, far enough to fit the view
+  std::optional<Vec3> target;        // default: the centre of what is shown
+  std::optional<Vec3> up;            // default: +z (+y for top)
+  double fov = 30.0;                 // degrees across the image height, perspective
+  double zoom = 1.0;                 // magnification over the fitted view
   std::optional<double> viewHeight;  // m across the image height, parallel; replaces the fit and zoom
   int width = 1280, height = 720;    // px
   ColorField color = ColorField::Speed;
   std::optional<std::array<double, 2>> range;  // of the colour map; default the field's min and max
   bool particles = true;
-  bool forces = false;            // normal contact forces as lines
-  double forceWidth = 8.0;        // px, of the line at forceMax
-  std::optional<double> forceMax; // N; default the largest force shown
+  bool forces = false;             // normal contact forces as lines
+  double forceWidth = 8.0;         // px, of the line at forceMax
+  std::optional<double> forceMax;  // N; default the largest force shown
   WallStyle walls = WallStyle::Combined;
   InactiveWalls inactiveWalls = InactiveWalls::Hidden;
   CellStyle cells = CellStyle::None;
-  bool domains = false;           // rank domains: each rank's blocks of cells in its colour
-  std::optional<Box> clip;        // only what lies inside
+  bool domains = false;     // rank domains: each rank's blocks of cells in its colour
+  std::optional<Box> clip;  // only what lies inside
   bool legend = true;
 };
 

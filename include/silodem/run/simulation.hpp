@@ -97,7 +97,7 @@ class Simulation {
   std::size_t currentStage_ = 0;
   std::int64_t stageTarget_ = -1;
   double previousCheckEnergy_ = 0.0;
-  std::string checkpointPath_;  // empty: no checkpoints
+  std::string checkpointPath_;                                     // empty: no checkpoints
   std::int64_t checkpointInterval_ = 0, lastCheckpointStep_ = -1;  // steps; 0: at the end and on a signal
 };
 

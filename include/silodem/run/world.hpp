@@ -30,8 +30,8 @@ struct World {
   double dt = 0.0;
   Vec3 gravity = Vec3::Zero();
   Vec3 domainMin = Vec3::Zero(), domainMax = Vec3::Zero();
-  double skin = 0.0;          // m
-  double largestRadius = 0.0; // m, sets the cell edge
+  double skin = 0.0;                 // m
+  double largestRadius = 0.0;        // m, sets the cell edge
   double rebalanceThreshold = 1.10;  // repartition when max/mean work per rank exceeds this
 
   const parallel::Context* context = nullptr;
@@ -50,18 +50,18 @@ struct World {
   // any order); wallForces() gives their values.
   std::vector<std::array<ExactSum, 3>> wallForceSums;
   contact::WallStressSums wallStress;  // only when the scene asks for wall stress
-  std::int64_t contactCount = 0;   // pair + wall contacts at the last force evaluation (this rank's)
+  std::int64_t contactCount = 0;       // pair + wall contacts at the last force evaluation (this rank's)
   std::int64_t pairContactCount = 0;
   std::int64_t step = 0;
-  std::int64_t removedCount = 0;   // this rank's
-  ExactSum removedMass;            // kg, this rank's
+  std::int64_t removedCount = 0;  // this rank's
+  ExactSum removedMass;           // kg, this rank's
   std::int64_t rebuildCount = 0;
   std::int64_t rebalanceCount = 0;
-  double imbalance = 1.0;          // max/mean work per rank after the last rebuild (and rebalancing)
-  double peakImbalance = 1.0;      // the largest imbalance measured before any rebalancing
-  std::int64_t migratedCount = 0;  // particles that left this rank for another
-  bool needsRebuild = true;        // particles or walls changed: lists are stale
-  bool forcesStale = true;         // forces do not match the current state
+  double imbalance = 1.0;              // max/mean work per rank after the last rebuild (and rebalancing)
+  double peakImbalance = 1.0;          // the largest imbalance measured before any rebalancing
+  std::int64_t migratedCount = 0;      // particles that left this rank for another
+  bool needsRebuild = true;            // particles or walls changed: lists are stale
+  bool forcesStale = true;             // forces do not match the current state
   std::optional<std::string> trouble;  // numerical trouble seen on this rank, not yet reported
   PhaseTimes times;
 
@@ -110,7 +110,7 @@ struct World {
     return removed;
   }
   std::vector<Vec3> wallForces() const;  // the values of wallForceSums, N
-  ExactSum kineticEnergySum() const;  // translational + rotational, this rank's particles
+  ExactSum kineticEnergySum() const;     // translational + rotational, this rank's particles
   double kineticEnergy() const { return kineticEnergySum().value(); }
   // Collective: over all ranks.
   double globalKineticEnergy() const;

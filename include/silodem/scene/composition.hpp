@@ -21,9 +21,7 @@ struct Composition {
 Composition compositionOf(const std::vector<Contact>& contacts);
 
 // Whether contacts with these two normal laws can share a scene's composition.
-inline bool shareComposition(NormalLaw a, NormalLaw b) {
-  return (a == NormalLaw::Linear) == (b == NormalLaw::Linear);
-}
+inline bool shareComposition(NormalLaw a, NormalLaw b) { return (a == NormalLaw::Linear) == (b == NormalLaw::Linear); }
 
 const char* normalLawName(NormalLaw law);  // as the scene file spells it
 

@@ -19,42 +19,42 @@ struct Box {
 };
 
 struct Simulation {
-  double dt = 0.0;                  // s
-  Vec3 gravity = Vec3::Zero();      // m/s²
-  Box domain;                       // m; particles leaving it are removed
+  double dt = 0.0;              // s
+  Vec3 gravity = Vec3::Zero();  // m/s²
+  Box domain;                   // m; particles leaving it are removed
   std::uint64_t seed = 1;
-  double skin = -1.0;               // m, extra neighbour-list distance; < 0: 0.1 × largest diameter
-  double rebalanceThreshold = 1.10; // repartition the domains when max/mean work per rank exceeds this
+  double skin = -1.0;                // m, extra neighbour-list distance; < 0: 0.1 × largest diameter
+  double rebalanceThreshold = 1.10;  // repartition the domains when max/mean work per rank exceeds this
   SourceLocation where;
 };
 
 // Wall pressure and shear binned by height, averaged over a window of series intervals.
 struct WallStress {
-  int bins = 0;                     // 0: not sampled
-  double zMin = 0.0, zMax = 0.0;    // m, the binned height range
-  double window = 0.0;              // s, a whole number of series intervals
-  std::vector<int> profileWalls;    // summed into the silo profile
+  int bins = 0;                   // 0: not sampled
+  double zMin = 0.0, zMax = 0.0;  // m, the binned height range
+  double window = 0.0;            // s, a whole number of series intervals
+  std::vector<int> profileWalls;  // summed into the silo profile
   SourceLocation where;
 };
 
 struct Output {
-  std::string file;                 // empty: no output file
-  double snapshotEvery = 0.0;       // s of simulated time; 0: only at start and end
-  double seriesEvery = 0.0;         // s of simulated time; 0: only at start and end
+  std::string file;            // empty: no output file
+  double snapshotEvery = 0.0;  // s of simulated time; 0: only at start and end
+  double seriesEvery = 0.0;    // s of simulated time; 0: only at start and end
   WallStress wallStress;
-  double checkpointEvery = 0.0;     // s of simulated time; 0: only at the end and on a signal
-  std::string checkpointFile;       // empty: file with ".h5" replaced by ".checkpoint.h5"
-  bool contacts = false;            // snapshots store the contacts and each particle's contact count
-  double renderEvery = 0.0;         // s of simulated time; 0: no pictures during the run
-  std::string renderFile;           // numbered PNGs: renderFile + "_NNNNNN.png"
-  render::ViewOptions renderView;   // [output.render]
+  double checkpointEvery = 0.0;    // s of simulated time; 0: only at the end and on a signal
+  std::string checkpointFile;      // empty: file with ".h5" replaced by ".checkpoint.h5"
+  bool contacts = false;           // snapshots store the contacts and each particle's contact count
+  double renderEvery = 0.0;        // s of simulated time; 0: no pictures during the run
+  std::string renderFile;          // numbered PNGs: renderFile + "_NNNNNN.png"
+  render::ViewOptions renderView;  // [output.render]
   SourceLocation where;
 };
 
 struct Material {
   std::string name;
-  double density = 0.0;             // kg/m³
-  double youngsModulus = 0.0;       // Pa
+  double density = 0.0;        // kg/m³
+  double youngsModulus = 0.0;  // Pa
   double poissonRatio = 0.0;
   SourceLocation where;
 };
@@ -72,8 +72,8 @@ enum class TangentialLaw { None, Cundall };
 struct Contact {
   int materialA = 0, materialB = 0;  // indices into Scene::materials
   NormalLaw normal = NormalLaw::Hkk;
-  double normalDamping = 0.0;        // hkk: γn [kg m^-1/2 s^-1]; linear: γn [kg/s]
-  double normalStiffness = 0.0;      // linear only [N/m]
+  double normalDamping = 0.0;    // hkk: γn [kg m^-1/2 s^-1]; linear: γn [kg/s]
+  double normalStiffness = 0.0;  // linear only [N/m]
   TangentialLaw tangential = TangentialLaw::None;
   double tangentialStiffness = 0.0;  // kt [N/m]
   double tangentialDamping = 0.0;    // γt [kg/s]
@@ -85,7 +85,7 @@ struct Contact {
 struct Wall {
   std::string name;
   int material = 0;
-  std::vector<Vec3> vertices;        // 3 or 4, planar, convex; active side by the right-hand rule
+  std::vector<Vec3> vertices;  // 3 or 4, planar, convex; active side by the right-hand rule
   bool active = true;
   SourceLocation where;
 };
@@ -93,7 +93,7 @@ struct Wall {
 // Walls named together (a generated silo's "bin", an STL mesh): stages and outputs may name the group.
 struct WallGroup {
   std::string name;
-  std::vector<int> walls;            // indices into Scene::walls
+  std::vector<int> walls;  // indices into Scene::walls
   SourceLocation where;
 };
 
@@ -103,7 +103,7 @@ struct ParticleInit {
   Vec3 angularVelocity = Vec3::Zero();
   double radius = 0.0;
   int material = 0;
-  SourceLocation where;              // the particle's table in the scene file
+  SourceLocation where;  // the particle's table in the scene file
 };
 
 // Sites at min + (i + ½) spacing inside the box.
@@ -113,9 +113,9 @@ struct LatticeFill {
   double radius = 0.0;
   int material = 0;
   Vec3 velocity = Vec3::Zero();
-  double velocitySpread = 0.0;       // m/s, uniform in ±spread per component
-  double jitter = 0.0;               // m, uniform offset in ±jitter per component
-  SourceLocation where;              // the create table in the scene file
+  double velocitySpread = 0.0;  // m/s, uniform in ±spread per component
+  double jitter = 0.0;          // m, uniform offset in ±jitter per component
+  SourceLocation where;         // the create table in the scene file
 };
 
 // Non-overlapping random positions (centres inside the box), radius uniform in [radiusMin, radiusMax].
@@ -125,7 +125,7 @@ struct RandomFill {
   double radiusMin = 0.0, radiusMax = 0.0;
   int material = 0;
   Vec3 velocity = Vec3::Zero();
-  SourceLocation where;              // the create table in the scene file
+  SourceLocation where;  // the create table in the scene file
 };
 
 // Radii drawn per particle: fixed, uniform in [min, max], normal (mean, std) clipped to [min, max], or
@@ -141,15 +141,15 @@ struct RadiusDistribution {
 // Pours particles into a region while later run stages advance time.
 struct SourceAction {
   std::string name;
-  Box region;                       // whole spheres inside it
-  double rate = 0.0;                // particles/s, or kg/s when rateIsMass
+  Box region;         // whole spheres inside it
+  double rate = 0.0;  // particles/s, or kg/s when rateIsMass
   bool rateIsMass = false;
-  std::int64_t count = 0;           // stop after this many; 0: no count limit
-  double mass = 0.0;                // kg, stop after this much; 0: no mass limit
+  std::int64_t count = 0;  // stop after this many; 0: no count limit
+  double mass = 0.0;       // kg, stop after this much; 0: no mass limit
   RadiusDistribution radius;
   int material = 0;
   Vec3 velocity = Vec3::Zero();
-  double interval = 0.0;            // s between insertions; 0: the time to fall one largest diameter
+  double interval = 0.0;  // s between insertions; 0: the time to fall one largest diameter
   SourceLocation where;
 };
 
@@ -160,16 +160,16 @@ struct RemoveAction {
   Box region;
 };
 struct SwitchWallsAction {
-  std::vector<int> walls;            // indices into Scene::walls
+  std::vector<int> walls;  // indices into Scene::walls
   bool activate = true;
 };
 struct RunAction {
-  double duration = 0.0;             // s; with settledEnergy, the time limit
-  double settledEnergy = 0.0;        // J per particle: end early once below it (0: run the full duration)
+  double duration = 0.0;       // s; with settledEnergy, the time limit
+  double settledEnergy = 0.0;  // J per particle: end early once below it (0: run the full duration)
 };
 
 struct RenderAction {
-  std::string file;                  // the PNG to write
+  std::string file;  // the PNG to write
   render::ViewOptions view;
 };
 
@@ -180,7 +180,7 @@ struct Stage {
 
 struct Scene {
   std::string path;
-  std::string text;                  // the file as parsed (a checkpoint keeps it, to recognise the scene)
+  std::string text;  // the file as parsed (a checkpoint keeps it, to recognise the scene)
   Simulation simulation;
   Output output;
   std::vector<Material> materials;

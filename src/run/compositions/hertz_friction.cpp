@@ -2,5 +2,6 @@
 #include "../step_loop.hpp"
 
 namespace silodem::run {
-template std::unique_ptr<Stepper> makeStepLoop<contact::Law<contact::HertzNormal, contact::CundallTangential>>(const parallel::Context&);
+template std::unique_ptr<Stepper> makeStepLoop<contact::Law<contact::HertzNormal, contact::CundallTangential>>(
+    const parallel::Context&);
 }  // namespace silodem::run

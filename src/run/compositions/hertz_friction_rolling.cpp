@@ -2,5 +2,7 @@
 #include "../step_loop.hpp"
 
 namespace silodem::run {
-template std::unique_ptr<Stepper> makeStepLoop<contact::Law<contact::HertzNormal, contact::CundallTangential, contact::SpinFrictionRolling>>(const parallel::Context&);
+template std::unique_ptr<Stepper>
+makeStepLoop<contact::Law<contact::HertzNormal, contact::CundallTangential, contact::SpinFrictionRolling>>(
+    const parallel::Context&);
 }  // namespace silodem::run
