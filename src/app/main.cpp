@@ -76,9 +76,17 @@ int check(const silodem::scene::Scene& scene) {
   std::printf("Rayleigh step    %.4g s   dt = %.3f of it\n", estimate.rayleighStep, dt / estimate.rayleighStep);
   std::printf("stability limit  %.4g s   dt = %.3f of it (%s)\n", estimate.stabilityLimit, dt / estimate.stabilityLimit,
               estimate.limitingContact.c_str());
-  // The parser refuses a dt above the limit, so a scene that gets here is inside the stable range.
-  std::printf("stable range     dt <= %.4g s: dt = %.4g s is inside it, a margin of %.2f\n", estimate.stabilityLimit,
-              dt, estimate.stabilityLimit / dt);
+  std::printf("dense packing    %.4g s   dt = %.3f of it (%s)\n", estimate.denseLimit, dt / estimate.denseLimit,
+              estimate.denseLimitingContact.c_str());
+  // The parser refuses a dt above the one-contact limit, so a scene that gets here is inside it.
+  if (dt > estimate.denseLimit)
+    std::printf("stable range     dt <= %.4g s for one contact, dt <= %.4g s in a dense bed: dt = %.4g s is above "
+                "the dense-bed bound (warned)\n",
+                estimate.stabilityLimit, estimate.denseLimit, dt);
+  else
+    std::printf("stable range     dt <= %.4g s for one contact, dt <= %.4g s in a dense bed: dt = %.4g s is inside "
+                "both, a margin of %.2f\n",
+                estimate.stabilityLimit, estimate.denseLimit, dt, estimate.denseLimit / dt);
   if (std::isfinite(estimate.contactTime))
     std::printf(
         "restitution      expected error about %.2g %% at dt = t_c/%.3g (hkk impact study: %.3g (dt/t_c)^%.2f)\n",

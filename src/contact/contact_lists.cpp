@@ -237,14 +237,23 @@ void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& 
 SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pairs, const WallList& walls,
                          bool ownedOnly) {
   SavedSprings saved;
-  for (std::size_t p = 0; p < pairs.spring.size(); ++p)
-    if (!pairs.spring[p].isZero(0.0) && (!ownedOnly || pairs.a[p] < s.owned))
-      saved.pairs.push_back({s.id[pairs.a[p]], s.id[pairs.b[p]], pairs.spring[p]});
+  const bool rolling = !pairs.rollingSpring.empty() || !walls.rollingSpring.empty();
+  auto rollingOf = [](const std::vector<Vec3>& springs, std::size_t k) {
+    return k < springs.size() ? springs[k] : Vec3(Vec3::Zero());
+  };
+  for (std::size_t p = 0; p < pairs.spring.size(); ++p) {
+    const Vec3 roll = rolling ? rollingOf(pairs.rollingSpring, p) : Vec3(Vec3::Zero());
+    if ((!pairs.spring[p].isZero(0.0) || !roll.isZero(0.0)) && (!ownedOnly || pairs.a[p] < s.owned))
+      saved.pairs.push_back({s.id[pairs.a[p]], s.id[pairs.b[p]], pairs.spring[p], roll});
+  }
   const std::size_t particles = ownedOnly ? std::min(s.owned + 1, walls.start.size()) : walls.start.size();
   for (std::size_t i = 0; i + 1 < particles; ++i)
-    for (std::uint32_t k = walls.start[i]; k < walls.start[i + 1]; ++k)
-      if (k < walls.spring.size() && !walls.spring[k].isZero(0.0))
-        saved.walls.push_back({s.id[i], walls.wall[k], walls.spring[k]});
+    for (std::uint32_t k = walls.start[i]; k < walls.start[i + 1]; ++k) {
+      if (k >= walls.spring.size()) continue;
+      const Vec3 roll = rolling ? rollingOf(walls.rollingSpring, k) : Vec3(Vec3::Zero());
+      if (!walls.spring[k].isZero(0.0) || !roll.isZero(0.0))
+        saved.walls.push_back({s.id[i], walls.wall[k], walls.spring[k], roll});
+    }
   sortSprings(saved);
   return saved;
 }
@@ -256,9 +265,14 @@ void sortSprings(SavedSprings& saved) {
   std::sort(saved.walls.begin(), saved.walls.end(), [&](auto& l, auto& r) { return wallKey(l) < wallKey(r); });
 }
 
-void restoreSprings(const particles::ParticleStore& s, const SavedSprings& saved, PairList& pairs, WallList& walls) {
+void restoreSprings(const particles::ParticleStore& s, const SavedSprings& saved, PairList& pairs, WallList& walls,
+                    bool rolling) {
   pairs.spring.assign(pairs.size(), Vec3::Zero());
   walls.spring.assign(walls.wall.size(), Vec3::Zero());
+  if (rolling) {
+    pairs.rollingSpring.assign(pairs.size(), Vec3::Zero());
+    walls.rollingSpring.assign(walls.wall.size(), Vec3::Zero());
+  }
   if (!saved.pairs.empty())
     for (std::size_t p = 0; p < pairs.size(); ++p) {
       const ParticleId ia = s.id[pairs.a[p]], ib = s.id[pairs.b[p]];
@@ -266,7 +280,10 @@ void restoreSprings(const particles::ParticleStore& s, const SavedSprings& saved
                                  [](const SavedSprings::PairSpring& x, const std::pair<ParticleId, ParticleId>& key) {
                                    return std::tie(x.a, x.b) < std::tie(key.first, key.second);
                                  });
-      if (it != saved.pairs.end() && it->a == ia && it->b == ib) pairs.spring[p] = it->spring;
+      if (it != saved.pairs.end() && it->a == ia && it->b == ib) {
+        pairs.spring[p] = it->spring;
+        if (rolling) pairs.rollingSpring[p] = it->rolling;
+      }
     }
   if (!saved.walls.empty())
     for (std::size_t i = 0; i + 1 < walls.start.size(); ++i)
@@ -277,8 +294,10 @@ void restoreSprings(const particles::ParticleStore& s, const SavedSprings& saved
                              [](const SavedSprings::WallSpring& x, const std::pair<ParticleId, std::uint32_t>& k2) {
                                return std::tie(x.particle, x.wall) < std::tie(k2.first, k2.second);
                              });
-        if (it != saved.walls.end() && it->particle == key.first && it->wall == key.second)
+        if (it != saved.walls.end() && it->particle == key.first && it->wall == key.second) {
           walls.spring[k] = it->spring;
+          if (rolling) walls.rollingSpring[k] = it->rolling;
+        }
       }
 }
 

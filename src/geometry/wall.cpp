@@ -18,6 +18,10 @@ Wall::Wall(std::vector<Vec3> vertices, std::int32_t material, bool active)
     const Vec3 edge = vertices_[(k + 1) % count] - vertices_[k];
     edgeInward_.push_back(normal_.cross(edge).normalized());
   }
+  centroid_ = Vec3::Zero();
+  for (const auto& v : vertices_) centroid_ += v / static_cast<double>(count);
+  for (const auto& a : vertices_)
+    for (const auto& b : vertices_) size_ = std::max(size_, (a - b).norm());
 }
 
 Vec3 Wall::boundsMin() const {

@@ -12,10 +12,13 @@ std::unique_ptr<Stepper> makeStepLoop(const parallel::Context& context);
 
 std::unique_ptr<Stepper> makeStepper(const scene::Composition& composition, const parallel::Context& context) {
   using namespace contact;
-  // Each normal law without friction, with friction, and with friction and rolling resistance.
+  // Each normal law without friction, with friction, and with friction and rolling resistance on each
+  // particle's spin or between the bodies.
   auto pick = [&]<class Normal>() -> std::unique_ptr<Stepper> {
     if (!composition.friction) return makeStepLoop<Law<Normal, NoTangential>>(context);
     if (!composition.rolling) return makeStepLoop<Law<Normal, CundallTangential>>(context);
+    if (composition.rollingModel == scene::RollingModel::Epsd)
+      return makeStepLoop<Law<Normal, CundallTangential, EpsdRolling>>(context);
     return makeStepLoop<Law<Normal, CundallTangential, SpinFrictionRolling>>(context);
   };
   switch (composition.normal) {

@@ -25,6 +25,7 @@ void ProgressReport::line(bool final, const World& world) {
   lastProgress_ = now;
   const std::int64_t particles = world.globalParticleCount();
   const std::int64_t contacts = context_.sum(world.contactCount);
+  const std::int64_t removed = context_.sum(world.removedCount);
   const double energy = world.globalKineticEnergy();
   if (!context_.isRoot()) return;
   const double elapsed = std::chrono::duration<double>(now - started_).count();
@@ -32,8 +33,8 @@ void ProgressReport::line(bool final, const World& world) {
   const double left = rate > 0 ? (plannedSteps_ - doneSteps_) / rate : 0.0;
   char line[320];
   int length = std::snprintf(
-      line, sizeof line, "step %lld  t = %.6g s  particles %lld  contacts %lld  KE %.4g J  %.0f steps/s  left %.0f s",
-      static_cast<long long>(world.step), world.time(), static_cast<long long>(particles),
+      line, sizeof line, "step %lld  t = %.6g s  particles %lld  removed %lld  contacts %lld  KE %.4g J  %.0f steps/s  left %.0f s",
+      static_cast<long long>(world.step), world.time(), static_cast<long long>(particles), static_cast<long long>(removed),
       static_cast<long long>(contacts), energy, rate, left);
   if (context_.size() > 1 && length > 0 && length < static_cast<int>(sizeof line))
     std::snprintf(line + length, sizeof line - length, "  imbalance %.3f", world.imbalance);

@@ -79,13 +79,19 @@ void World::rebuild(Rebuild mode) {
   springsForRebuild_.reset();
   store.dropGhosts();
 
-  // Leaving the domain ends a particle's life.
+  // Leaving the domain ends a particle's life; one that leaves faster than the scene can make it was
+  // thrown out by an instability, which stops the run.
   std::vector<std::uint32_t> inside;
   inside.reserve(store.owned);
   for (std::uint32_t i = 0; i < store.owned; ++i) {
     const Vec3& x = store.position[i];
-    if (restoring || ((x.array() >= domainMin.array()).all() && (x.array() <= domainMax.array()).all()))
+    if (restoring || ((x.array() >= domainMin.array()).all() && (x.array() <= domainMax.array()).all())) {
       inside.push_back(i);
+      continue;
+    }
+    const int face = exitFace(x);
+    ++leftThroughFace[face];
+    if (!(store.velocity[i].norm() <= ejectionSpeed) && !trouble) trouble = describeEjected(i, face);
   }
   if (inside.size() != store.owned) {
     noteRemoved(inside);
@@ -106,7 +112,7 @@ void World::rebuild(Rebuild mode) {
 
   contact::buildPairList(store, grid, skin, pairs);
   contact::buildWallList(store, grid, walls, skin, wallContacts);
-  if (hasHistory) contact::restoreSprings(store, saved, pairs, wallContacts);
+  if (hasHistory) contact::restoreSprings(store, saved, pairs, wallContacts, hasRollingHistory);
   ++rebuildCount;
   needsRebuild = false;
   const double communication = std::chrono::duration<double>(communicationEnd - communicationBegin).count();

@@ -1,5 +1,6 @@
 #include "silodem/run/simulation.hpp"
 
+#include <array>
 #include <cstdio>
 #include <filesystem>
 
@@ -52,6 +53,20 @@ void Simulation::advanceSteps(std::int64_t steps) { stepper_->advance(world_, st
 
 void Simulation::rebuildLists() { stepper_->rebuild(world_); }
 
+// Particles that left through a face of the domain no outlet or fall leads to: said once, at the end.
+void Simulation::warnOfUnexpectedExits() const {
+  std::array<std::int64_t, 6> left = world_.leftThroughFace;
+  context_.sumInPlace(left);
+  if (!context_.isRoot()) return;
+  for (int face = 0; face < 6; ++face)
+    if (left[face] > 0 && !world_.expectedExit[face])
+      std::fprintf(stderr,
+                   "silodem: warning: %lld particle(s) left the domain through its %s face, where neither gravity nor "
+                   "an opened wall leads (counted in /series/removed_count): check the walls and the domain, or "
+                   "whether they were thrown out\n",
+                   static_cast<long long>(left[face]), World::faceName(face));
+}
+
 void Simulation::run() {
   progress_->start();
   if (!scene_.output.file.empty())
@@ -60,6 +75,7 @@ void Simulation::run() {
   try {
     for (; currentStage_ < scene_.stages.size(); ++currentStage_) executeStage(currentStage_);
     sampleIfDue(true);
+    warnOfUnexpectedExits();
     if (!checkpointPath_.empty() && lastCheckpointStep_ != world_.step) writeCheckpoint();
   } catch (...) {
     if (!options_.quiet && context_.isRoot() && progress_->onTerminal()) std::printf("\n");

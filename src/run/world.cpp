@@ -1,6 +1,7 @@
 #include "silodem/run/world.hpp"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "silodem/core/error.hpp"
@@ -87,6 +88,38 @@ std::string World::describeFastParticle(std::uint32_t i, double step) const {
   return out.str();
 }
 
+const char* World::faceName(int face) {
+  static const char* const names[] = {"x min", "x max", "y min", "y max", "z min", "z max"};
+  return names[face];
+}
+
+int World::exitFace(const Vec3& x) const {
+  // The face it is farthest beyond, relative to the domain's size along that axis.
+  int face = 0;
+  double farthest = -std::numeric_limits<double>::infinity();
+  for (int axis = 0; axis < 3; ++axis) {
+    const double size = domainMax[axis] - domainMin[axis];
+    const double below = (domainMin[axis] - x[axis]) / size, above = (x[axis] - domainMax[axis]) / size;
+    if (below > farthest) farthest = below, face = 2 * axis;
+    if (above > farthest) farthest = above, face = 2 * axis + 1;
+  }
+  return face;
+}
+
+std::string World::describeEjected(std::uint32_t i, int face) const {
+  std::ostringstream out;
+  out.precision(6);
+  out << "t = " << time() << " s (step " << step << "): particle " << store.id[i] << " left the domain through its "
+      << faceName(face) << " face at " << formatVector(store.position[i]) << " moving at " << store.velocity[i].norm()
+      << " m/s, more than twice the fastest the scene can make a particle (" << 0.5 * ejectionSpeed
+      << " m/s: the free fall across the domain plus the fastest created or poured): a numerical instability threw "
+         "it out. Likely cause: dt = "
+      << dt
+      << " s too large for a dense packing (silodem check prints the stable range, and the parser warns above "
+         "its dense-packing bound); reduce dt or soften the contacts.";
+  return out.str();
+}
+
 std::string World::describeDeepOverlap(const contact::ForceReport& report) const {
   const std::uint32_t i = report.deepestParticle;
   std::ostringstream out;
@@ -96,7 +129,8 @@ std::string World::describeDeepOverlap(const contact::ForceReport& report) const
   if (report.deepestPartnerKind == contact::ForceReport::Partner::Particle)
     out << "particle " << store.id[report.deepestPartner] << " at "
         << formatVector(store.position[report.deepestPartner]) << " by " << report.deepestRatio
-        << " of its radius (more than a radius deep).";
+        << " of its radius (more than a radius deep"
+        << (store.position[i] == store.position[report.deepestPartner] ? "; their centres coincide" : "") << ").";
   else
     out << "wall '" << wallNames[report.deepestPartner] << "' by " << report.deepestRatio * contact::wallPassThrough
         << " of its radius (about to pass through the wall).";

@@ -1,6 +1,7 @@
 // A World in a checkpoint: the step, the walls' switches, what was removed, every particle field that
 // the field table marks as checkpointed (the others are derived), and the springs. Restored on any rank
 // count: each rank keeps the particles in its domain at their last rebuild.
+#include <array>
 #include <type_traits>
 
 #include "saved_state.hpp"
@@ -49,6 +50,9 @@ void World::save(io::CheckpointWriter& out) const {
   ExactSum mass = removedMass;
   context->sumExact({&mass, 1});
   out.global("removed_mass_limbs", std::span<const std::int64_t>(mass.raw()));
+  std::array<std::int64_t, 6> left = leftThroughFace;
+  context->sumInPlace(left);
+  out.global("left_through_face", left);
 
   store.forEachField([&](const auto& field, const auto& column) {
     if (field.checkpointed) writeColumn(out, field.name, column, store.owned);
@@ -56,22 +60,28 @@ void World::save(io::CheckpointWriter& out) const {
 
   // Springs: each once, from the rank that owns its lower-id particle.
   std::vector<std::uint64_t> pairIds, wallIds;
-  std::vector<double> pairSprings, wallSprings;
+  std::vector<double> pairSprings, wallSprings, pairRolling, wallRolling;
   if (hasHistory) {
     const auto springs = contact::saveSprings(store, pairs, wallContacts, true);
     for (const auto& p : springs.pairs) {
       pairIds.insert(pairIds.end(), {p.a, p.b});
       pairSprings.insert(pairSprings.end(), p.spring.data(), p.spring.data() + 3);
+      pairRolling.insert(pairRolling.end(), p.rolling.data(), p.rolling.data() + 3);
     }
     for (const auto& w : springs.walls) {
       wallIds.insert(wallIds.end(), {w.particle, w.wall});
       wallSprings.insert(wallSprings.end(), w.spring.data(), w.spring.data() + 3);
+      wallRolling.insert(wallRolling.end(), w.rolling.data(), w.rolling.data() + 3);
     }
   }
   out.rows("pair_spring_ids", pairIds, 2);
   out.rows("pair_springs", pairSprings, 3);
   out.rows("wall_spring_ids", wallIds, 2);
   out.rows("wall_springs", wallSprings, 3);
+  if (hasRollingHistory) {
+    out.rows("pair_rolling_springs", pairRolling, 3);
+    out.rows("wall_rolling_springs", wallRolling, 3);
+  }
 }
 
 void World::restore(const io::CheckpointReader& in, const std::vector<double>& materialDensity) {
@@ -86,7 +96,11 @@ void World::restore(const io::CheckpointReader& in, const std::vector<double>& m
   // The totals go to root alone: summed over ranks, they come out the same.
   removedCount = 0;
   removedMass = ExactSum{};
+  leftThroughFace = {};
   if (context->isRoot()) {
+    const auto left = in.integers("left_through_face");
+    if (left.size() != leftThroughFace.size()) throw CheckpointMismatch("its removal counts by face differ");
+    std::copy(left.begin(), left.end(), leftThroughFace.begin());
     removedCount = in.integers("removed_count").at(0);
     const auto limbs = in.integers("removed_mass_limbs");
     if (limbs.size() != ExactSum::limbs) throw CheckpointMismatch("its removed mass has another width");
@@ -119,16 +133,19 @@ void World::restore(const io::CheckpointReader& in, const std::vector<double>& m
 
   contact::SavedSprings springs;
   if (hasHistory) {
+    auto vec = [](const std::vector<double>& v, std::size_t k) { return Vec3(v[3 * k], v[3 * k + 1], v[3 * k + 2]); };
     const auto pairIds = in.unsignedIntegers("pair_spring_ids");
     const auto pairSprings = in.doubles("pair_springs");
+    const auto pairRolling = hasRollingHistory ? in.doubles("pair_rolling_springs") : std::vector<double>();
     for (std::size_t k = 0; 2 * k < pairIds.size(); ++k)
-      springs.pairs.push_back({pairIds[2 * k], pairIds[2 * k + 1],
-                               Vec3(pairSprings[3 * k], pairSprings[3 * k + 1], pairSprings[3 * k + 2])});
+      springs.pairs.push_back({pairIds[2 * k], pairIds[2 * k + 1], vec(pairSprings, k),
+                               hasRollingHistory ? vec(pairRolling, k) : Vec3(Vec3::Zero())});
     const auto wallIds = in.unsignedIntegers("wall_spring_ids");
     const auto wallSprings = in.doubles("wall_springs");
+    const auto wallRolling = hasRollingHistory ? in.doubles("wall_rolling_springs") : std::vector<double>();
     for (std::size_t k = 0; 2 * k < wallIds.size(); ++k)
-      springs.walls.push_back({wallIds[2 * k], static_cast<std::uint32_t>(wallIds[2 * k + 1]),
-                               Vec3(wallSprings[3 * k], wallSprings[3 * k + 1], wallSprings[3 * k + 2])});
+      springs.walls.push_back({wallIds[2 * k], static_cast<std::uint32_t>(wallIds[2 * k + 1]), vec(wallSprings, k),
+                               hasRollingHistory ? vec(wallRolling, k) : Vec3(Vec3::Zero())});
     contact::sortSprings(springs);
   }
   keepSprings(std::move(springs));

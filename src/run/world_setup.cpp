@@ -1,6 +1,7 @@
 // A World from a scene: the step, gravity and domain, the contact parameters by material pair, the
 // walls, the skin and the link cells.
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "silodem/run/world.hpp"
@@ -29,6 +30,7 @@ contact::ParamTable paramTable(const scene::Scene& s) {
         p.tangentialDamping = c->tangentialDamping;
         p.friction = c->friction;
         p.rollingFriction = c->rollingFriction;
+        p.rollingDamping = c->rollingDamping;
       }
     }
   return table;
@@ -45,6 +47,7 @@ void World::setUp(const scene::Scene& scene, const scene::Composition& compositi
   domainMax = sim.domain.max;
   store.rotates = composition.friction;
   hasHistory = composition.friction;
+  hasRollingHistory = composition.rolling && composition.rollingModel == scene::RollingModel::Epsd;
   params = paramTable(scene);
   for (const auto& wall : scene.walls) {
     walls.emplace_back(wall.vertices, wall.material, wall.active);
@@ -54,15 +57,41 @@ void World::setUp(const scene::Scene& scene, const scene::Composition& compositi
   // The skin is set once from the radii the scene creates, so the cell grid keeps its shape: a tenth of
   // the largest diameter, but at most the smallest diameter, so that wide size ratios do not give the
   // small spheres huge candidate lists.
-  double largest = 0.0, smallest = std::numeric_limits<double>::infinity();
+  double largest = 0.0, smallest = std::numeric_limits<double>::infinity(), fastest = 0.0;
   scene::forEachParticleKind(scene, [&](const scene::ParticleKind& kind) {
     smallest = std::min(smallest, kind.radiusMin);
     largest = std::max(largest, kind.radiusMax);
+    fastest = std::max(fastest, kind.speed);
   });
+  setUpExits(scene, fastest);
   skin = sim.skin >= 0.0 ? sim.skin : std::min(0.2 * largest, 2.0 * smallest);
   noteRadius(largest);
   rebalanceThreshold = sim.rebalanceThreshold;
   setUpGrid();
+}
+
+// Which faces of the domain particles may leave through without a word: the one gravity points to
+// (discharge, an open bottom) and those an opening wall faces (an outlet or gate: a wall inactive at
+// the start or switched off by a stage). And the speed no particle can reach but by an instability:
+// twice the free fall across the domain plus the fastest a stage or source makes (at least 1 cm/s).
+void World::setUpExits(const scene::Scene& scene, double fastest) {
+  auto faceAlong = [](const Vec3& direction) {
+    int axis = 0;
+    direction.cwiseAbs().maxCoeff(&axis);
+    return 2 * axis + (direction[axis] > 0 ? 1 : 0);
+  };
+  const double g = gravity.norm();
+  if (g > 0) expectedExit[faceAlong(gravity)] = true;
+  std::vector<bool> opens(walls.size(), false);
+  for (std::size_t w = 0; w < walls.size(); ++w) opens[w] = !walls[w].active();
+  for (const auto& stage : scene.stages)
+    if (const auto* change = std::get_if<scene::SwitchWallsAction>(&stage.action))
+      if (!change->activate)
+        for (int w : change->walls) opens[static_cast<std::size_t>(w)] = true;
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    if (opens[w]) expectedExit[faceAlong(-walls[w].normal())] = true;
+  const double height = g > 0 ? std::abs(gravity.dot(domainMax - domainMin)) / g : 0.0;
+  ejectionSpeed = 2.0 * (std::sqrt(2.0 * g * height) + std::max(fastest, 0.01));
 }
 
 }  // namespace silodem::run

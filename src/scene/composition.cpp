@@ -11,7 +11,10 @@ Composition compositionOf(const std::vector<Contact>& contacts) {
     allHertz &= contact.normal == NormalLaw::Hertz;
     if (contact.tangential == TangentialLaw::Cundall) {
       c.friction = true;
-      c.rolling |= contact.rollingFriction > 0.0;
+      if (contact.rollingFriction > 0.0) {
+        c.rolling = true;
+        c.rollingModel = contact.rollingModel;
+      }
     }
   }
   c.normal = linear ? NormalLaw::Linear : allHertz ? NormalLaw::Hertz : NormalLaw::Hkk;
@@ -26,5 +29,7 @@ const char* normalLawName(NormalLaw law) {
   }
   return "?";
 }
+
+const char* rollingModelName(RollingModel model) { return model == RollingModel::Epsd ? "epsd" : "spin"; }
 
 }  // namespace silodem::scene

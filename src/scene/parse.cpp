@@ -141,20 +141,18 @@ void SceneParser::checkContactCoverage() const {
 void SceneParser::checkTimeStep() {
   const TimeStepEstimate est = estimateTimeStep(scene_);
   const double dt = scene_.simulation.dt;
-  // The limit is one contact's; a sphere with several contacts in line is stiffer (three spheres
-  // between two walls turn unstable at 0.77 of it: tests/stability), so a step close to it is warned of.
-  constexpr double severalContacts = 0.7;
-  if (dt > severalContacts * est.stabilityLimit && !(dt > est.stabilityLimit)) {
+  // Between the dense-packing bound and the one-contact limit: stable for a sphere with one contact,
+  // not for one moving against several at once in a dense bed (timestep.hpp).
+  if (dt > est.denseLimit && !(dt > est.stabilityLimit)) {
     const SourceLocation& w = dtWhere_;
     const std::string where =
         w.line == 0 ? w.file : w.file + ":" + std::to_string(w.line) + ":" + std::to_string(w.column);
-    scene_.warnings.push_back(where + ": warning: dt = " + formatNumber(dt, 6) + " s is above " +
-                              formatNumber(severalContacts, 2) + " of the stability limit of one contact (" +
-                              formatNumberDown(est.stabilityLimit) +
-                              " s); a sphere with several contacts in a "
-                              "row is unstable near there (three between two walls at 0.77 of it): for dense "
-                              "packings use dt <= " +
-                              formatNumberDown(severalContacts * est.stabilityLimit) + " s");
+    scene_.warnings.push_back(where + ": warning: dt = " + formatNumber(dt, 6) +
+                              " s is within the stability limit of one contact (" +
+                              formatNumberDown(est.stabilityLimit) + " s) but above the bound for " +
+                              est.denseLimitingContact + ", " + formatNumberDown(est.denseLimit) +
+                              " s: spheres in a dense bed can turn unstable; for beds use dt <= " +
+                              formatNumberDown(est.denseLimit) + " s");
   }
   if (!(dt > est.stabilityLimit)) return;
   // Rounded down: a dt that passes the printed bound passes the check.

@@ -73,7 +73,7 @@ int SceneParser::materialOf(const TableReader& t, std::string_view key) const {
 
 void SceneParser::parseContact(const TableReader& t) {
   t.allowOnly({"between", "normal", "normal_damping", "normal_stiffness", "tangential", "tangential_stiffness",
-               "tangential_damping", "friction", "rolling_friction"});
+               "tangential_damping", "friction", "rolling_friction", "rolling_model", "rolling_damping"});
   Contact c;
   c.where = t.where();
   const toml::array& between = t.array("between", "an array of 2 material names");
@@ -114,9 +114,26 @@ void SceneParser::parseContact(const TableReader& t) {
     if (!t.has("friction")) t.missing("friction", "Coulomb coefficient, needed with tangential = \"cundall\"");
     c.friction = t.nonNegative("friction", "", 0.0);
     c.rollingFriction = t.nonNegative("rolling_friction", "", 0.0);
+    const std::string model = choiceOf(t, "rolling_model", {"spin", "epsd"}, "spin");
+    c.rollingModel = model == "epsd" ? RollingModel::Epsd : RollingModel::Spin;
+    if (t.has("rolling_model") && !(c.rollingFriction > 0.0))
+      src_.fail(t.whereKey("rolling_model"), "rolling_model needs rolling_friction > 0 in the same [[contact]]");
+    if (c.rollingModel == RollingModel::Epsd) {
+      c.rollingDamping = t.nonNegative("rolling_damping", "", 0.3);
+    } else if (t.has("rolling_damping")) {
+      src_.fail(t.whereKey("rolling_damping"), "rolling_damping is the dashpot of rolling_model = \"epsd\"; this "
+                                               "contact's rolling model is \"spin\", which has none");
+    }
+    // One scene runs one composition: one rolling model for every contact that rolls.
+    for (const Contact& other : scene_.contacts)
+      if (c.rollingFriction > 0.0 && other.rollingFriction > 0.0 && !shareComposition(other.rollingModel, c.rollingModel))
+        t.fail("rolling_model", "rolling_model = \"" + model + "\" cannot be mixed with rolling_model = \"" +
+                                    rollingModelName(other.rollingModel) + "\" (the [[contact]] at " + lineOf(other.where) +
+                                    "): the engine compiles one rolling model per scene");
   } else {
     c.tangential = TangentialLaw::None;
-    for (const char* key : {"tangential_stiffness", "tangential_damping", "friction", "rolling_friction"})
+    for (const char* key :
+         {"tangential_stiffness", "tangential_damping", "friction", "rolling_friction", "rolling_model", "rolling_damping"})
       if (t.has(key))
         src_.fail(t.whereKey(key), std::string(key) +
                                        " needs tangential = \"cundall\"; this contact has "

@@ -69,43 +69,65 @@ TimeStepEstimate estimateTimeStep(const Scene& scene) {
 
   est.contactTime = kInf;
   est.stabilityLimit = kInf;
+  est.denseLimit = kInf;
   est.rayleighStep = kInf;
-  est.limitingContact = "no particle contacts";
-  const std::string speedText = " at " + detail::formatNumber(speed) + " m/s";
+  est.limitingContact = est.denseLimitingContact = "no particle contacts";
+  const std::string speedText = detail::formatNumber(speed) + " m/s";
+
+  // A spring of stiffness k (N/m) and damping c (kg/s) on the mass m: its bound alone and in a dense
+  // packing (timestep.hpp).
+  auto note = [&](double k, double c, double m, const std::string& what) {
+    const double zeta = c / (2 * std::sqrt(k * m));
+    const double alone = stableFrequencyStep(zeta) / std::sqrt(k / m);
+    const double dense =
+        stableFrequencyStep(std::sqrt(denseStiffening) * zeta) / std::sqrt(denseStiffening * k / m);
+    const std::string spring = what + " (k = " + detail::formatNumber(k) + " N/m, damping ratio " +
+                               detail::formatNumber(zeta, 2) + ")";
+    if (alone < est.stabilityLimit) {
+      est.stabilityLimit = alone;
+      est.limitingContact = "one contact: " + spring;
+    }
+    if (dense < est.denseLimit) {
+      est.denseLimit = dense;
+      est.denseLimitingContact = "a dense packing: " + spring + " with its fastest mode " +
+                                 detail::formatNumber(std::sqrt(denseStiffening), 2) + " times faster";
+    }
+  };
 
   // One contact that can occur: reduced mass and radius of the pair, E* of the two materials.
-  auto consider = [&](const Contact& c, double mStar, double rStar, const std::string& what) {
-    const double eStar = effectiveModulus(scene.materials[c.materialA], scene.materials[c.materialB]);
-    double tc = 0.0, limit = 0.0;
-    std::string reason;
+  auto consider = [&](const Contact& c, double mStar, double rStar, bool wall, const std::string& what) {
+    double normalStiffness = 0.0;  // N/m, dF/dξ as the bound takes it
     if (c.normal == NormalLaw::Linear) {
-      // Damped spring: ω = sqrt(ω0² - (γ/2m*)²), t_c = π/ω. Leapfrog on a harmonic oscillator is
-      // stable for ω0 dt < 2, i.e. dt < (2/π) t_c = 0.637 t_c undamped (validation.md "Time step").
+      normalStiffness = c.normalStiffness;
+      // Damped spring: ω = sqrt(ω0² - (γ/2m*)²), t_c = π/ω.
       const double omega0 = std::sqrt(c.normalStiffness / mStar);
       const double beta = c.normalDamping / (2 * mStar);
       const double omega2 = omega0 * omega0 - beta * beta;
-      tc = omega2 > 0 ? std::numbers::pi / std::sqrt(omega2) : std::numbers::pi / omega0;
-      limit = 2 / omega0;
-      reason = "2/ω0 of the linear spring of " + what + ", kn = " + detail::formatNumber(c.normalStiffness) + " N/m";
+      est.contactTime = std::min(est.contactTime, omega2 > 0 ? std::numbers::pi / std::sqrt(omega2) : std::numbers::pi / omega0);
+      note(c.normalStiffness, c.normalDamping, mStar, "the linear normal spring of " + what);
     } else {
-      // Leapfrog on a Hertz contact turns unstable near dt = t_c/2 (validation.md "Time step").
-      tc = hertzContactTime(mStar, rStar, eStar, speed);
-      limit = tc / 2;
-      reason = "half the Hertz contact time of " + what + speedText;
+      // Linearised at the largest overlap of an elastic impact at the characteristic speed,
+      // ξ = (5 m* v² / (4 kn))^(2/5) (validation.md "Hertz, elastic"); damping only lowers it.
+      const double eStar = effectiveModulus(scene.materials[c.materialA], scene.materials[c.materialB]);
+      est.contactTime = std::min(est.contactTime, hertzContactTime(mStar, rStar, eStar, speed));
+      const double kn = 4.0 / 3.0 * eStar * std::sqrt(rStar);
+      const double overlap = std::pow(5 * mStar * speed * speed / (4 * kn), 0.4);
+      const double damping = c.normal == NormalLaw::Hkk ? c.normalDamping * std::sqrt(overlap) : 0.0;
+      normalStiffness = 1.5 * kn * std::sqrt(overlap);
+      note(normalStiffness, damping, mStar,
+           "the " + std::string(c.normal == NormalLaw::Hkk ? "hkk" : "hertz") + " normal contact of " + what + " at " +
+               speedText);
     }
-    est.contactTime = std::min(est.contactTime, tc);
-    if (limit < est.stabilityLimit) {
-      est.stabilityLimit = limit;
-      est.limitingContact = reason;
-    }
-    if (c.tangential == TangentialLaw::Cundall && c.tangentialStiffness > 0) {
-      // The tangential spring acts on the tangential mass 2/7 m* (validation.md "Tangential time scale").
-      const double tangentialLimit = 2 * std::sqrt(2.0 / 7.0 * mStar / c.tangentialStiffness);
-      if (tangentialLimit < est.stabilityLimit) {
-        est.stabilityLimit = tangentialLimit;
-        est.limitingContact = "2/ω of the tangential spring (mass 2/7 m*) of " + what +
-                              ", kt = " + detail::formatNumber(c.tangentialStiffness) + " N/m";
-      }
+    // The tangential spring acts on the tangential mass 2/7 m* (validation.md "Tangential time scale").
+    if (c.tangential == TangentialLaw::Cundall && c.tangentialStiffness > 0)
+      note(c.tangentialStiffness, c.tangentialDamping, 2.0 / 7.0 * mStar,
+           "the tangential spring (mass 2/7 m*) of " + what);
+    // The epsd rolling spring k_r = 2.25 k_n μr² R*² on the moments of inertia about the contact point in
+    // series, I_r = 7/5 m R² for one sphere (laws.hpp); its dashpot at η_r of critical.
+    if (c.tangential == TangentialLaw::Cundall && c.rollingFriction > 0 && c.rollingModel == RollingModel::Epsd) {
+      const double kr = 2.25 * normalStiffness * c.rollingFriction * c.rollingFriction * rStar * rStar;
+      const double inertia = 1.4 * mStar * rStar * rStar * (wall ? 1.0 : 4.0);
+      note(kr, c.rollingDamping * 2 * std::sqrt(kr * inertia), inertia, "the rolling spring (epsd) of " + what);
     }
   };
 
@@ -120,17 +142,17 @@ TimeStepEstimate estimateTimeStep(const Scene& scene) {
     if (particleA && particleB) {
       // The smallest spheres of each material against each other; R* = r1 r2/(r1+r2), m* likewise.
       const Sphere a = sphereOf(c.materialA), b = sphereOf(c.materialB);
-      consider(c, a.mass * b.mass / (a.mass + b.mass), a.radius * b.radius / (a.radius + b.radius),
+      consider(c, a.mass * b.mass / (a.mass + b.mass), a.radius * b.radius / (a.radius + b.radius), false,
                nameA + "–" + nameB);
     }
     // A wall is immovable: m* = m, R* = r.
     if (particleA && wallMaterial[c.materialB]) {
       const Sphere a = sphereOf(c.materialA);
-      consider(c, a.mass, a.radius, nameA + " on a " + nameB + " wall");
+      consider(c, a.mass, a.radius, true, nameA + " on a " + nameB + " wall");
     }
     if (particleB && wallMaterial[c.materialA] && c.materialA != c.materialB) {
       const Sphere b = sphereOf(c.materialB);
-      consider(c, b.mass, b.radius, nameB + " on a " + nameA + " wall");
+      consider(c, b.mass, b.radius, true, nameB + " on a " + nameA + " wall");
     }
   }
 

@@ -173,6 +173,44 @@ run = 1.0e-3
   H5Fclose(file);
 }
 
+// A particle thrown out of the domain by an instability: exit 3, not a silent removal. Three spheres
+// in a chain between a floor and a ceiling at 0.9 of the one-contact limit (accepted with the dense-
+// packing warning; tests/stability/lost_particles_test.cpp).
+TEST_F(Cli, AnEjectedParticleStopsTheRun) {
+  write("scene.toml", R"([simulation]
+dt = 0.0041188
+domain = { min = [-0.03, -0.03, -0.01], max = [0.03, 0.03, 0.07] }
+[[material]]
+name = "ball"
+density = 2500
+youngs_modulus = 1e7
+poisson_ratio = 0.3
+[[contact]]
+between = ["ball", "ball"]
+normal = "linear"
+normal_stiffness = 1000
+[[wall]]
+name = "floor"
+material = "ball"
+vertices = [[-0.03, -0.03, 0], [0.03, -0.03, 0], [0.03, 0.03, 0], [-0.03, 0.03, 0]]
+[[wall]]
+name = "ceiling"
+material = "ball"
+vertices = [[-0.03, -0.03, 0.06], [-0.03, 0.03, 0.06], [0.03, 0.03, 0.06], [0.03, -0.03, 0.06]]
+[[stage]]
+create = { particles = [ { position = [0, 0, 0.01], velocity = [0.0001, 0, 0.01], radius = 0.01, material = "ball" },
+  { position = [0, 0, 0.03], radius = 0.01, material = "ball" }, { position = [0, 0, 0.05], radius = 0.01, material = "ball" } ] }
+[[stage]]
+run = 1.0
+)");
+  const auto r = silodem("run scene.toml --quiet", dir_);
+  EXPECT_EQ(r.exitCode, 3) << r.err;
+  EXPECT_NE(r.err.find("warning: dt = 0.0041188 s is within the stability limit of one contact"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("left the domain through its"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("a numerical instability threw it out"), std::string::npos) << r.err;
+}
+
 TEST_F(Cli, DeepOverlapStopsTheRun) {
   write("scene.toml", header + R"(
 [[stage]]
@@ -341,7 +379,7 @@ TEST_F(Cli, SetOverridesSceneValues) {
   write("scene.toml", header + goodStages);
   const auto check = silodem("check scene.toml --set simulation.dt=2e-5 --set 'material[glass].density=5000'", dir_);
   EXPECT_EQ(check.exitCode, 0) << check.err;
-  EXPECT_NE(check.out.find("dt = 2e-05 s is inside it"), std::string::npos) << check.out;
+  EXPECT_NE(check.out.find("dt = 2e-05 s is inside both"), std::string::npos) << check.out;
   EXPECT_NE(check.out.find("restitution      expected error about"), std::string::npos) << check.out;
   const auto run = silodem("run scene.toml --quiet --set output.file=other.h5 --set stage[1].run=2e-4", dir_);
   EXPECT_EQ(run.exitCode, 0) << run.err;

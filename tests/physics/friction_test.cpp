@@ -188,5 +188,99 @@ TEST(CundallSpring, AlignedColumnsLandOnAFloorWithFriction) {
   }
 }
 
+
+// Rolling resistance between the bodies (rolling_model = "epsd", Ai et al. 2011 type C, laws.hpp). At its
+// plastic limit the rolling torque is the same μr R Fn against the rolling, so on a level plane a rolling
+// sphere slows at 5/7 μr g and on an incline it is held while tan θ <= μr (static: the rolling spring
+// takes the load), and rolls at 5/7 g (sin θ − μr cos θ) above. Tolerances as above, the held sphere
+// within 1e-7 m over 0.1 s (the rolling spring's give).
+scene::Scene rollingBetweenBodies(double muRolling, double tiltDegrees, double u0) {
+  auto s = rollingOnPlane(muRolling, tiltDegrees, u0);
+  s.contacts[0].rollingModel = scene::RollingModel::Epsd;
+  s.contacts[0].rollingDamping = 0.3;
+  return s;
+}
+
+TEST(PairRollingResistance, SlowsARollingSphereAt5Over7MuRollingG) {
+  const double muRolling = 0.05, u0 = 0.5;
+  parallel::Context context;
+  run::Simulation sim(rollingBetweenBodies(muRolling, 0.0, u0), context, {.quiet = true});
+  EXPECT_STREQ(sim.lawName(), "hkk+cundall+epsd");
+  sim.executeStage(0);
+  auto& st = sim.world().store;
+  sim.advanceSteps(50000);  // 0.5 s
+  const double expected = u0 - 5.0 / 7.0 * muRolling * g * 0.5;
+  EXPECT_NEAR(st.velocity[0].x() / expected, 1.0, 0.01);
+  EXPECT_NEAR(st.angularVelocity[0].y() * radius / st.velocity[0].x(), 1.0, 1e-3) << "it rolls, it does not slide";
+  sim.advanceSteps(150000);  // stopped at 1.43 s; 0.57 s at rest, the rolling spring's rocking damped
+  EXPECT_LT(st.velocity[0].norm(), 1e-6);
+}
+
+TEST(PairRollingResistance, HoldsASphereOnAnInclineBelowTanThetaEqualsMuRolling) {
+  const double muRolling = 0.1;
+  for (const double tanTheta : {0.8 * muRolling, 1.2 * muRolling}) {
+    SCOPED_TRACE(tanTheta);
+    const double theta = std::atan(tanTheta);
+    parallel::Context context;
+    run::Simulation sim(rollingBetweenBodies(muRolling, theta * 180 / M_PI, 0.0), context, {.quiet = true});
+    sim.executeStage(0);
+    auto& st = sim.world().store;
+    const Vec3 along(std::cos(theta), 0, -std::sin(theta));
+    sim.advanceSteps(20000);  // 0.2 s to take up the load
+    const double x1 = st.position[0].dot(along), v1 = st.velocity[0].dot(along);
+    sim.advanceSteps(10000);
+    const double x2 = st.position[0].dot(along), v2 = st.velocity[0].dot(along);
+    if (tanTheta < muRolling) {
+      EXPECT_LT(std::abs(x2 - x1), 1e-7) << "held: no creep downhill over 0.1 s";
+    } else {
+      const double a = (v2 - v1) / 0.1;
+      EXPECT_NEAR(a / (5.0 / 7.0 * g * (std::sin(theta) - muRolling * std::cos(theta))), 1.0, 0.01);
+    }
+  }
+}
+
+// Two spheres meet head-on, spinning differently about axes across the line of centres and about it. The
+// pair model's torques are equal and opposite, the tangential forces act at the same point with opposite
+// signs: the total angular momentum (spins and orbits) is kept to round-off through the collision.
+// The spin model resists each sphere's own spin, with no reaction: it loses angular momentum.
+double angularMomentumChange(scene::RollingModel model) {
+  auto s = testing::emptyScene(1e-6, Vec3(-0.1, -0.1, -0.1), Vec3(0.1, 0.1, 0.1));
+  const int m = testing::addMaterial(s, "ball", density, 1e7, 0.3);
+  auto& c = testing::addContact(s, m, m, NormalLaw::Hkk, 0.1);
+  testing::addFriction(c, 2e3, 0.1, 0.5);
+  c.rollingFriction = 0.2;
+  c.rollingModel = model;
+  testing::addParticles(s, {testing::particle(Vec3(-radius, 0, 0), Vec3(0.2, 0, 0), radius, m, Vec3(40, 30, 0)),
+                            testing::particle(Vec3(radius, 0.0005, 0), Vec3(-0.2, 0, 0), radius, m, Vec3(40, -20, 5))});
+  parallel::Context context;
+  run::Simulation sim(s, context, {.quiet = true});
+  sim.executeStage(0);
+  const auto& st = sim.world().store;
+  auto momentum = [&] {
+    Vec3 l = Vec3::Zero();
+    for (std::size_t i = 0; i < st.owned; ++i)
+      l += st.angularVelocity[i] / st.inverseInertia[i] + st.position[i].cross(st.velocity[i]) / st.inverseMass[i];
+    return l;
+  };
+  const Vec3 l0 = momentum();
+  double largest = 0;
+  std::int64_t contactSteps = 0;
+  for (int n = 0; n < 3000; ++n) {  // 3 ms: the collision lasts about 1 ms
+    sim.advanceSteps(1);
+    largest = std::max(largest, (momentum() - l0).norm() / l0.norm());
+    contactSteps += sim.world().contactCount;
+  }
+  EXPECT_GT(contactSteps, 100) << "the spheres must collide";
+  return largest;
+}
+
+TEST(PairRollingResistance, KeepsAngularMomentumWhereTheSpinModelLosesIt) {
+  const double pair = angularMomentumChange(scene::RollingModel::Epsd);
+  const double spin = angularMomentumChange(scene::RollingModel::Spin);
+  std::printf("[ measured ] largest relative change of the angular momentum: epsd %.2e, spin %.2e\n", pair, spin);
+  EXPECT_LT(pair, 1e-12) << "equal and opposite torques";
+  EXPECT_GT(spin, 1e-3) << "the spin model has no reaction on the partner";
+}
+
 }  // namespace
 }  // namespace silodem

@@ -217,7 +217,7 @@ TEST(SceneErrors, TimeStepAboveStabilityLimit) {
                             "[[stage]]\ncreate = { particles = [ { position = [0, 0, 0], velocity = [0, 0, -3.1], "
                             "radius = 0.01, material = \"glass\" } ] }\n";
   EXPECT_TRUE(failsAt(scene, 2, 6, "dt = 0.001 s is above the stability limit "));
-  EXPECT_TRUE(failsAt(scene, 2, 6, "s (half the Hertz contact time of glass–glass at 3.1 m/s); use dt <= "));
+  EXPECT_TRUE(failsAt(scene, 2, 6, "s (one contact: the hertz normal contact of glass–glass at 3.1 m/s (k = 2.78e7 N/m, damping ratio 0)); use dt <= "));
   EXPECT_TRUE(failsAt(scene, 2, 6, "(common practice: dt <= t_c/50 = "));
   // Every other error is reported first, even one later in the file.
   EXPECT_TRUE(failsAt(scene + "[[stage]]\nrun = -1\n", 15, 7, "run must be > 0 s"));

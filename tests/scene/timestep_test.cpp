@@ -75,7 +75,17 @@ TEST(TimeStep, HertzContactTimeMatchesChungOoiTwoSpheres) {
     const TimeStepEstimate est = estimateTimeStep(s);
     EXPECT_DOUBLE_EQ(est.characteristicSpeed, 20.0);
     EXPECT_NEAR(est.contactTime, c.tc, 0.01 * c.tc) << c.name;
-    EXPECT_DOUBLE_EQ(est.stabilityLimit, est.contactTime / 2);
+    // The spring linearised at the impact's largest overlap ξ = (5 m* v² / (4 kn))^(2/5):
+    // k = 1.5 kn √ξ, limit 2/√(k/m*); within 1 % of t_c/2, where leapfrog on Hertz is known to turn
+    // unstable (validation.md "Time step").
+    const double r = 0.010, mass = c.rho * 4.0 / 3.0 * std::numbers::pi * r * r * r, mStar = mass / 2;
+    const double kn = 4.0 / 3.0 * (c.e / (2 * (1 - c.nu * c.nu))) * std::sqrt(r / 2);
+    const double overlap = std::pow(5 * mStar * 20.0 * 20.0 / (4 * kn), 0.4);
+    const double limit = 2 / std::sqrt(1.5 * kn * std::sqrt(overlap) / mStar);
+    EXPECT_NEAR(est.stabilityLimit, limit, 1e-9 * limit) << c.name;
+    EXPECT_NEAR(est.stabilityLimit / (est.contactTime / 2), 1.0, 0.01) << c.name;
+    // Undamped, the dense packing's fastest mode is twice as fast: half the step.
+    EXPECT_NEAR(est.denseLimit, est.stabilityLimit / 2, 1e-12 * limit) << c.name;
   }
 }
 
@@ -89,7 +99,7 @@ create = { particles = [ { position = [-0.02, 0, 0], velocity = [20, 0, 0], radi
                                  "scene.toml");
   const TimeStepEstimate est = estimateTimeStep(s);
   EXPECT_NEAR(est.contactTime, 40.3e-6, 0.01 * 40.3e-6);
-  EXPECT_NE(est.limitingContact.find("half the Hertz contact time of glass–glass at 20 m/s"), std::string::npos)
+  EXPECT_NE(est.limitingContact.find("normal contact of glass–glass at 20 m/s"), std::string::npos)
       << est.limitingContact;
 }
 
@@ -156,12 +166,17 @@ TEST(TimeStep, LinearSpringLimitIsTwoOverOmega) {
   const double mStar = 2800 * 4.0 / 3.0 * std::numbers::pi * 1e-6 / 2;
   const double omega0 = std::sqrt(1e5 / mStar);
   const double beta = 0.5 / (2 * mStar);
-  EXPECT_NEAR(est.stabilityLimit, 2 / omega0, 1e-12);
-  EXPECT_NEAR(est.stabilityLimit, 4.843266e-4, 1e-9);
+  // Damped: ω0 dt <= 2(√(1+ζ²) − ζ), ζ = γ/(2√(k m*)) (leapfrog with the damping half a step behind).
+  const double zeta = 0.5 / (2 * std::sqrt(1e5 * mStar));
+  EXPECT_NEAR(est.stabilityLimit, 2 * (std::sqrt(1 + zeta * zeta) - zeta) / omega0, 1e-12);
+  EXPECT_NEAR(est.stabilityLimit, 4.843266e-4 * (std::sqrt(1 + zeta * zeta) - zeta), 1e-9);
+  const double dense = 2 * (std::sqrt(1 + 4 * zeta * zeta) - 2 * zeta) / (2 * omega0);
+  EXPECT_NEAR(est.denseLimit, dense, 1e-12);
   EXPECT_NEAR(est.contactTime, std::numbers::pi / std::sqrt(omega0 * omega0 - beta * beta), 1e-12);
-  // 2/ω0 = (2/π) t_c undamped: the 0.637 t_c of validation.md.
-  EXPECT_NEAR(est.stabilityLimit / (std::numbers::pi / omega0), 2 / std::numbers::pi, 1e-12);
-  EXPECT_NE(est.limitingContact.find("linear spring of glass–glass"), std::string::npos) << est.limitingContact;
+  // 2/ω0 = (2/π) t_c undamped: the 0.637 t_c of validation.md; damped a little less.
+  EXPECT_NEAR(est.stabilityLimit / (std::numbers::pi / omega0), 2 / std::numbers::pi * (std::sqrt(1 + zeta * zeta) - zeta),
+              1e-12);
+  EXPECT_NE(est.limitingContact.find("linear normal spring of glass–glass"), std::string::npos) << est.limitingContact;
 
   // Overdamped: t_c falls back to π/ω0.
   c.normalDamping = 100;  // > 2 m* ω0 ≈ 48 kg/s

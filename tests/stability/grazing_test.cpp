@@ -577,23 +577,20 @@ TEST(GrazingKink, SlidingIntoAConcaveKink) {
     }
 }
 
-// Known limitation, left alone (findWallTouches): at a concave kink a contact is dropped because its point, on the
-// shared edge, lies on the other wall, which is nearer, although the sphere really cuts into its wall there. Floor (x
-// <= 0) and ramp rising at angle a: with the centre over the floor, beyond the ramp's normal through the edge, the
-// ramp's nearest point is the edge, at distance |c| < R once the sphere is pressed in deeper than about R (1 - cos a);
-// the floor is nearer and holds the edge, so the ramp contact is dropped. It starts only when the centre crosses the
-// ramp's normal, at the overlap R - |c| it already had (about ξ_floor - R (1 - cos a)), and the floor contact ends
-// likewise, at its full overlap, when the centre crosses x = 0. Each switch adds or removes U(ξ) at once: a force step
-// of the law's force at that overlap. At 10 degrees R (1 - cos a) = 1.5e-4 m exceeds every overlap of the slide, so the
-// sphere lifts off the floor before it gets there and nothing shows (3b). The rule is right at convex edges (both
-// nearest points are the edge) but at concave ones it would need to keep an edge contact whose wall
-// rises above the nearer wall's plane.
+// At a concave kink a contact whose point, on the shared edge, lies on the other, nearer wall is a real
+// one: the sphere cuts into its wall there. Floor (x <= 0) and ramp rising at angle a: with the centre
+// over the floor, beyond the ramp's normal through the edge, the ramp's nearest point is the edge, at
+// distance |c| < R once the sphere is pressed in deeper than about R (1 - cos a). Were it dropped (the
+// rule at flat seams and convex edges, where both nearest points are one contact), the ramp contact would
+// start only when the centre crosses the ramp's normal, at the overlap it already had, and the force
+// would step (findWallTouches keeps it: the ramp rises above the floor's plane).
 //
 // 3c. Into a gently concave kink, 1 degree: R (1 - cos 1°) = 1.5e-6 m, less than the slide's overlap
-// (1.2 to 2.6e-5 m). Stable: as in 3b (energy, at most two contacts, each force the law's for its own
-// wall's overlap). Disabled until concave edges are handled (energy gained 1e-6 J, 2700 to 5200 times the tolerance;
-// force jumps 29 to 35 times the oscillation's).
-TEST(GrazingKink, DISABLED_SlidingIntoAGentleConcaveKink) {
+// (1.2 to 2.6e-5 m), so the edge contact occurs. Stable: as in 3b (energy, at most two contacts), and the
+// force continuous: its largest change from step to step near the kink shrinks with dt, and is within
+// 2.5 times that away from it (measured 1.9: in the corner two contacts stiffen the sphere's support;
+// before the fix: energy gained 1e-6 J, 2700 to 5200 times the tolerance; force jumps 29 to 35 times).
+TEST(GrazingKink, SlidingIntoAGentleConcaveKink) {
   for (NormalLaw law : laws) {
     Case c = kinkSlide(law, 1 * degree, true, 90 * degree, -0.01, 1.5);
     c.trace = true;
@@ -601,7 +598,17 @@ TEST(GrazingKink, DISABLED_SlidingIntoAGentleConcaveKink) {
     print(c, m);
     expectStable(c, m, 2);
     std::printf("[ measured ]   force jump near the kink / away: %.3f\n", m.jumpNear / m.jumpAway);
-    EXPECT_LE(m.jumpNear, 1.5 * m.jumpAway);
+    // Continuous: a step in the force would stay the same size at a finer step; a continuous force's
+    // change from one step to the next shrinks with dt. At dt/4 the largest change near the kink must
+    // at least halve (it falls about 4 times).
+    Case fine = c;
+    fine.dt = c.dt / 4;
+    fine.steps = 4 * c.steps;
+    fine.trace = false;
+    const Measured f = measure(fine);
+    std::printf("[ measured ]   largest force change near the kink at dt/4 / at dt: %.3f\n", f.jumpNear / m.jumpNear);
+    EXPECT_LT(f.jumpNear, 0.5 * m.jumpNear);
+    EXPECT_LE(m.jumpNear, 2.5 * m.jumpAway) << "squeezed into the corner, two contacts stiffen it, no more";
     EXPECT_LT(m.position.x(), -0.002) << "the sphere must have come back off the ramp";
   }
 }

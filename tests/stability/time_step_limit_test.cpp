@@ -289,32 +289,29 @@ TEST(TimeStepLimit, LinearChainBetweenWallsIsStableBelowTwoOverItsFastestMode) {
       dt, dt / stabilityLimit(chainToml(1e-9)), orbit.lastMax / orbit.firstMax, orbit.firstMax / orbit.initial);
 }
 
-// The parser cannot know how many contacts a sphere will have, so between 0.7 of the one-contact limit
-// and the limit it warns (at dt's location) instead of refusing; below 0.7 it is silent. The chain above
-// is stable below 0.77 of the limit, so the warning starts before any such chain turns unstable.
-TEST(TimeStepLimit, ASeveralContactStepIsWarnedAbove0Point7OfTheLimit) {
-  const double limit = stabilityLimit(chainToml(1e-9));
-  EXPECT_LT(0.7, 2 / fastestChainMode() / limit) << "the warning comes before the chain's own limit";
-  const auto warned = scene::parseSceneText(chainToml(0.75 * limit), "scene.toml").warnings;
+// The parser cannot know how many contacts a sphere will have, so between the dense-packing bound and
+// the one-contact limit it warns (at dt's location) instead of refusing; below the dense bound it is
+// silent. This chain (fastest mode 1.85 √(kn/m)) is stable up to 0.77 of the one-contact limit, the
+// dense bound (a fastest mode 2 ω0 of a pair, 2.83 √(kn/m)) sits at 0.5 of it: below the chain's own.
+TEST(TimeStepLimit, AStepAboveTheDenseBoundIsWarned) {
+  const scene::TimeStepEstimate est = scene::estimateTimeStep(scene::parseSceneText(chainToml(1e-9), "scene.toml"));
+  EXPECT_NEAR(est.denseLimit / est.stabilityLimit, 0.5, 1e-12) << "undamped: ω0 dt <= 2 against 2 ω0 dt <= 2";
+  EXPECT_LT(est.denseLimit, 2 / fastestChainMode()) << "the warning comes before the chain's own limit";
+  const auto warned = scene::parseSceneText(chainToml(1.01 * est.denseLimit), "scene.toml").warnings;
   ASSERT_EQ(warned.size(), 1u);
   EXPECT_EQ(warned[0].rfind("scene.toml:2:", 0), 0u) << warned[0];
-  EXPECT_NE(warned[0].find("above 0.7 of the stability limit of one contact"), std::string::npos) << warned[0];
-  EXPECT_TRUE(scene::parseSceneText(chainToml(0.65 * limit), "scene.toml").warnings.empty());
+  EXPECT_NE(warned[0].find("above the bound for a dense packing"), std::string::npos) << warned[0];
+  EXPECT_TRUE(scene::parseSceneText(chainToml(est.denseLimit), "scene.toml").warnings.empty());
 }
 
-// Why the warning: the parser's limit is one contact's, and this chain diverges at 0.98 of it. Kept
-// disabled as the record of that limitation (the limit is not lowered: it would refuse scenes whose
-// spheres have few contacts, where the step is stable).
-TEST(TimeStepLimit, DISABLED_LinearChainBetweenWallsJustBelowTheParsersLimitKeepsTheEnergyBounded) {
-  const double limit = stabilityLimit(chainToml(1e-9));
-  EXPECT_NEAR(limit, 2.0 / std::sqrt(chainKn / (mass / 2)), 1e-12 * limit) << "one pair contact sets the limit";
-  try {
-    const Orbit orbit = runChain(0.98 * limit);
-    ASSERT_TRUE(orbit.finite);
-    EXPECT_NEAR(orbit.lastMax / orbit.firstMax, 1.0, 0.01);
-  } catch (const RunError& error) {
-    FAIL() << "diverged at dt = 0.98 x the limit: " << error.what();
-  }
+// The chain at the largest step the parser accepts without a warning keeps its energy bounded.
+TEST(TimeStepLimit, LinearChainBetweenWallsAtTheDenseBoundKeepsTheEnergyBounded) {
+  const scene::TimeStepEstimate est = scene::estimateTimeStep(scene::parseSceneText(chainToml(1e-9), "scene.toml"));
+  EXPECT_NEAR(est.stabilityLimit, 2.0 / std::sqrt(chainKn / (mass / 2)), 1e-12 * est.stabilityLimit)
+      << "one pair contact sets the limit";
+  const Orbit orbit = runChain(est.denseLimit);
+  ASSERT_TRUE(orbit.finite);
+  EXPECT_NEAR(orbit.lastMax / orbit.firstMax, 1.0, 0.01);
 }
 
 }  // namespace

@@ -22,7 +22,8 @@ struct PairList {
   // Whether the pair touched at the last evaluation: a pair apart stays zeroed without being rewritten
   // each step (memory traffic is what limits two ranks sharing a machine).
   std::vector<std::uint8_t> touching;
-  std::vector<Vec3> spring;  // tangential history, only for laws with history
+  std::vector<Vec3> spring;         // tangential history, only for laws with history
+  std::vector<Vec3> rollingSpring;  // N m, rolling history, only for laws with rolling between bodies
   std::vector<Vec3> force;   // on a, this step (b gets the opposite); laws without torque
   // Laws with torque keep force and both torques side by side: the per-particle sum reads them
   // together, so one cache line instead of three.
@@ -46,7 +47,8 @@ struct WallList {
   // Per particle, candidate walls in wall-index order.
   std::vector<std::uint32_t> start;
   std::vector<std::uint32_t> wall;
-  std::vector<Vec3> spring;  // only for laws with history
+  std::vector<Vec3> spring;         // only for laws with history
+  std::vector<Vec3> rollingSpring;  // only for laws with rolling between bodies
 };
 
 // Builds the pair candidates of the particles; `grid` must have been binned with them. Spheres of
@@ -64,12 +66,12 @@ void buildWallList(const particles::ParticleStore& store, const geometry::CellGr
 struct SavedSprings {
   struct PairSpring {
     ParticleId a, b;
-    Vec3 spring;
+    Vec3 spring, rolling = Vec3::Zero();
   };
   struct WallSpring {
     ParticleId particle;
     std::uint32_t wall;
-    Vec3 spring;
+    Vec3 spring, rolling = Vec3::Zero();
   };
   std::vector<PairSpring> pairs;
   std::vector<WallSpring> walls;
@@ -79,6 +81,8 @@ void sortSprings(SavedSprings& saved);  // by ids, as restoreSprings expects
 // owned particles' wall contacts.
 SavedSprings saveSprings(const particles::ParticleStore& store, const PairList& pairs, const WallList& walls,
                          bool ownedOnly = false);
-void restoreSprings(const particles::ParticleStore& store, const SavedSprings& saved, PairList& pairs, WallList& walls);
+// `rolling`: the lists keep rolling springs too.
+void restoreSprings(const particles::ParticleStore& store, const SavedSprings& saved, PairList& pairs, WallList& walls,
+                    bool rolling = false);
 
 }  // namespace silodem::contact

@@ -54,10 +54,17 @@ struct PairContact {
   Vec3 normal;
   double overlap, armA, armB;
 };
+// Coincident centres (no direction) push apart along +z, a defined force; the overlap of two radii then
+// stops the run as trouble naming both particles.
 inline PairContact pairContact(const Vec3& d, double dist2, double ri, double rj) {
   const double dist = std::sqrt(dist2);
   const double overlap = ri + rj - dist;
-  return {d * (1.0 / dist), overlap, ri - 0.5 * overlap, rj - 0.5 * overlap};
+  return {dist > 0.0 ? Vec3(d * (1.0 / dist)) : Vec3::UnitZ(), overlap, ri - 0.5 * overlap, rj - 0.5 * overlap};
+}
+
+// A particle's moment of inertia about a contact point at `arm` from its centre (I + m arm²), kg m².
+inline double inertiaAboutContact(const particles::ParticleStore& s, std::uint32_t i, double arm) {
+  return 1.0 / s.inverseInertia[i] + arm * arm / s.inverseMass[i];
 }
 
 // The velocity of j's material point relative to i's at the contact point.
@@ -84,7 +91,7 @@ inline Vec3 wallRelativeVelocity(const particles::ParticleStore& s, std::uint32_
 template <class Law>
 void computePairStiffness(const particles::ParticleStore& s, PairList& pairs, const ParamTable& table) {
   pairs.stiffness.resize(pairs.size());
-  if constexpr (Law::Rolling::active) pairs.rollingLimit.assign(pairs.size(), 0.0);
+  if constexpr (Law::Rolling::onOwnSpin) pairs.rollingLimit.assign(pairs.size(), 0.0);
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     const std::uint32_t i = pairs.a[p], j = pairs.b[p];
     const double ri = s.radius[i], rj = s.radius[j];
@@ -114,7 +121,8 @@ void computePairForces(const particles::ParticleStore& s, PairList& pairs, const
           pairs.force[p].setZero();
         }
         if constexpr (Law::hasHistory) pairs.spring[p].setZero();  // the contact ended: drop its spring
-        if constexpr (Law::Rolling::active) pairs.rollingLimit[p] = 0.0;
+        if constexpr (Law::hasRollingHistory) pairs.rollingSpring[p].setZero();
+        if constexpr (Law::Rolling::onOwnSpin) pairs.rollingLimit[p] = 0.0;
         pairs.touching[p] = 0;
       }
       continue;
@@ -125,9 +133,15 @@ void computePairForces(const particles::ParticleStore& s, PairList& pairs, const
     const ContactForce f =
         evaluateContact<Law>(params, pairs.stiffness[p], c.normal, c.overlap, pairRelativeVelocity<Law>(s, i, j, c),
                              slipDuration, Law::hasHistory ? &pairs.spring[p] : nullptr);
-    if constexpr (Law::needsRotation) {
+    if constexpr (Law::hasRollingHistory) {
+      const double inertia = 1.0 / (1.0 / inertiaAboutContact(s, i, ri) + 1.0 / inertiaAboutContact(s, j, rj));
+      const Vec3 rolling = Law::Rolling::torque(params, c.normal, s.angularVelocity[i] - s.angularVelocity[j],
+                                                Law::Normal::tangentStiffness(pairs.stiffness[p], c.overlap),
+                                                ri * rj / sumR, f.normal, inertia, slipDuration, pairs.rollingSpring[p]);
+      pairs.action[p] = {f.onA, c.armA * f.turning + rolling, c.armB * f.turning - rolling};
+    } else if constexpr (Law::needsRotation) {
       pairs.action[p] = {f.onA, c.armA * f.turning, c.armB * f.turning};
-      if constexpr (Law::Rolling::active)
+      if constexpr (Law::Rolling::onOwnSpin)
         pairs.rollingLimit[p] = Law::Rolling::capacity(params, ri * rj / sumR, f.normal);
     } else {
       pairs.force[p] = f.onA;
@@ -139,21 +153,29 @@ void computePairForces(const particles::ParticleStore& s, PairList& pairs, const
   report.pairContacts += contacts;
 }
 
-// A particle's wall contacts: the candidates [begin, end) it touches, less those whose contact point lies
-// on another touching wall that is nearer or as near (of two as near, each with its point on the other,
-// the earlier stays), so that a sphere on an edge or vertex several walls share gets one contact. Fills
-// `touches` in candidate order and returns how many; `apart(slot)` is called for each candidate that is
-// not a contact (its spring goes).
+// A particle's wall contacts: the candidates [begin, end) it touches, less the duplicates, so that a
+// sphere on an edge or vertex several walls share gets one contact. A touch is a duplicate when its
+// point lies on another touching wall that is nearer or as near (see the tie below) and that wall does
+// not rise above its plane: on a flat seam or a convex
+// edge the two are one contact; at a concave kink (the other wall rising above this one's plane) the
+// sphere presses into both, and both stay, so the force stays continuous there. Points on walls, and
+// distances, are compared within a tolerance of 1e-6 of the walls' size (hand-typed shared vertices a
+// little apart are still shared) and 1e-9 of the radius. Fills `touches` in candidate order and returns
+// how many; calls `apart(slot)` for each candidate that is not a contact (its spring goes) and
+// `merge(from, into)` for each duplicate with the kept contact it is one with (its spring moves there:
+// a contact passing over a seam keeps its spring).
 constexpr int maxWallContacts = 32;
 constexpr double wallPassThrough = 0.9;  // overlap / radius at which a wall contact is reported as trouble
+constexpr double sharedVertexTolerance = 1e-6;  // of a wall's size
 struct WallTouch {
   std::uint32_t slot;
   geometry::ClosestPoint closest;
   double distance;
 };
-template <class Apart>
+template <class Apart, class Merge>
 inline int findWallTouches(const Vec3& x, double r, const WallList& walls, std::uint32_t begin, std::uint32_t end,
-                           const std::vector<geometry::Wall>& geometry, WallTouch* touches, Apart&& apart) {
+                           const std::vector<geometry::Wall>& geometry, WallTouch* touches, Apart&& apart,
+                           Merge&& merge) {
   int touching = 0;
   for (std::uint32_t k = begin; k < end && touching < maxWallContacts; ++k) {
     const auto closest = geometry[walls.wall[k]].closestPoint(x);
@@ -163,8 +185,16 @@ inline int findWallTouches(const Vec3& x, double r, const WallList& walls, std::
     else
       apart(k);
   }
-  if (touching < 2) return touching;
-  const double tolerance = 1e-9 * r;
+  if (touching < 2) [[likely]]
+    return touching;
+  auto wallOf = [&](const WallTouch& t) -> const geometry::Wall& { return geometry[walls.wall[t.slot]]; };
+  auto tolerance = [&](const WallTouch& a, const WallTouch& b) {
+    return 1e-9 * r + sharedVertexTolerance * std::max(wallOf(a).size(), wallOf(b).size());
+  };
+  // c is one contact with o: c's point lies on o, and o is flat with c's wall or bends away from it.
+  auto sameContact = [&](const WallTouch& c, const WallTouch& o, double tol) {
+    return wallOf(o).contains(c.closest.point, tol) && !(wallOf(c).heightAbove(wallOf(o).centroid()) > tol);
+  };
   bool duplicate[maxWallContacts];
   for (int t = 0; t < touching; ++t) {
     const WallTouch& c = touches[t];
@@ -172,20 +202,36 @@ inline int findWallTouches(const Vec3& x, double r, const WallList& walls, std::
     for (int u = 0; u < touching && !duplicate[t]; ++u) {
       if (u == t) continue;
       const WallTouch& o = touches[u];
-      if (!geometry[walls.wall[o.slot]].contains(c.closest.point, tolerance)) continue;
-      // c's point lies on o. As near (within the tolerance): c goes unless o's point lies on c's wall as
-      // well (the same edge point seen from both), where the earlier of the two stays.
-      const bool tie = o.distance <= c.distance + tolerance && o.distance >= c.distance - tolerance;
-      duplicate[t] = o.distance < c.distance - tolerance ||
-                     (tie && (u < t || !geometry[walls.wall[c.slot]].contains(o.closest.point, tolerance)));
+      const double tol = tolerance(c, o);
+      if (!sameContact(c, o, tol)) continue;
+      // As near (within the tolerance): c goes when o is not one contact with c's wall (c is the edge of
+      // o's face); when each is one with the other, the nearer stays, and of two exactly as near (the
+      // same edge point seen from both) the earlier.
+      const bool tie = o.distance <= c.distance + tol && o.distance >= c.distance - tol;
+      duplicate[t] = o.distance < c.distance - tol ||
+                     (tie && (!sameContact(o, c, tol) || o.distance < c.distance || (o.distance == c.distance && u < t)));
     }
   }
-  int kept = 0;
+  WallTouch dropped[maxWallContacts];
+  int kept = 0, droppedCount = 0;
   for (int t = 0; t < touching; ++t) {
     if (duplicate[t])
-      apart(touches[t].slot);
+      dropped[droppedCount++] = touches[t];
     else
       touches[kept++] = touches[t];
+  }
+  // A duplicate is one contact with the nearest kept touch it is one with.
+  for (int d = 0; d < droppedCount; ++d) {
+    const WallTouch& c = dropped[d];
+    int into = -1;
+    for (int k = 0; k < kept; ++k)
+      if (sameContact(c, touches[k], tolerance(c, touches[k])) &&
+          (into < 0 || touches[k].distance < touches[into].distance))
+        into = k;
+    if (into >= 0)
+      merge(c.slot, touches[into].slot);
+    else
+      apart(c.slot);
   }
   return kept;
 }
@@ -211,7 +257,7 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
     for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1]; ++k) {
       const PairSide side = pairs.entries[k];
       const std::uint32_t p = side.pair();
-      if constexpr (Law::Rolling::active) rollingCapacity += pairs.rollingLimit[p];
+      if constexpr (Law::Rolling::onOwnSpin) rollingCapacity += pairs.rollingLimit[p];
       if constexpr (Law::needsRotation) {
         const auto& action = pairs.action[p];
         if (side.isSecond()) {
@@ -232,9 +278,22 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
       const Vec3& x = s.position[i];
       const double r = s.radius[i];
       const int touching =
-          findWallTouches(x, r, walls, walls.start[i], walls.start[i + 1], geometry, touches, [&](std::uint32_t slot) {
-            if constexpr (Law::hasHistory) walls.spring[slot].setZero();
-          });
+          findWallTouches(
+              x, r, walls, walls.start[i], walls.start[i + 1], geometry, touches,
+              [&](std::uint32_t slot) {
+                if constexpr (Law::hasHistory) walls.spring[slot].setZero();
+                if constexpr (Law::hasRollingHistory) walls.rollingSpring[slot].setZero();
+              },
+              [&](std::uint32_t from, std::uint32_t into) {
+                if constexpr (Law::hasHistory) {
+                  if (walls.spring[into].isZero(0.0)) walls.spring[into] = walls.spring[from];
+                  walls.spring[from].setZero();
+                }
+                if constexpr (Law::hasRollingHistory) {
+                  if (walls.rollingSpring[into].isZero(0.0)) walls.rollingSpring[into] = walls.rollingSpring[from];
+                  walls.rollingSpring[from].setZero();
+                }
+              });
       for (int t = 0; t < touching; ++t) {
         const WallTouch& c = touches[t];
         const std::uint32_t w = walls.wall[c.slot];
@@ -246,7 +305,11 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
                                  wallRelativeVelocity<Law>(s, static_cast<std::uint32_t>(i), n, c.distance),
                                  slipDuration, Law::hasHistory ? &walls.spring[c.slot] : nullptr);
         if constexpr (Law::needsRotation) torque += c.distance * fw.turning;
-        if constexpr (Law::Rolling::active) rollingCapacity += Law::Rolling::capacity(params, r, fw.normal);
+        if constexpr (Law::hasRollingHistory)
+          torque += Law::Rolling::torque(params, n, s.angularVelocity[i], Normal::tangentStiffness(Normal::pairStiffness(params, r), overlap),
+                                         r, fw.normal, inertiaAboutContact(s, static_cast<std::uint32_t>(i), r), slipDuration,
+                                         walls.rollingSpring[c.slot]);
+        if constexpr (Law::Rolling::onOwnSpin) rollingCapacity += Law::Rolling::capacity(params, r, fw.normal);
         f += fw.onA;
         for (int axis = 0; axis < 3; ++axis) wallForce[w][axis].add(-fw.onA[axis]);
         if constexpr (sampleStress) stress->add(w, c.closest.point.z(), -fw.onA);
@@ -260,7 +323,7 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
       }
     }
     s.force[i] = f;
-    if constexpr (Law::Rolling::active)
+    if constexpr (Law::Rolling::onOwnSpin)
       torque += Law::Rolling::torque(s.angularVelocity[i], torque, rollingCapacity, dt * s.inverseInertia[i]);
     if constexpr (Law::needsRotation) s.torque[i] = torque;
   }
@@ -310,7 +373,8 @@ void recordContacts(const particles::ParticleStore& s, const PairList& pairs, co
     const Vec3& x = s.position[i];
     const double r = s.radius[i];
     const int touching =
-        findWallTouches(x, r, walls, walls.start[i], walls.start[i + 1], geometry, touches, [](std::uint32_t) {});
+        findWallTouches(x, r, walls, walls.start[i], walls.start[i + 1], geometry, touches, [](std::uint32_t) {},
+                        [](std::uint32_t, std::uint32_t) {});
     for (int t = 0; t < touching; ++t) {
       const WallTouch& c = touches[t];
       const std::uint32_t w = walls.wall[c.slot];

@@ -18,7 +18,28 @@ struct PairParams {
   double tangentialDamping = 0.0;    // γt [kg/s]
   double friction = 0.0;             // μ
   double rollingFriction = 0.0;      // μr, rolling resistance torque μr R* Fn
+  double rollingDamping = 0.0;       // η_r, the rolling dashpot's ratio to critical (epsd)
 };
+
+// A history vector (a spring) turned into the tangent plane of `normal`, keeping its length (as in
+// LIGGGHTS' tangential history model): by a small angle per step the length is restored by the series
+// 1/√(1-x) ≈ 1 + x/2 (error x², below round-off for x < 1e-8); larger turns take the exact square root.
+inline Vec3 turnedIntoPlane(const Vec3& spring, const Vec3& normal) {
+  const double along = spring.dot(normal);
+  const double length2 = spring.squaredNorm();
+  Vec3 turned = spring - along * normal;
+  if (along != 0.0) {
+    const double x = along * along / length2;
+    if (x < 1e-8) {
+      turned *= 1.0 + 0.5 * x;
+    } else {
+      // A spring along the normal (rounding in the slip can leave one) has no tangential part to keep.
+      const double turned2 = turned.squaredNorm();
+      turned *= turned2 > 0.0 ? std::sqrt(length2 / turned2) : 0.0;
+    }
+  }
+  return turned;
+}
 
 // Normal parts: the magnitude of the repulsive normal force, never attractive. `stiffness` is the pair's
 // kn from pairStiffness (fixed for a pair's life, so computed when the contact list is built);
@@ -40,6 +61,7 @@ struct HkkNormal {
   static double force(const PairParams& p, double kn, double overlap, double overlapRate) {
     return std::max(0.0, std::sqrt(overlap) * (kn * overlap + p.normalDamping * overlapRate));
   }
+  static double tangentStiffness(double kn, double overlap) { return 1.5 * kn * std::sqrt(overlap); }  // dF/dξ
 };
 
 // Hertz (1882): F = kn ξ^{3/2}, elastic.
@@ -51,6 +73,7 @@ struct HertzNormal {
   static double force(const PairParams&, double kn, double overlap, double) {
     return kn * std::sqrt(overlap) * overlap;
   }
+  static double tangentStiffness(double kn, double overlap) { return 1.5 * kn * std::sqrt(overlap); }
 };
 
 // Linear spring–dashpot (Cundall & Strack 1979): F = kn ξ + γn ξ̇, clipped at 0.
@@ -60,6 +83,7 @@ struct LinearNormal {
   static double force(const PairParams& p, double kn, double overlap, double overlapRate) {
     return std::max(0.0, kn * overlap + p.normalDamping * overlapRate);
   }
+  static double tangentStiffness(double kn, double) { return kn; }
 };
 
 // Tangential parts. `slip` is the tangential velocity of the partner relative to this body at the
@@ -78,8 +102,8 @@ struct NoTangential {
 
 // Cundall & Strack (1979) spring with viscous damping and a Coulomb cap. The spring ζ holds the
 // tangential displacement since first touch; each step it is first turned into the current tangent
-// plane (keeping its length, as in LIGGGHTS' tangential history model), then advanced by slip·dt.
-// When |kt ζ + γt vt| exceeds μ Fn the force is scaled to μ Fn and ζ cut back to match.
+// plane (turnedIntoPlane), then advanced by slip·dt. When |kt ζ + γt vt| exceeds μ Fn the force is
+// scaled to μ Fn and ζ cut back to match.
 struct CundallTangential {
   static constexpr const char* name = "cundall";
   static constexpr bool hasHistory = true;
@@ -87,22 +111,7 @@ struct CundallTangential {
 
   static Vec3 force(const PairParams& p, const Vec3& normal, const Vec3& slip, double normalForce, double springDt,
                     Vec3& spring) {
-    // Turning by a small angle per step: the length is restored by the series 1/√(1-x) ≈ 1 + x/2
-    // (error x², below round-off for x < 1e-8); larger turns take the exact square root.
-    const double along = spring.dot(normal);
-    const double length2 = spring.squaredNorm();
-    Vec3 turned = spring - along * normal;
-    if (along != 0.0) {
-      const double x = along * along / length2;
-      if (x < 1e-8) {
-        turned *= 1.0 + 0.5 * x;
-      } else {
-        // A spring along the normal (rounding in the slip can leave one) has no tangential part to keep.
-        const double turned2 = turned.squaredNorm();
-        turned *= turned2 > 0.0 ? std::sqrt(length2 / turned2) : 0.0;
-      }
-    }
-    spring = turned + slip * springDt;
+    spring = turnedIntoPlane(spring, normal) + slip * springDt;
     Vec3 f = p.tangentialStiffness * spring + p.tangentialDamping * slip;
     const double limit = p.friction * normalForce;
     const double f2 = f.squaredNorm();
@@ -114,10 +123,13 @@ struct CundallTangential {
   }
 };
 
-// Rolling parts: a torque against the spin of a particle.
+// Rolling parts: a torque against each particle's own spin (onOwnSpin), or between the two bodies of
+// a contact (betweenBodies, with a history of its own).
 struct NoRolling {
   static constexpr const char* name = "";
   static constexpr bool active = false;
+  static constexpr bool onOwnSpin = false;
+  static constexpr bool betweenBodies = false;
 };
 
 // Rolling resistance as static and kinetic friction on a particle's spin (the torque opposes the
@@ -128,6 +140,8 @@ struct NoRolling {
 struct SpinFrictionRolling {
   static constexpr const char* name = "+rolling";
   static constexpr bool active = true;
+  static constexpr bool onOwnSpin = true;
+  static constexpr bool betweenBodies = false;
   static double capacity(const PairParams& p, double reducedRadius, double normalForce) {
     return p.rollingFriction * reducedRadius * normalForce;
   }
@@ -140,6 +154,37 @@ struct SpinFrictionRolling {
     const double coming2 = coming.squaredNorm();
     if (!(coming2 > 0.0)) return Vec3::Zero();
     return coming * (-capacity / std::sqrt(coming2));
+  }
+};
+
+// Rolling resistance between the two bodies of a contact: the elastic–plastic spring–dashpot of Ai,
+// Chen, Rotter & Ooi (2011, Powder Technol. 206:269, model type C; LIGGGHTS's epsd, MercuryDPM's rolling
+// spring). A rolling spring M (N m), kept for the contact's life and turned into the tangent plane each
+// step, grows by −k_r Δθ with the relative rolling rotation Δθ = ω_r dt, ω_r the relative spin ω_A − ω_B
+// less its twist about the normal; it is capped at μr R* Fn (rolling plastically, then without the
+// dashpot, Ai et al.'s f = 0); below the cap the dashpot adds −C_r ω_r. k_r = 2.25 k_n μr² R*² (their
+// eq. 16, Iwashita & Oda 1998) with k_n the normal stiffness dF/dξ at the overlap, and
+// C_r = η_r 2√(I_r k_r), I_r the bodies' moments of inertia about the contact point in series
+// (their eq. 20: [1/(I_A + m_A r_A²) + 1/(I_B + m_B r_B²)]⁻¹; a wall: the particle's alone). The torque
+// acts on A and its opposite on B, so angular momentum is conserved.
+struct EpsdRolling {
+  static constexpr const char* name = "+epsd";
+  static constexpr bool active = true;
+  static constexpr bool onOwnSpin = false;
+  static constexpr bool betweenBodies = true;
+  static Vec3 torque(const PairParams& p, const Vec3& normal, const Vec3& relativeSpin, double normalStiffness,
+                     double reducedRadius, double normalForce, double rollingInertia, double slipDuration,
+                     Vec3& spring) {
+    const Vec3 rolling = relativeSpin - relativeSpin.dot(normal) * normal;
+    const double kr = 2.25 * normalStiffness * p.rollingFriction * p.rollingFriction * reducedRadius * reducedRadius;
+    spring = turnedIntoPlane(spring, normal) - (kr * slipDuration) * rolling;
+    const double limit = p.rollingFriction * reducedRadius * normalForce;
+    const double m2 = spring.squaredNorm();
+    if (m2 > limit * limit) {
+      spring *= limit / std::sqrt(m2);
+      return spring;
+    }
+    return spring - (p.rollingDamping * 2.0 * std::sqrt(rollingInertia * kr)) * rolling;
   }
 };
 
@@ -156,6 +201,7 @@ struct Law {
   static_assert(!R::active || T::needsRotation, "rolling resistance needs a tangential law that turns the bodies");
   static constexpr bool hasHistory = T::hasHistory;
   static constexpr bool needsRotation = T::needsRotation;
+  static constexpr bool hasRollingHistory = R::betweenBodies;
 };
 
 }  // namespace silodem::contact

@@ -29,6 +29,9 @@ class Wall {
   void setActive(bool active) { active_ = active; }
   Vec3 boundsMin() const;
   Vec3 boundsMax() const;
+  const Vec3& centroid() const { return centroid_; }  // of the vertices
+  double size() const { return size_; }              // m, the largest distance between two vertices
+  double heightAbove(const Vec3& p) const { return (p - vertices_[0]).dot(normal_); }  // > 0 on the active side
 
   // Closest point of the polygon to p (Ericson, Real-Time Collision Detection, 5.1: project onto the
   // plane; outside an edge's half-plane, clamp onto the nearest edge segment).
@@ -42,6 +45,8 @@ class Wall {
   std::vector<Vec3> vertices_;
   std::vector<Vec3> edgeInward_;  // in-plane unit normals of the edges, pointing inside
   Vec3 normal_;
+  Vec3 centroid_;
+  double size_ = 0.0;
   std::int32_t material_;
   bool active_;
 };

@@ -79,6 +79,7 @@ class Simulation {
   void catchStopSignals();
   void checkpointIfDue();
   void writeCheckpoint();
+  void warnOfUnexpectedExits() const;
 
   scene::Scene scene_;
   const parallel::Context& context_;

@@ -1,6 +1,8 @@
 #pragma once
 // Everything a step works on, on this rank. The Stepper for the scene's law advances it (stepper.hpp).
+#include <array>
 #include <chrono>
+#include <limits>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -45,6 +47,7 @@ struct World {
   contact::WallList wallContacts;
   contact::ParamTable params;  // by (particle material, particle or wall material)
   bool hasHistory = false;
+  bool hasRollingHistory = false;  // rolling springs between bodies (epsd)
 
   // N, on each wall by this rank's particles at the last force evaluation: exact sums (the same bits in
   // any order); wallForces() gives their values.
@@ -55,6 +58,12 @@ struct World {
   std::int64_t step = 0;
   std::int64_t removedCount = 0;  // this rank's
   ExactSum removedMass;           // kg, this rank's
+  // Particles leaving the domain: by the face they cross (x min, x max, y min, ..., this rank's), which
+  // faces an outlet or the fall under gravity leads to, and the speed above which a leaving particle
+  // can only have been thrown out by a numerical instability (m/s).
+  std::array<std::int64_t, 6> leftThroughFace{};
+  std::array<bool, 6> expectedExit{};
+  double ejectionSpeed = std::numeric_limits<double>::infinity();
   std::int64_t rebuildCount = 0;
   std::int64_t rebalanceCount = 0;
   double imbalance = 1.0;              // max/mean work per rank after the last rebuild (and rebalancing)
@@ -116,12 +125,16 @@ struct World {
   double globalKineticEnergy() const;
   std::int64_t globalParticleCount() const;
   std::string describeFastParticle(std::uint32_t i, double step) const;
+  std::string describeEjected(std::uint32_t i, int face) const;
+  static const char* faceName(int face);  // "x min", ..., "z max"
   std::string describeDeepOverlap(const contact::ForceReport& report) const;
   // Collective: when any rank has seen trouble, every rank throws the lowest such rank's message.
   void reportTrouble();
 
  private:
   void rebalanceIfNeeded();
+  void setUpExits(const scene::Scene& scene, double fastest);
+  int exitFace(const Vec3& x) const;  // the domain face a particle outside it crossed
   // Saved before the timeline changed particles or walls (or read from a checkpoint), by particle id;
   // none: the next rebuild takes the springs from the current lists.
   std::optional<contact::SavedSprings> springsForRebuild_;

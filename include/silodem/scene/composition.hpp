@@ -16,13 +16,18 @@ struct Composition {
   NormalLaw normal = NormalLaw::Hkk;
   bool friction = false;  // cundall
   bool rolling = false;   // rolling resistance, only with friction
+  RollingModel rollingModel = RollingModel::Spin;
 };
 
 Composition compositionOf(const std::vector<Contact>& contacts);
 
-// Whether contacts with these two normal laws can share a scene's composition.
-inline bool shareComposition(NormalLaw a, NormalLaw b) { return (a == NormalLaw::Linear) == (b == NormalLaw::Linear); }
+// Whether contacts with these two normal laws, or rolling models, can share a scene's composition.
+inline bool shareComposition(NormalLaw a, NormalLaw b) {
+  return (a == NormalLaw::Linear) == (b == NormalLaw::Linear);
+}
+inline bool shareComposition(RollingModel a, RollingModel b) { return a == b; }
 
 const char* normalLawName(NormalLaw law);  // as the scene file spells it
+const char* rollingModelName(RollingModel model);
 
 }  // namespace silodem::scene

@@ -68,6 +68,9 @@ inline double effectiveModulus(const Material& a, const Material& b) {
 
 enum class NormalLaw { Hkk, Hertz, Linear };
 enum class TangentialLaw { None, Cundall };
+// Rolling resistance: against each particle's own spin (EDEM's standard model), or between the two
+// bodies with a rolling spring (Ai et al. 2011's elastic–plastic spring–dashpot, LIGGGHTS's epsd).
+enum class RollingModel { Spin, Epsd };
 
 struct Contact {
   int materialA = 0, materialB = 0;  // indices into Scene::materials
@@ -79,6 +82,8 @@ struct Contact {
   double tangentialDamping = 0.0;    // γt [kg/s]
   double friction = 0.0;             // Coulomb μ
   double rollingFriction = 0.0;      // μr: rolling resistance torque μr R* Fn (needs cundall)
+  RollingModel rollingModel = RollingModel::Spin;
+  double rollingDamping = 0.3;       // η_r of the epsd dashpot, a fraction of critical (Ai et al. 2011)
   SourceLocation where;
 };
 
