@@ -7,8 +7,14 @@
 
 namespace silodem::geometry {
 
-Wall::Wall(std::vector<Vec3> vertices, std::int32_t material, bool active)
-    : vertices_(std::move(vertices)), material_(material), active_(active) {
+Wall::Wall(std::vector<Vec3> vertices, std::int32_t material, bool active) : material_(material), active_(active) {
+  moveTo(std::move(vertices));
+}
+
+void Wall::moveTo(std::vector<Vec3> vertices) {
+  vertices_ = std::move(vertices);
+  edgeInward_.clear();
+  size_ = 0.0;
   // Newell's method: robust for any planar polygon, orientation by the right-hand rule.
   Vec3 n = Vec3::Zero();
   const std::size_t count = vertices_.size();

@@ -282,6 +282,7 @@ struct OutputFile::Impl {
     writeRows(dataset.get(), H5T_NATIVE_DOUBLE, vertices.data(), 0, rank == 0 ? w : 0, "writing /walls/vertices");
     if (header.wallMaterial.size() == wallCount)
       writeVector(walls.get(), "material", H5T_STD_I32LE, H5T_NATIVE_INT32, header.wallMaterial.data(), {w});
+    if (!header.servoNames.empty()) writeNames(walls.get(), "servo_name", header.servoNames);
     if (header.materialDensity.size() == header.materialNames.size())
       writeVector(materials.get(), "density", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, header.materialDensity.data(),
                   {header.materialDensity.size()});
@@ -357,6 +358,12 @@ struct OutputFile::Impl {
     doubleColumn("removed_mass", {}, scalar(&SeriesRow::removedMass));
     doubleColumn("wall_normal_force", {w}, list(&SeriesRow::wallNormalForce));
     doubleColumn("wall_friction_force", {w, 3}, vectors(&SeriesRow::wallFrictionForce));
+    if (header.movingWalls) doubleColumn("wall_displacement", {w, 3}, vectors(&SeriesRow::wallDisplacement));
+    if (!header.servoNames.empty()) {
+      const hsize_t s = header.servoNames.size();
+      doubleColumn("servo_target", {s}, list(&SeriesRow::servoTarget));
+      doubleColumn("servo_force", {s}, list(&SeriesRow::servoForce));
+    }
     if (!header.stressBinEdges.empty()) {
       const hsize_t b = header.stressBinEdges.size() - 1;
       stressBins = b;
@@ -446,6 +453,9 @@ struct OutputFile::Impl {
     if (rows.domains) writeDomains(group.get(), *rows.domains, where);
     writeGathered(group.get(), "wall_active", H5T_STD_I32LE, H5T_NATIVE_INT32, {}, rows.wallActive.data(),
                   rank == 0 ? rows.wallActive.size() : 0, where);
+    if (!rows.wallVertices.empty())
+      writeGathered(group.get(), "wall_vertices", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {4, 3}, rows.wallVertices.data(),
+                    rank == 0 ? rows.wallVertices.size() / 12 : 0, where);
     group.reset();
     ++snapshotCount;
     xdmfSnapshots.push_back({where, rows.time, static_cast<std::uint64_t>(total)});

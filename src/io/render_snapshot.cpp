@@ -229,7 +229,9 @@ RenderSnapshot readRenderSnapshot(const std::string& path, const SnapshotChoice&
 
   const std::uint64_t wallCount = in.exists("/walls/vertices") ? in.rowCount("/walls/vertices") : 0;
   if (wallCount > 0) {
-    const auto vertices = in.rows<double>("/walls/vertices", 0, wallCount, 12);
+    // Moving walls: where the snapshot saw them.
+    const std::string where = in.exists(group + "/wall_vertices") ? group + "/wall_vertices" : "/walls/vertices";
+    const auto vertices = in.rows<double>(where, 0, wallCount, 12);
     std::vector<std::int32_t> active(wallCount, 1);
     if (in.exists(group + "/wall_active")) active = in.rows<std::int32_t>(group + "/wall_active", 0, wallCount, 1);
     for (std::uint64_t w = 0; w < wallCount; ++w) {

@@ -78,7 +78,7 @@ void Simulation::renderPicture(const render::ViewOptions& view, const std::strin
       frame.wallLines.push_back({s.position[w.particle], w.point, s.radius[w.particle], 0.0, w.normalForce});
   }
   for (std::size_t k = 0; k < world_.walls.size(); ++k) {
-    const auto& vertices = scene_.walls[k].vertices;
+    const auto& vertices = world_.walls[k].vertices();  // where they are now (moving walls)
     render::FrameData::WallShape shape;
     shape.vertexCount = static_cast<int>(vertices.size());
     for (int v = 0; v < shape.vertexCount; ++v) shape.vertices[v] = vertices[v];

@@ -69,7 +69,10 @@ void World::rebuild(Rebuild mode) {
   const bool restoring = mode == Rebuild::AsAtCheckpoint;
   // A restored World's lists are built at the positions of its last rebuild (the same candidates, the
   // same ghosts), without removing anyone or moving the reference positions.
-  if (restoring) std::swap(store.position, store.positionAtRebuild);
+  if (restoring) {
+    std::swap(store.position, store.positionAtRebuild);
+    motions.placeAsAtRebuild(walls);
+  }
   const auto begin = Clock::now();
   contact::SavedSprings saved;
   if (springsForRebuild_)
@@ -113,6 +116,10 @@ void World::rebuild(Rebuild mode) {
   contact::buildPairList(store, grid, skin, pairs);
   contact::buildWallList(store, grid, walls, skin, wallContacts);
   if (hasHistory) contact::restoreSprings(store, saved, pairs, wallContacts, hasRollingHistory);
+  if (restoring)
+    motions.place(time(), dt, walls);
+  else
+    motions.noteRebuild(walls);
   ++rebuildCount;
   needsRebuild = false;
   const double communication = std::chrono::duration<double>(communicationEnd - communicationBegin).count();

@@ -1,6 +1,7 @@
 // Output during a run: the series rows, the snapshots and the numbered pictures of [output], at the
 // steps the output schedule gives.
 #include <cstdio>
+#include <limits>
 #include <tuple>
 
 #include "output_schedule.hpp"
@@ -36,11 +37,7 @@ io::SeriesRow Simulation::seriesRow() {
   row.particleCount = globalParticleCount();
   row.contactCount = context_.sum(world_.contactCount);
   row.kineticEnergy = globalKineticEnergy();
-  std::vector<ExactSum> forces;
-  for (const auto& wall : world_.wallForceSums) forces.insert(forces.end(), wall.begin(), wall.end());
-  context_.sumExact(forces);
-  for (std::size_t k = 0; k < world_.walls.size(); ++k)
-    row.wallForce.emplace_back(forces[3 * k].value(), forces[3 * k + 1].value(), forces[3 * k + 2].value());
+  row.wallForce = world_.globalWallForces();
   row.removedCount = context_.sum(world_.removedCount);
   ExactSum removedMass = world_.removedMass;
   context_.sumExact({&removedMass, 1});
@@ -52,6 +49,13 @@ io::SeriesRow Simulation::seriesRow() {
     row.wallFrictionForce.push_back(row.wallForce[k] + pressing * n);
   }
   if (stress_->active()) stress_->row(context_, row);
+  if (world_.motions.any()) {
+    row.wallDisplacement = world_.motions.displacements(world_.walls);
+    for (const auto& servo : world_.motions.servoFigures()) {
+      row.servoTarget.push_back(servo.target);
+      row.servoForce.push_back(servo.load);
+    }
+  }
   return row;
 }
 
@@ -91,6 +95,14 @@ void Simulation::writeSnapshot() {
   std::vector<std::int32_t> wallActive;
   for (const auto& wall : world_.walls) wallActive.push_back(wall.active() ? 1 : 0);
   rows.wallActive = wallActive;
+  std::vector<double> wallVertices;  // a triangle's 4th row NaN, as in /walls/vertices
+  if (world_.motions.any())
+    for (const auto& wall : world_.walls)
+      for (std::size_t k = 0; k < 4; ++k)
+        for (int c = 0; c < 3; ++c)
+          wallVertices.push_back(k < wall.vertices().size() ? wall.vertices()[k][c]
+                                                            : std::numeric_limits<double>::quiet_NaN());
+  rows.wallVertices = wallVertices;
   output_->writeSnapshot(rows);
 }
 
@@ -110,6 +122,8 @@ io::FileHeader Simulation::fileHeader() const {
     header.contactFriction.push_back(c.tangential == scene::TangentialLaw::Cundall ? c.friction : 0.0);
   }
   stress_->describe(header, schedule_->seriesInterval());
+  header.movingWalls = world_.motions.any();
+  header.servoNames = world_.motions.servoNames();
   return header;
 }
 

@@ -3,6 +3,7 @@
 // overlapped with the interior pairs, the force passes. Internal to the run module: each composition
 // instantiates it in its own translation unit (src/run/compositions/), so the compiler inlines the law
 // into the loops of that composition alone.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -39,6 +40,7 @@ class StepLoop final : public Stepper {
       const auto t0 = Clock::now();
       const auto drift = integrate::kickDrift<Law::needsRotation>(w.store, w.gravity, w.dt);
       ++w.step;
+      if (w.motions.any()) w.motions.advance(w.time(), w.dt, w.walls);
       const double cell = w.grid.smallestEdge();
       if (!(drift.largestStep2 <= cell * cell) && !w.trouble)
         w.trouble = w.describeFastParticle(drift.largestStepParticle, std::sqrt(drift.largestStep2));
@@ -47,9 +49,15 @@ class StepLoop final : public Stepper {
       if (decision.troubleSomewhere) w.reportTrouble();
       const auto t2 = Clock::now();
       if (decision.rebuild) rebuild(w, World::Rebuild::Now);
-      schedule_.post(decision.rebuild ? 0.0 : drift.largestSinceRebuild2, drift.largestStep2, w.trouble.has_value());
+      if (w.motions.any())  // the lists hold while particles and walls each stay within half the skin
+        schedule_.post(decision.rebuild ? 0.0
+                                        : std::max(drift.largestSinceRebuild2, w.motions.largestMoveSinceRebuild2(w.walls)),
+                       std::max(drift.largestStep2, w.motions.largestStep2()), w.trouble.has_value());
+      else
+        schedule_.post(decision.rebuild ? 0.0 : drift.largestSinceRebuild2, drift.largestStep2, w.trouble.has_value());
       const auto t3 = Clock::now();
       forces(w, w.dt, !decision.rebuild, true);
+      if (w.motions.steers()) w.motions.steer(w.time(), w.dt, w.globalWallForces(w.motions.servoWalls()));
       const auto t4 = Clock::now();
       integrate::kick<Law::needsRotation>(w.store, w.gravity, w.dt);
       const auto t5 = Clock::now();
@@ -64,7 +72,7 @@ class StepLoop final : public Stepper {
     // A step leaves the ghosts at the half-step velocities it sent; the next step sends its own.
     w.halo.start(w.store);
     w.halo.finish(w.store);
-    contact::recordContacts<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.params, out);
+    contact::recordContacts<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.params, out, w.motions.velocities());
   }
 
  private:
@@ -88,14 +96,17 @@ class StepLoop final : public Stepper {
     } else {
       contact::computePairForces<Law>(w.store, w.pairs, w.params, slipDuration, report);
     }
-    if (isStep && w.wallStress.bins > 0) {
-      contact::gatherForces<Law, true>(w.store, w.pairs, w.wallContacts, w.walls, w.params, slipDuration, w.dt,
-                                       w.wallForceSums, report, &w.wallStress);
-      ++w.wallStress.steps;
-    } else {
-      contact::gatherForces<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.params, slipDuration, w.dt,
-                                 w.wallForceSums, report);
-    }
+    const bool sampleStress = isStep && w.wallStress.bins > 0;
+    auto gather = [&]<bool stress, bool moving>() {
+      contact::gatherForces<Law, stress, moving>(w.store, w.pairs, w.wallContacts, w.walls, w.params, slipDuration,
+                                                 w.dt, w.wallForceSums, report, stress ? &w.wallStress : nullptr,
+                                                 w.motions.velocities());
+    };
+    if (w.motions.any())
+      sampleStress ? gather.template operator()<true, true>() : gather.template operator()<false, true>();
+    else
+      sampleStress ? gather.template operator()<true, false>() : gather.template operator()<false, false>();
+    if (sampleStress) ++w.wallStress.steps;
     w.contactCount = report.pairContacts + report.wallContacts;
     w.pairContactCount = report.pairContacts;
     w.forcesStale = false;

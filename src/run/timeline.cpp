@@ -30,6 +30,8 @@ void Simulation::executeStage(std::size_t index) {
           runFor(action, index);
         } else if constexpr (std::is_same_v<A, scene::SourceAction>) {
           sources_->start(action, index);
+        } else if constexpr (std::is_same_v<A, scene::MoveAction>) {
+          for (int m : action.motions) world_.motions.start(m, world_.time());
         } else if constexpr (std::is_same_v<A, scene::RenderAction>) {
           renderPicture(action.view, action.file, stage.where, "render stage");
         }

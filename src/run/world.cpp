@@ -44,6 +44,22 @@ std::vector<Vec3> World::wallForces() const {
   return forces;
 }
 
+std::vector<Vec3> World::globalWallForces(std::span<const int> which) const {
+  std::vector<ExactSum> sums;
+  for (int w : which) sums.insert(sums.end(), wallForceSums[w].begin(), wallForceSums[w].end());
+  context->sumExact(sums);
+  std::vector<Vec3> forces(walls.size(), Vec3::Zero());
+  for (std::size_t k = 0; k < which.size(); ++k)
+    forces[which[k]] = Vec3(sums[3 * k].value(), sums[3 * k + 1].value(), sums[3 * k + 2].value());
+  return forces;
+}
+
+std::vector<Vec3> World::globalWallForces() const {
+  std::vector<int> all(walls.size());
+  for (std::size_t w = 0; w < all.size(); ++w) all[w] = static_cast<int>(w);
+  return globalWallForces(all);
+}
+
 ExactSum World::kineticEnergySum() const {
   ExactSum energy;
   for (std::size_t i = 0; i < store.owned; ++i) {

@@ -45,6 +45,7 @@ void World::save(io::CheckpointWriter& out) const {
   std::vector<std::int64_t> active;
   for (const auto& wall : walls) active.push_back(wall.active() ? 1 : 0);
   out.global("walls_active", active);
+  motions.save(out);
   std::int64_t removed = context->sum(removedCount);
   out.global("removed_count", std::span<const std::int64_t>(&removed, 1));
   ExactSum mass = removedMass;
@@ -93,6 +94,8 @@ void World::restore(const io::CheckpointReader& in, const std::vector<double>& m
   const auto active = in.integers("walls_active");
   if (active.size() != walls.size()) throw CheckpointMismatch("it has " + std::to_string(active.size()) + " walls");
   for (std::size_t w = 0; w < active.size(); ++w) walls[w].setActive(active[w] != 0);
+  motions.restore(in);
+  if (motions.any()) motions.place(time(), dt, walls);
   // The totals go to root alone: summed over ranks, they come out the same.
   removedCount = 0;
   removedMass = ExactSum{};

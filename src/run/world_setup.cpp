@@ -54,6 +54,7 @@ void World::setUp(const scene::Scene& scene, const scene::Composition& compositi
     wallNames.push_back(wall.name);
   }
   wallForceSums.resize(walls.size());
+  motions.setUp(scene);
   // The skin is set once from the radii the scene creates, so the cell grid keeps its shape: a tenth of
   // the largest diameter, but at most the smallest diameter, so that wide size ratios do not give the
   // small spheres huge candidate lists.
@@ -63,6 +64,7 @@ void World::setUp(const scene::Scene& scene, const scene::Composition& compositi
     largest = std::max(largest, kind.radiusMax);
     fastest = std::max(fastest, kind.speed);
   });
+  for (const auto& m : scene.motions) fastest = std::max(fastest, m.fastestPoint);
   setUpExits(scene, fastest);
   skin = sim.skin >= 0.0 ? sim.skin : std::min(0.2 * largest, 2.0 * smallest);
   noteRadius(largest);
@@ -72,7 +74,7 @@ void World::setUp(const scene::Scene& scene, const scene::Composition& compositi
 
 // Which faces of the domain particles may leave through without a word: the one gravity points to
 // (discharge, an open bottom) and those an opening wall faces (an outlet or gate: a wall inactive at
-// the start or switched off by a stage). And the speed no particle can reach but by an instability:
+// the start, switched off by a stage or moved). And the speed no particle can reach but by an instability:
 // twice the free fall across the domain plus the fastest a stage or source makes (at least 1 cm/s).
 void World::setUpExits(const scene::Scene& scene, double fastest) {
   auto faceAlong = [](const Vec3& direction) {
@@ -83,7 +85,7 @@ void World::setUpExits(const scene::Scene& scene, double fastest) {
   const double g = gravity.norm();
   if (g > 0) expectedExit[faceAlong(gravity)] = true;
   std::vector<bool> opens(walls.size(), false);
-  for (std::size_t w = 0; w < walls.size(); ++w) opens[w] = !walls[w].active();
+  for (std::size_t w = 0; w < walls.size(); ++w) opens[w] = !walls[w].active() || motions.moves(static_cast<int>(w));
   for (const auto& stage : scene.stages)
     if (const auto* change = std::get_if<scene::SwitchWallsAction>(&stage.action))
       if (!change->activate)

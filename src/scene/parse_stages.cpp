@@ -12,9 +12,9 @@
 namespace silodem::scene::detail {
 
 void SceneParser::parseStage(const TableReader& t) {
-  static const std::vector<std::string_view> actions = {"create",     "source", "remove", "activate",
-                                                        "deactivate", "run",    "render"};
-  t.allowOnly({"create", "source", "remove", "activate", "deactivate", "run", "render"});
+  static const std::vector<std::string_view> actions = {"create", "source", "remove", "activate",
+                                                        "deactivate", "run", "render", "move"};
+  t.allowOnly({"create", "source", "remove", "activate", "deactivate", "run", "render", "move"});
   std::vector<std::string_view> present;
   for (auto a : actions)
     if (t.has(a)) present.push_back(a);
@@ -22,7 +22,8 @@ void SceneParser::parseStage(const TableReader& t) {
             [&](std::string_view a, std::string_view b) { return before(t.whereKey(a), t.whereKey(b)); });
   if (present.empty())
     src_.fail(t.where(),
-              "[[stage]] has no action; give exactly one of create, source, remove, activate, deactivate, run, render");
+              "[[stage]] has no action; give exactly one of create, source, remove, activate, deactivate, run, render, "
+              "move");
   if (present.size() > 1)
     src_.fail(t.whereKey(present[1]), "[[stage]] has two actions, '" + std::string(present[0]) + "' and '" +
                                           std::string(present[1]) +
@@ -42,6 +43,8 @@ void SceneParser::parseStage(const TableReader& t) {
     stage.action = parseSwitch(t, action);
   } else if (action == "source") {
     stage.action = parseSource(t.subTable("source", "source", ""), stage.where);
+  } else if (action == "move") {
+    stage.action = parseMove(t);
   } else if (action == "render") {
     RenderAction render;
     render.file = *readView(t.subTable("render", "render", "render."), render.view, true);
@@ -186,8 +189,23 @@ SourceAction SceneParser::parseSource(const TableReader& c, const SourceLocation
 SwitchWallsAction SceneParser::parseSwitch(const TableReader& t, std::string_view action) const {
   SwitchWallsAction s;
   s.activate = action == "activate";
-  const toml::array& names = t.array(action, "an array of wall or wall group names");
-  if (names.empty()) t.fail(action, std::string(action) + " must name at least one wall");
+  s.walls = wallsNamed(t, action);
+  return s;
+}
+
+// A wall or wall group name, or an array of them, as wall indices in the order named; a wall named
+// twice, alone and in a group, counts once.
+std::vector<int> SceneParser::wallsNamed(const TableReader& t, std::string_view key) const {
+  const toml::node& value = t.require(key, "a wall or wall group name, or an array of them");
+  std::vector<const toml::node*> names;
+  if (const auto* list = value.as_array()) {
+    for (const auto& n : *list) names.push_back(&n);
+  } else if (value.is_string()) {
+    names.push_back(&value);
+  } else {
+    t.fail(key, t.label(key) + " must be a wall or wall group name, or an array of them; got " + detail::typeName(value));
+  }
+  if (names.empty()) t.fail(key, t.label(key) + " must name at least one wall");
   std::vector<std::string> known;
   std::vector<std::string_view> knownViews;
   for (const auto& w : scene_.walls) {
@@ -199,14 +217,15 @@ SwitchWallsAction SceneParser::parseSwitch(const TableReader& t, std::string_vie
     groups.push_back(g.name);
     knownViews.push_back(g.name);
   }
-  // A wall named twice, alone and in a group, is switched (or summed) once.
+  std::vector<int> walls;
   std::vector<bool> named(scene_.walls.size(), false);
   auto add = [&](int wall) {
-    if (!named[wall]) s.walls.push_back(wall);
+    if (!named[wall]) walls.push_back(wall);
     named[wall] = true;
   };
   for (std::size_t i = 0; i < names.size(); ++i) {
-    const std::string name = detail::stringOf(src_, names[i], std::string(action) + "[" + std::to_string(i) + "]");
+    const std::string label = value.is_array() ? t.label(key) + "[" + std::to_string(i) + "]" : t.label(key);
+    const std::string name = detail::stringOf(src_, *names[i], label);
     if (const auto it = std::find(known.begin(), known.end(), name); it != known.end()) {
       add(static_cast<int>(it - known.begin()));
     } else if (const auto g = std::find(groups.begin(), groups.end(), name); g != groups.end()) {
@@ -222,10 +241,10 @@ SwitchWallsAction SceneParser::parseSwitch(const TableReader& t, std::string_vie
       if (known.size() > listed) message += " and " + std::to_string(known.size() - listed) + " more";
       if (!groups.empty()) message += "; wall groups: " + quotedList(groups);
       message += ")";
-      src_.fail(src_.at(names[i]), message);
+      src_.fail(src_.at(*names[i]), message);
     }
   }
-  return s;
+  return walls;
 }
 
 }  // namespace silodem::scene::detail

@@ -3,7 +3,8 @@
 // read: parse.cpp (the order of parse(), boxes, the whole-scene checks and the entry points),
 // parse_simulation.cpp ([simulation], [output], [output.wall_stress], views), parse_materials.cpp
 // ([[material]], [[contact]]), parse_walls.cpp ([[wall]], [silo], [[mesh]]), parse_stages.cpp ([[stage]]:
-// the actions, sources and radius distributions, wall switches) and parse_create.cpp (create stages).
+// the actions, sources and radius distributions, wall switches), parse_create.cpp (create stages) and
+// parse_motions.cpp ([[motion]] and the move stage).
 #include <optional>
 #include <string>
 #include <string_view>
@@ -63,6 +64,13 @@ class SceneParser {
   RadiusDistribution parseRadiusDistribution(const TableReader& c) const;
   SourceAction parseSource(const TableReader& c, const SourceLocation& stageWhere);
   SwitchWallsAction parseSwitch(const TableReader& t, std::string_view action) const;
+  std::vector<int> wallsNamed(const TableReader& t, std::string_view key) const;
+
+  // parse_motions.cpp
+  void parseMotion(const TableReader& t);
+  MoveAction parseMove(const TableReader& t);
+  void checkMotions();
+  std::vector<bool> motionStarted_;  // by a move stage
 
   // parse_create.cpp
   CreateAction parseCreate(const TableReader& c, const SourceLocation& stageWhere);

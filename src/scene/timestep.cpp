@@ -45,7 +45,8 @@ TimeStepEstimate estimateTimeStep(const Scene& scene) {
       smallestRadius[material] = std::min(smallestRadius[material], r);
   };
 
-  // Characteristic speed: the fastest created particle, a free fall across the domain, or the floor.
+  // Characteristic speed: the fastest created particle, a free fall across the domain, or the floor, plus
+  // the fastest wall.
   double speed = kSpeedFloor;
   const Vec3& g = scene.simulation.gravity;
   if (g.norm() > 0) {
@@ -56,6 +57,10 @@ TimeStepEstimate estimateTimeStep(const Scene& scene) {
     speed = std::max(speed, kind.speed);
     noteRadius(kind.material, kind.radiusMin);
   });
+  // A moving wall meets particles at its own speed on top of theirs.
+  double fastestWall = 0.0;
+  for (const auto& m : scene.motions) fastestWall = std::max(fastestWall, m.fastestPoint);
+  speed += fastestWall;
   est.characteristicSpeed = speed;
 
   std::vector<bool> wallMaterial(nm, false);

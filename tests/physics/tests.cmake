@@ -1,5 +1,5 @@
 silodem_test(test_physics LABEL physics MPI
-  SOURCES ${CMAKE_CURRENT_LIST_DIR}/impact_test.cpp ${CMAKE_CURRENT_LIST_DIR}/friction_test.cpp ${CMAKE_CURRENT_LIST_DIR}/conservation_test.cpp ${CMAKE_CURRENT_LIST_DIR}/settling_test.cpp
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/impact_test.cpp ${CMAKE_CURRENT_LIST_DIR}/friction_test.cpp ${CMAKE_CURRENT_LIST_DIR}/conservation_test.cpp ${CMAKE_CURRENT_LIST_DIR}/settling_test.cpp ${CMAKE_CURRENT_LIST_DIR}/moving_walls_test.cpp
   DEPS silodem_run)
 # The hourglass effect: the discharge rate does not depend on the fill height (about a minute).
 add_test(NAME physics_discharge_rate_does_not_depend_on_fill_height

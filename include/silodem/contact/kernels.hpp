@@ -4,6 +4,7 @@
 // the particle store and contact lists and know nothing of ranks or files.
 #include <algorithm>
 #include <array>
+#include <span>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -77,13 +78,16 @@ inline Vec3 pairRelativeVelocity(const particles::ParticleStore& s, std::uint32_
   return relative;
 }
 
-// The velocity of a wall's contact point relative to particle i's material point there (walls are
-// fixed); `normal` points from the centre to the wall, `distance` is the centre's distance to it.
-template <class Law>
+// The velocity of a wall's contact point relative to particle i's material point there; `normal` points
+// from the centre to the wall, `distance` is the centre's distance to it. Walls at rest (movingWalls
+// false) add nothing; a moving wall adds its own velocity at the point.
+template <class Law, bool movingWalls>
 inline Vec3 wallRelativeVelocity(const particles::ParticleStore& s, std::uint32_t i, const Vec3& normal,
-                                 double distance) {
+                                 double distance, [[maybe_unused]] const geometry::WallVelocity* wall,
+                                 [[maybe_unused]] const Vec3& point) {
   Vec3 relative = -s.velocity[i];
   if constexpr (Law::needsRotation) relative -= s.angularVelocity[i].cross(distance * normal);
+  if constexpr (movingWalls) relative += wall->at(point);
   return relative;
 }
 
@@ -238,14 +242,14 @@ inline int findWallTouches(const Vec3& x, double r, const WallList& walls, std::
 
 // Pass 2, per particle: the sum of its pair forces, then its wall contacts, in the canonical order
 // (summation_order.hpp), wall contacts as findWallTouches keeps them. With `sampleStress`, each wall
-// contact's force is also binned by height (a step of the wall-stress average); a separate
-// instantiation, so the loop without it stays as lean. `dt` bounds the rolling torque (what stops a
-// spin within one step).
-template <class Law, bool sampleStress = false>
+// contact's force is also binned by height (a step of the wall-stress average); with `movingWalls`, the
+// walls' velocities (by wall) enter the relative velocity. Each a separate instantiation, so the loop
+// without them stays as lean. `dt` bounds the rolling torque (what stops a spin within one step).
+template <class Law, bool sampleStress = false, bool movingWalls = false>
 void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& walls,
                   const std::vector<geometry::Wall>& geometry, const ParamTable& table, double slipDuration, double dt,
                   std::vector<std::array<ExactSum, 3>>& wallForce, ForceReport& report,
-                  WallStressSums* stress = nullptr) {
+                  WallStressSums* stress = nullptr, std::span<const geometry::WallVelocity> wallVelocity = {}) {
   using Normal = typename Law::Normal;
   WallTouch touches[maxWallContacts];
   for (auto& w : wallForce) w = {};
@@ -302,11 +306,16 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
         const PairParams& params = table.of(s.material[i], geometry[w].material());
         const ContactForce fw =
             evaluateContact<Law>(params, Normal::pairStiffness(params, r), n, overlap,
-                                 wallRelativeVelocity<Law>(s, static_cast<std::uint32_t>(i), n, c.distance),
+                                 wallRelativeVelocity<Law, movingWalls>(s, static_cast<std::uint32_t>(i), n, c.distance,
+                                                                        movingWalls ? &wallVelocity[w] : nullptr,
+                                                                        c.closest.point),
                                  slipDuration, Law::hasHistory ? &walls.spring[c.slot] : nullptr);
         if constexpr (Law::needsRotation) torque += c.distance * fw.turning;
         if constexpr (Law::hasRollingHistory)
-          torque += Law::Rolling::torque(params, n, s.angularVelocity[i], Normal::tangentStiffness(Normal::pairStiffness(params, r), overlap),
+          torque += Law::Rolling::torque(params, n,
+                                         movingWalls ? Vec3(s.angularVelocity[i] - wallVelocity[w].angular)
+                                                     : Vec3(s.angularVelocity[i]),
+                                         Normal::tangentStiffness(Normal::pairStiffness(params, r), overlap),
                                          r, fw.normal, inertiaAboutContact(s, static_cast<std::uint32_t>(i), r), slipDuration,
                                          walls.rollingSpring[c.slot]);
         if constexpr (Law::Rolling::onOwnSpin) rollingCapacity += Law::Rolling::capacity(params, r, fw.normal);
@@ -347,10 +356,12 @@ struct ContactRecords {
   std::vector<std::int32_t> count;  // per owned particle
 };
 
-// Evaluated as the force passes evaluate them, on copies of the springs (nothing changes).
+// Evaluated as the force passes evaluate them, on copies of the springs (nothing changes);
+// `wallVelocity` by wall, empty when the walls are at rest.
 template <class Law>
 void recordContacts(const particles::ParticleStore& s, const PairList& pairs, const WallList& walls,
-                    const std::vector<geometry::Wall>& geometry, const ParamTable& table, ContactRecords& out) {
+                    const std::vector<geometry::Wall>& geometry, const ParamTable& table, ContactRecords& out,
+                    std::span<const geometry::WallVelocity> wallVelocity = {}) {
   using Normal = typename Law::Normal;
   out.pairs.clear();
   out.walls.clear();
@@ -381,8 +392,11 @@ void recordContacts(const particles::ParticleStore& s, const PairList& pairs, co
       const Vec3 n = (c.closest.point - x) / c.distance;
       const PairParams& params = table.of(s.material[i], geometry[w].material());
       Vec3 spring = Law::hasHistory ? walls.spring[c.slot] : Vec3::Zero();
-      const ContactForce f = evaluateContact<Law>(params, Normal::pairStiffness(params, r), n, r - c.distance,
-                                                  wallRelativeVelocity<Law>(s, i, n, c.distance), 0.0, &spring);
+      const Vec3 relative = wallVelocity.empty()
+                                ? wallRelativeVelocity<Law, false>(s, i, n, c.distance, nullptr, c.closest.point)
+                                : wallRelativeVelocity<Law, true>(s, i, n, c.distance, &wallVelocity[w], c.closest.point);
+      const ContactForce f =
+          evaluateContact<Law>(params, Normal::pairStiffness(params, r), n, r - c.distance, relative, 0.0, &spring);
       out.walls.push_back({i, w, c.closest.point, f.normal});
       ++out.count[i];
     }

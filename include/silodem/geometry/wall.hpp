@@ -1,6 +1,6 @@
 #pragma once
-// Walls: fixed convex planar polygons of 3 or 4 vertices, active on the side their right-hand-rule
-// normal points to.
+// Walls: convex planar polygons of 3 or 4 vertices, active on the side their right-hand-rule normal
+// points to; a moving wall is moved rigidly (moveTo).
 #include <array>
 #include <cstdint>
 #include <string>
@@ -18,9 +18,19 @@ struct ClosestPoint {
   double signedHeight;  // of the query point above the wall's plane (> 0 on the active side)
 };
 
+// The velocity of a moving wall's points: linear + angular × (x − pivot); zero for walls at rest.
+struct WallVelocity {
+  Vec3 linear = Vec3::Zero();
+  Vec3 angular = Vec3::Zero();  // rad/s
+  Vec3 pivot = Vec3::Zero();
+  Vec3 at(const Vec3& x) const { return linear + angular.cross(x - pivot); }
+};
+
 class Wall {
  public:
   Wall(std::vector<Vec3> vertices, std::int32_t material, bool active);
+  // The same polygon moved rigidly: its new vertices, in the same order.
+  void moveTo(std::vector<Vec3> vertices);
 
   const std::vector<Vec3>& vertices() const { return vertices_; }
   const Vec3& normal() const { return normal_; }

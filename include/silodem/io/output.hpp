@@ -68,6 +68,7 @@ struct SnapshotRows {
   const SnapshotContacts* contacts = nullptr;  // nullptr: no contacts in this snapshot
   const SnapshotDomains* domains = nullptr;    // nullptr: none
   std::span<const std::int32_t> wallActive;    // per wall, 1 on, 0 off (the same on every rank)
+  std::span<const double> wallVertices;        // moving walls: (W, 4, 3) where they are now; empty: none
 };
 
 // One row of the series; values are global (already summed over ranks), identical on every rank.
@@ -84,6 +85,10 @@ struct SeriesRow {
   std::vector<Vec3> wallFrictionForce;  // one per wall, N, in its plane
   // With wall stress: (wall, bin) and (bin), Pa, means over the window ending at this row.
   std::vector<double> wallPressure, wallShear, siloPressure, siloShear;
+  // With moving walls: each wall's centroid from where it started (m); each servo's target and the force
+  // the particles press it back with (N).
+  std::vector<Vec3> wallDisplacement;
+  std::vector<double> servoTarget, servoForce;
 };
 
 struct FileHeader {
@@ -99,6 +104,8 @@ struct FileHeader {
   std::vector<double> stressWallArea;
   std::vector<std::int32_t> stressProfileWalls;
   double stressWindow = 0.0;  // s
+  bool movingWalls = false;             // the series has wall_displacement, the snapshots wall_vertices
+  std::vector<std::string> servoNames;  // the series has servo_target and servo_force, one column each
 };
 
 class OutputFile {

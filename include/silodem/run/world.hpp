@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@
 #include "silodem/parallel/decomposition.hpp"
 #include "silodem/parallel/halo.hpp"
 #include "silodem/particles/store.hpp"
+#include "silodem/run/wall_motions.hpp"
 #include "silodem/scene/composition.hpp"
 #include "silodem/scene/scene.hpp"
 
@@ -40,6 +42,7 @@ struct World {
   particles::ParticleStore store;
   std::vector<geometry::Wall> walls;
   std::vector<std::string> wallNames;
+  WallMotions motions;  // none: the walls are at rest
   geometry::CellGrid grid;
   std::unique_ptr<parallel::Decomposition> domains;  // on one rank too: all blocks its own
   parallel::Halo halo;
@@ -119,6 +122,10 @@ struct World {
     return removed;
   }
   std::vector<Vec3> wallForces() const;  // the values of wallForceSums, N
+  // Collective: the force on each wall over all ranks, exact; only the listed walls (the others zero),
+  // or all.
+  std::vector<Vec3> globalWallForces(std::span<const int> which) const;
+  std::vector<Vec3> globalWallForces() const;
   ExactSum kineticEnergySum() const;     // translational + rotational, this rank's particles
   double kineticEnergy() const { return kineticEnergySum().value(); }
   // Collective: over all ranks.

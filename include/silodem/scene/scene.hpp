@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "silodem/core/error.hpp"
+#include "silodem/core/time_table.hpp"
 #include "silodem/render/view.hpp"
 #include "silodem/core/vec3.hpp"
 
@@ -102,6 +103,34 @@ struct WallGroup {
   SourceLocation where;
 };
 
+// A wall motion ([[motion]]): walls moved rigidly, by a prescribed translation, oscillation or rotation
+// (a pure function of the time since the motion started), or by a servo that tracks a force. Tables
+// count time from the motion's start. One wall takes one motion at a time; motions that follow each
+// other start from where the last left the wall.
+struct WallMotion {
+  enum class Kind { Translation, Oscillation, Rotation, Servo };
+  std::string name;
+  std::vector<int> walls;  // indices into Scene::walls
+  Kind kind = Kind::Translation;
+  TimeTable<Vec3> velocity;  // Translation: m/s
+  // Oscillation: displacement amplitude (sin(2π f τ + phase) − sin(phase)), m, Hz, rad.
+  Vec3 amplitude = Vec3::Zero();
+  double frequency = 0.0, phase = 0.0;
+  // Rotation about the axis (unit) through point, rad/s (right-hand rule about the axis).
+  Vec3 axis = Vec3::UnitZ(), point = Vec3::Zero();
+  TimeTable<double> angularVelocity;
+  // Servo: moves along direction (unit) at gain × (target − load), at most maxSpeed, where load is the
+  // force the particles press the walls back with, against direction.
+  Vec3 direction = -Vec3::UnitZ();
+  TimeTable<double> targetForce;  // N (a pressure was multiplied by the walls' area)
+  double gain = 0.0;              // m/s per N
+  double maxSpeed = 0.0;          // m/s
+  bool startedByStage = false;    // start: the time a [[stage]] move reaches it
+  double start = 0.0;             // s
+  double duration = 0.0;          // s; infinity: to the end of the run
+  double fastestPoint = 0.0;      // m/s, the largest speed any point of its walls reaches
+  SourceLocation where;
+};
 struct ParticleInit {
   Vec3 position = Vec3::Zero();
   Vec3 velocity = Vec3::Zero();
@@ -168,6 +197,10 @@ struct SwitchWallsAction {
   std::vector<int> walls;  // indices into Scene::walls
   bool activate = true;
 };
+// Starts [[motion]]s that wait for a stage (move = ["lower_floor"]).
+struct MoveAction {
+  std::vector<int> motions;  // indices into Scene::motions
+};
 struct RunAction {
   double duration = 0.0;       // s; with settledEnergy, the time limit
   double settledEnergy = 0.0;  // J per particle: end early once below it (0: run the full duration)
@@ -179,7 +212,7 @@ struct RenderAction {
 };
 
 struct Stage {
-  std::variant<CreateAction, RemoveAction, SwitchWallsAction, RunAction, SourceAction, RenderAction> action;
+  std::variant<CreateAction, RemoveAction, SwitchWallsAction, RunAction, SourceAction, RenderAction, MoveAction> action;
   SourceLocation where;
 };
 
@@ -192,6 +225,7 @@ struct Scene {
   std::vector<Contact> contacts;
   std::vector<Wall> walls;
   std::vector<WallGroup> wallGroups;
+  std::vector<WallMotion> motions;
   std::vector<Stage> stages;
   std::vector<std::string> warnings;  // "FILE:LINE:COL: warning: ..."; the command line prints them once
 
