@@ -30,3 +30,13 @@ set_tests_properties(mpi_silo_picture_same_on_1_2_3_ranks PROPERTIES LABELS mpi 
 add_test(NAME mpi_dense_bed_slides_across_the_rank_boundary
          COMMAND ${CMAKE_CURRENT_LIST_DIR}/run-and-compare.sh $<TARGET_FILE:silodem> dense-sliding.toml 2 migrated)
 set_tests_properties(mpi_dense_bed_slides_across_the_rank_boundary PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 600)
+# Moving walls (a servo lid, a turning paddle, a floor lowered by a table): the same bits on 1, 2 and 3
+# ranks, and after restarts on other rank counts.
+foreach(ranks 2 3)
+  add_test(NAME mpi_moving_walls_same_answer_${ranks}
+           COMMAND ${CMAKE_CURRENT_LIST_DIR}/run-and-compare.sh $<TARGET_FILE:silodem> moving.toml ${ranks})
+  set_tests_properties(mpi_moving_walls_same_answer_${ranks} PROPERTIES LABELS mpi PROCESSORS ${ranks} TIMEOUT 600)
+endforeach()
+add_test(NAME mpi_moving_walls_restart_is_bitwise_the_same
+         COMMAND ${CMAKE_CURRENT_LIST_DIR}/restart.sh $<TARGET_FILE:silodem> moving.toml)
+set_tests_properties(mpi_moving_walls_restart_is_bitwise_the_same PROPERTIES LABELS mpi PROCESSORS 3 TIMEOUT 900)

@@ -50,7 +50,7 @@ TEST(SceneErrors, UnknownKeyAtEveryLevelSuggestsTheNearest) {
   // Nothing close: no suggestion, but the allowed keys.
   EXPECT_TRUE(failsAt(
       kHead + "[[stage]]\nrun = 1\nbanana = 2\n", 14, 1,
-      "unknown key 'banana' in [[stage]] (allowed: create, source, remove, activate, deactivate, run, render)"));
+      "unknown key 'banana' in [[stage]] (allowed: create, source, remove, activate, deactivate, run, render, move)"));
   // A key of another create form.
   EXPECT_TRUE(failsAt(stage("create = { random = { min = [0, 0, 0], max = [1, 1, 1], count = 5 }, radius = 0.01, "
                             "material = \"glass\", jitter = 0.001 }"),

@@ -392,6 +392,14 @@ vertices = [[-0.1, -0.1, 0], [0.1, -0.1, 0], [0.1, 0.1, 0], [-0.1, 0.1, 0]]
 name = "lid"
 material = "glass"
 vertices = [[-0.1, -0.1, 0.15], [-0.1, 0.1, 0.15], [0.1, 0.1, 0.15]]
+[[wall]]
+name = "paddle_a"
+material = "glass"
+vertices = [[-0.02, 0, 0.01], [0.02, 0, 0.01], [0.02, 0, 0.03], [-0.02, 0, 0.03]]
+[[wall]]
+name = "paddle_b"
+material = "glass"
+vertices = [[-0.02, 0, 0.01], [-0.02, 0, 0.03], [0.02, 0, 0.03], [0.02, 0, 0.01]]
 )";
   int examples = 0;
   std::string line, block;
@@ -408,7 +416,7 @@ vertices = [[-0.1, -0.1, 0.15], [-0.1, 0.1, 0.15], [0.1, 0.1, 0.15]]
       block += line + "\n";
     }
   }
-  EXPECT_EQ(examples, 6);  // one per stage action and create form
+  EXPECT_EQ(examples, 7);  // one per stage action and create form, and the motions
 }
 
 TEST(SceneParse, ErrorCarriesItsLocation) {

@@ -8,4 +8,5 @@ silodem_test(test_scene_input LABEL input
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/errors_test.cpp ${CMAKE_CURRENT_LIST_DIR}/generated_walls_errors_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/pour_errors_test.cpp ${CMAKE_CURRENT_LIST_DIR}/view_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/overlap_errors_test.cpp ${CMAKE_CURRENT_LIST_DIR}/fuzz_regressions_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/motion_test.cpp
   DEPS silodem_scene)
