@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "silodem/core/format.hpp"
 #include "silodem/core/error.hpp"
 #include "silodem/io/render_snapshot.hpp"
 #include "silodem/render/render.hpp"
@@ -71,6 +72,15 @@ int check(const silodem::scene::Scene& scene) {
       std::printf("source           '%s': %.6g %s, up to %s\n", source->name.c_str(), source->rate,
                   source->rateIsMass ? "kg/s" : "particles/s", limit.c_str());
     }
+  static constexpr const char* motionKinds[] = {"velocity", "oscillation", "rotation", "servo"};
+  for (std::size_t k = 0; k < scene.motions.size(); ++k) {
+    const auto& m = scene.motions[k];
+    std::printf("motion           %s: %s of %zu wall(s), %s, up to %.4g m/s (%.2g m per step)\n",
+                m.name.empty() ? ("#" + std::to_string(k + 1)).c_str() : m.name.c_str(),
+                motionKinds[static_cast<int>(m.kind)], m.walls.size(),
+                m.startedByStage ? "started by a move stage" : ("from t = " + formatNumber(m.start, 4) + " s").c_str(),
+                m.fastestPoint, m.fastestPoint * dt);
+  }
   std::printf("impact speed     %.4g m/s (for the Hertz contact time)\n", estimate.characteristicSpeed);
   std::printf("contact time     %.4g s   dt = contact time / %.1f\n", estimate.contactTime, estimate.contactTime / dt);
   std::printf("Rayleigh step    %.4g s   dt = %.3f of it\n", estimate.rayleighStep, dt / estimate.rayleighStep);
