@@ -150,6 +150,11 @@ std::string World::describeDeepOverlap(const contact::ForceReport& report) const
   else
     out << "wall '" << wallNames[report.deepestPartner] << "' by " << report.deepestRatio * contact::wallPassThrough
         << " of its radius (about to pass through the wall).";
+  if (report.deepestPartnerKind == contact::ForceReport::Partner::Wall &&
+      motions.moves(static_cast<int>(report.deepestPartner)))
+    out << " The wall moves: it presses the particle against something that does not give way (another wall"
+           " or a packed bed), or faster than its contacts can push the particle away; slow its [[motion]] or"
+           " lower a servo's target or max_speed.";
   out << " Likely cause: contacts too soft for the load or the impact speed, or dt = " << dt
       << " s too large; raise youngs_modulus / normal_stiffness or reduce dt.";
   return out.str();

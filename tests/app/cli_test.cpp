@@ -211,6 +211,50 @@ run = 1.0
   EXPECT_NE(r.err.find("a numerical instability threw it out"), std::string::npos) << r.err;
 }
 
+// A floor raised at 5 mm/s squeezes a sphere against a fixed ceiling: the contacts cannot give way, the
+// overlap grows to a radius, and the run stops (exit 3) saying that the wall moves and what to change.
+TEST_F(Cli, AWallPressingAParticleThroughStopsTheRun) {
+  write("scene.toml", R"([simulation]
+dt = 1e-5
+domain = { min = [-0.03, -0.03, -0.01], max = [0.03, 0.03, 0.04] }
+[[material]]
+name = "ball"
+density = 2500
+youngs_modulus = 1e5
+poisson_ratio = 0.3
+[[material]]
+name = "rigid"
+density = 7800
+youngs_modulus = 1e11
+poisson_ratio = 0.3
+[[contact]]
+between = ["ball", "ball"]
+normal = "hertz"
+[[contact]]
+between = ["ball", "rigid"]
+normal = "hertz"
+[[wall]]
+name = "floor"
+material = "ball"
+vertices = [[-0.03, -0.03, 0], [0.03, -0.03, 0], [0.03, 0.03, 0], [-0.03, 0.03, 0]]
+[[wall]]
+name = "ceiling"        # stiff: the soft floor's contact takes the overlap
+material = "rigid"
+vertices = [[-0.03, -0.03, 0.02], [-0.03, 0.03, 0.02], [0.03, 0.03, 0.02], [0.03, -0.03, 0.02]]
+[[motion]]
+walls = "floor"
+velocity = [0, 0, 0.005]
+[[stage]]
+create = { particles = [ { position = [0, 0, 0.01], radius = 0.01, material = "ball" } ] }
+[[stage]]
+run = 4.0
+)");
+  const auto r = silodem("run scene.toml --quiet", dir_);
+  EXPECT_EQ(r.exitCode, 3) << r.err;
+  EXPECT_NE(r.err.find("overlaps wall 'floor'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("The wall moves"), std::string::npos) << r.err;
+}
+
 TEST_F(Cli, DeepOverlapStopsTheRun) {
   write("scene.toml", header + R"(
 [[stage]]
