@@ -19,8 +19,9 @@ SURFACE_RULE = (
     "of the highest z + r of the particles whose centres lie in the column (empty columns ignored)")
 BULK_DENSITY_RULE = (
     "bulk density = mass of the particles whose centres lie in the bin's xy box, each counted with "
-    "the part of its volume between the bin bottom and 2 mean diameters below the surface, over that "
-    "slab's volume")
+    "the part of its volume between the bed's bottom (the bin bottom, or the lowest particle's bottom "
+    "when the bed lies higher, on a floor lowered into the bin) and 2 mean diameters below the surface, "
+    "over that slab's volume")
 
 
 class ToolError(Exception):
@@ -223,12 +224,14 @@ class BulkDensity:
 def bulk_density(particles, box, surface, mean_diameter):
     """By BULK_DENSITY_RULE. Counting partial volumes rather than centres keeps a lattice's layering from
     biasing the result by up to a layer's mass."""
-    bottom, top = box.zmin, surface - 2.0 * mean_diameter
-    if top <= bottom:
-        raise ToolError(f"snapshot {particles.name}: the bed surface (z = {surface:.4g} m) is within 2 mean "
-                        f"diameters of the bin bottom (z = {bottom:.4g} m): too shallow to measure a bulk density")
     inside = box.contains_xy(particles.position)
     z, r = particles.position[inside, 2], particles.radius[inside]
+    bottom, top = box.zmin, surface - 2.0 * mean_diameter
+    if len(z) > 0:
+        bottom = max(bottom, float(np.min(z - r)))
+    if top <= bottom:
+        raise ToolError(f"snapshot {particles.name}: the bed surface (z = {surface:.4g} m) is within 2 mean "
+                        f"diameters of the bed's bottom (z = {bottom:.4g} m): too shallow to measure a bulk density")
     fraction = (sphere_volume_below(top, z, r) - sphere_volume_below(bottom, z, r)) / ((4.0 / 3.0) * math.pi * r**3)
     mass = float(np.sum(particles.mass[inside] * fraction))
     volume = box.area * (top - bottom)

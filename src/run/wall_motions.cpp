@@ -146,11 +146,12 @@ void WallMotions::steer(double time, double dt, const std::vector<Vec3>& globalW
     Vec3 force = Vec3::Zero();
     for (int w : m.spec.walls) force += globalWallForce[static_cast<std::size_t>(w)];
     m.servoLoad = -force.dot(m.spec.direction);  // the particles press the walls back against the direction
-    m.servoTarget = m.spec.targetForce.at(m.elapsed(time));
-    // Velocity proportional to the force error, capped: the next step's speed.
-    m.servoSpeed = m.activeAt(time + 0.5 * dt)
-                       ? std::clamp(m.spec.gain * (m.servoTarget - m.servoLoad), -m.spec.maxSpeed, m.spec.maxSpeed)
-                       : 0.0;
+    // Velocity proportional to the force error, capped: the next step's speed. Before and after the
+    // motion there is no target (0 in the series) and the walls stay.
+    const bool steering = m.activeAt(time + 0.5 * dt);
+    m.servoTarget = steering ? m.spec.targetForce.at(m.elapsed(time)) : 0.0;
+    m.servoSpeed =
+        steering ? std::clamp(m.spec.gain * (m.servoTarget - m.servoLoad), -m.spec.maxSpeed, m.spec.maxSpeed) : 0.0;
   }
 }
 

@@ -1,27 +1,32 @@
 #!/usr/bin/python3
 """Janssen's law in a poured silo (Janssen 1895; Nedderman 1992, ch. 3): the wall pressure saturates at
-p_J = rho_b g (A/U) / mu_w, and its profile follows Janssen's curve with a fitted K.
+p_J = rho_b g (A/U) / mu_w, and its profile follows Janssen's curve with a fitted K; under a surcharge q
+it follows sigma_h = K [rho_b g lambda (1 - e^(-z/lambda)) + q e^(-z/lambda)], lambda = (A/U)/(K mu_w),
+with the same K.
 
-Runs tests/physics/janssen.toml (a flat-bottomed 0.04 m square silo, filled by pouring, then a sinking
-floor that mobilizes the wall friction as Janssen assumes; the scene's comments say why) with seeds 7
-and 8: two packings. Each run is measured the way tools/plot-janssen measures it (its functions are
+Runs tests/physics/janssen.toml (a flat-bottomed 0.04 m square silo, filled by pouring, then a floor
+lowered by 16 mm that mobilizes the wall friction as Janssen assumes, then a servo lid pressing
+q = 1000 Pa and the floor lowered by 16 mm more; the scene's comments say why) with seeds 7 and 8, two
+packings, side by side. Each run is measured the way tools/plot-janssen measures it (its functions are
 used, and the tool itself is run on each file): the wall-pressure profile is the mean over the last
-0.3 s of the run, in 4 cm bins; A/U from the bin walls; rho_b, the surface and the mean diameter d
-from the last snapshot; mu_w from /contacts. p_J uses the measured rho_b. z0 = (A/U)/(mu_w K).
+0.3 s of each sinking (the first ends when the lid's servo starts), in 4 cm bins; A/U from the bin
+walls; rho_b, the surface and the mean diameter d from the nearest snapshot; mu_w from /contacts. p_J
+uses the measured rho_b. z0 = (A/U)/(mu_w K).
 
-- Saturated pressure: the mean measured pressure over the bins lying wholly deeper than 3 z0 below the
-  surface and wholly more than one silo width above the floor (the floor's constraint reaches about
-  that far up). It must agree with p_J within 15 %, in each run and in the mean of the runs.
-- Profile: Janssen's curve (saturating at p_J) is fitted for K by least squares to the mean profile of
-  the runs, over plot-janssen's bins (wholly deeper than 2 d below the surface: the top layer is
-  left out). Every one of those bins, down to the floor, must lie within 10 % of the curve. (The
-  floor's constraint lowers the pressure in the bin at the floor, to 0.89-0.98 of the curve in single
-  packings.)
+- Saturated pressure (unloaded): the mean measured pressure over the bins lying wholly deeper than 3 z0
+  below the surface and wholly more than one silo width above the floor (the floor's constraint
+  reaches about that far up). It must agree with p_J within 15 %, in each run and in the mean of the runs.
+- Profile (unloaded): Janssen's curve (saturating at p_J) is fitted for K by least squares to the mean
+  profile of the runs, over plot-janssen's bins (wholly deeper than 2 d below the surface: the top layer
+  is left out). Every one of those bins, down to the floor, must lie within 10 % of the curve.
+- Surcharge: the vertical force balance of each loaded run, lid + weight = floor + wall friction,
+  within 1 % over the 0.3 s mean. And one K fitted to both mean profiles at once (the loaded one with
+  the lid as its surface and the q the servo measured, over the bins whose bottom lies 2 d or more below
+  the lid), reported with its largest deviation (not judged yet: 15 % in this build).
 Why two packings: in a silo 10 beads wide the pressure of a 4 cm bin scatters by about 5 % from one
-packing to the next (force chains frozen into the sliding bed). Of six single runs, one had a bin 11 %
-off the curve (the others 5-9 %); the mean of two stayed within 8 % in every pair tried (6.9 % for
-seeds 7 and 8 in the current build: the figures move with the compiler's rounding, as the packings
-are chaotic), and each run's saturated pressure within 7 % of p_J.
+packing to the next (force chains frozen into the sliding bed): single runs came within 2-9 % of the
+curve, the mean of seeds 7 and 8 within 4 % (the figures move with the compiler's rounding, as the
+packings are chaotic).
 
 usage: janssen_test.py SILODEM
 """
@@ -50,6 +55,7 @@ GRAVITY = 9.81         # m/s², the scene's
 PARTICLES = 5500       # the scene pours this many; none may be lost
 SATURATED_TOLERANCE = 0.15
 PROFILE_TOLERANCE = 0.10
+BALANCE_TOLERANCE = 0.01  # lid + weight = floor + wall friction, over the 0.3 s mean (the bed barely accelerates)
 
 
 def load_plot_janssen():
@@ -64,12 +70,24 @@ def load_plot_janssen():
 pj = load_plot_janssen()
 
 
-class Run:
-    """One output file, measured as plot-janssen measures it."""
+def press_time(h5):
+    """The time the lid's servo starts: the end of the first sinking (the first row with a target, less
+    one row)."""
+    target = np.asarray(h5["series/servo_target"][:, 0], dtype=float)
+    times = np.asarray(h5["series/time"][()], dtype=float)
+    first = int(np.argmax(target > 0.0))
+    if target[first] <= 0.0:
+        raise AssertionError(f"{h5.filename}: the lid's servo never started")
+    return float(times[first - 1])
 
-    def __init__(self, path):
+
+class Run:
+    """One output file, measured as plot-janssen measures it, over the AVERAGE s before `time` (None:
+    the end of the run)."""
+
+    def __init__(self, path, time=None):
         with h5py.File(path, "r") as h5:
-            rows, target = pj.averaged_rows(h5, None, AVERAGE)
+            rows, target = pj.averaged_rows(h5, time, AVERAGE)
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)
                 self.pressure = np.nanmean(np.asarray(h5["series/silo_wall_pressure"][rows, :], dtype=float), axis=0)
@@ -83,6 +101,17 @@ class Run:
             self.density = density.value
             in_bin = self.box.contains_xy(particles.position)
             self.mu_wall, _ = st.wall_friction(h5, np.unique(particles.material[in_bin]), self.walls)
+            names = [n.decode() for n in h5["walls/name"][()]]
+            lid, floor = names.index("lid"), names.index("sink_floor")
+            initial_lid = float(np.nanmean(h5["walls/vertices"][lid, :, 2]))
+            displacement = np.asarray(h5["series/wall_displacement"][rows, lid, 2], dtype=float)
+            self.lid = initial_lid + float(np.mean(displacement))  # the loaded bed's surface
+            force = np.asarray(h5["series/wall_force"][rows, :, 2], dtype=float)
+            self.surcharge = float(np.mean(h5["series/servo_force"][rows, 0])) / self.box.area  # q, Pa
+            # Vertical force balance over the window, N: lid + weight against floor + wall friction.
+            weight = float(np.sum(particles.mass)) * GRAVITY
+            self.pressing = float(np.mean(force[:, lid])) + weight
+            self.carried = -float(np.mean(force[:, floor])) - float(np.mean(force[:, self.walls].sum(axis=1)))
 
 
 class Fit:
@@ -121,7 +150,17 @@ class Fit:
         return float(np.mean(self.pressure[self.deep])) / self.saturated
 
 
-def run_scene(silodem, work, seed):
+def surcharge_bin_mean(k, lower, upper, surface, saturated, hydraulic_radius, mu_wall, q):
+    """Janssen's pressure under a surcharge q, K [rho_b g lambda (1 - e^(-z/lambda)) + q e^(-z/lambda)]
+    with K rho_b g lambda = saturated, averaged over heights [lower, upper]; 0 above the surface."""
+    c = mu_wall * k / hydraulic_radius  # 1/lambda
+    d1 = np.maximum(surface - upper, 0.0)
+    d2 = np.maximum(surface - lower, 0.0)
+    decay = (np.exp(-c * d1) - np.exp(-c * d2)) / c
+    return (saturated * ((d2 - d1) - decay) + k * q * decay) / (upper - lower)
+
+
+def start_scene(silodem, work, seed):
     with open(os.path.join(here, "janssen.toml")) as f:
         text, replaced = re.subn(r"(?m)^seed = 7\b", f"seed = {seed}", f.read())
     if replaced != 1:
@@ -130,20 +169,37 @@ def run_scene(silodem, work, seed):
     os.makedirs(directory)
     with open(os.path.join(directory, "janssen.toml"), "w") as f:
         f.write(text)
-    start = time.monotonic()
-    subprocess.run([os.path.abspath(silodem), "run", "janssen.toml", "--quiet"], cwd=directory, check=True)
-    print(f"seed {seed}: ran in {time.monotonic() - start:.0f} s")
-    output = os.path.join(directory, "janssen.h5")
-    report = subprocess.run(["/usr/bin/python3", os.path.join(tools, "plot-janssen"), output,
+    process = subprocess.Popen([os.path.abspath(silodem), "run", "janssen.toml", "--quiet"], cwd=directory)
+    return process, os.path.join(directory, "janssen.h5")
+
+
+def measure(output):
+    """The unloaded run (the end of the first sinking) and the loaded one (the end of the run)."""
+    with h5py.File(output, "r") as h5:
+        pressed = press_time(h5)
+    report = subprocess.run(["/usr/bin/python3", os.path.join(tools, "plot-janssen"), output, "--time", str(pressed),
                              "--average", str(AVERAGE)], check=True, capture_output=True, text=True)
     print(report.stdout, end="")
-    return Run(output)
+    return Run(output, pressed), Run(output)
 
 
 def main(silodem):
-    failures = []
     with tempfile.TemporaryDirectory() as work:
-        runs = [run_scene(silodem, work, seed) for seed in SEEDS]
+        start = time.monotonic()
+        started = [start_scene(silodem, work, seed) for seed in SEEDS]  # in parallel: one core each
+        for process, _ in started:
+            if process.wait() != 0:
+                raise AssertionError(f"silodem exited with {process.returncode}")
+        print(f"seeds {SEEDS}: ran in {time.monotonic() - start:.0f} s")
+        return judge([output for _, output in started])
+
+
+def judge(outputs):
+    """The checks in the header, on the output files of SEEDS."""
+    failures = []
+    measured = [measure(output) for output in outputs]
+    runs = [unloaded for unloaded, _ in measured]
+    loaded = [under_lid for _, under_lid in measured]
     for seed, run in zip(SEEDS, runs):
         if run.count != PARTICLES or run.removed != 0:
             failures.append(f"seed {seed}: {run.count} particles in the silo, {run.removed} removed: "
@@ -186,9 +242,66 @@ def main(silodem):
     elif worst > PROFILE_TOLERANCE:
         failures.append(f"the profile deviates from Janssen's curve by {100 * worst:.1f} %, more than "
                         f"{100 * PROFILE_TOLERANCE:.0f} %")
+    failures += check_surcharge(runs, loaded, fit)
     for failure in failures:
         print("FAIL:", failure)
     return 1 if failures else 0
+
+
+def check_surcharge(runs, loaded, unloaded_fit):
+    """One K for the unloaded and the loaded mean profiles, each bin within PROFILE_TOLERANCE of its
+    curve; the force balance of each loaded run within BALANCE_TOLERANCE."""
+    failures = []
+    for seed, run in zip(SEEDS, loaded):
+        balance = run.pressing / run.carried - 1.0
+        print(f"seed {seed} under the lid: q = {run.surcharge:.1f} Pa, lid at z = {run.lid:.4f} m; lid + weight = "
+              f"{run.pressing:.4f} N, floor + wall friction = {run.carried:.4f} N ({100 * balance:+.2f} %)")
+        if abs(balance) > BALANCE_TOLERANCE:
+            failures.append(f"seed {seed}: lid + weight and floor + wall friction differ by {100 * balance:.2f} %, "
+                            f"more than {100 * BALANCE_TOLERANCE:.0f} %")
+    mean = lambda values: float(np.mean(values))
+    first = loaded[0]
+    pressure = np.mean([run.pressure for run in loaded], axis=0)
+    lid, q = mean([run.lid for run in loaded]), mean([run.surcharge for run in loaded])
+    diameter, density = mean([run.diameter for run in loaded]), mean([run.density for run in loaded])
+    lower, upper = first.edges[:-1], first.edges[1:]
+    saturated = density * GRAVITY * first.box.hydraulic_radius / first.mu_wall
+    judged = np.isfinite(pressure) & (lower <= lid - 2.0 * diameter)
+    u = unloaded_fit
+
+    def models(k):
+        free = pj.janssen_bin_mean(k, np.maximum(u.lower, u.box.zmin), np.minimum(u.upper, u.box.zmax), u.surface,
+                                   u.saturated, u.hydraulic_radius, first.mu_wall)
+        under = surcharge_bin_mean(k, lower, upper, lid, saturated, first.box.hydraulic_radius, first.mu_wall, q)
+        return free, under
+
+    measured = np.concatenate([u.pressure[u.judged], pressure[judged]])
+
+    def residual(k):
+        free, under = models(k)
+        return measured - np.concatenate([free[u.judged], under[judged]])
+
+    k, at_edge = pj.fit_k(measured, residual)
+    if at_edge:
+        failures.append(f"the joint K = {k:.4g} lies at the edge of plot-janssen's search range")
+    free, under = models(k)
+    print(f"surcharge: one K = {k:.3f} for both profiles (unloaded alone: {u.k:.3f}); q = {q:.1f} Pa, K q = "
+          f"{k * q:.1f} Pa against the saturated {saturated:.1f} Pa")
+    print("  z (m)          depth under lid (m)  p (Pa)   curve   p/curve")
+    for b in range(len(pressure)):
+        if judged[b]:
+            print(f"  {lower[b]:.3f}..{upper[b]:.3f}  {max(lid - upper[b], 0):.3f}..{lid - lower[b]:.3f}"
+                  f"          {pressure[b]:7.1f}  {under[b]:7.1f}  {pressure[b] / under[b]:.3f}")
+    deviation = np.abs(measured / np.concatenate([free[u.judged], under[judged]]) - 1.0)
+    worst = float(deviation.max())
+    print(f"surcharge: largest deviation from the jointly fitted curves {100 * worst:.1f} % over {deviation.size} bins "
+          f"(tolerance {100 * PROFILE_TOLERANCE:.0f} %)")
+    # Not yet a pass/fail criterion (issue 13 stays open on it): under the lid the pressure stays 8-15 %
+    # above the unloaded one down to the floor, deeper than one K's e^(-z/lambda) lets the surcharge
+    # reach (the joint fit: 15 % off, K 0.48 against 0.75 unloaded, for seeds 7 and 8).
+    print(f"surcharge: {'within' if worst <= PROFILE_TOLERANCE else 'NOT within'} the {100 * PROFILE_TOLERANCE:.0f} % "
+          f"of the unloaded profile (reported, not judged yet)")
+    return failures
 
 
 if __name__ == "__main__":

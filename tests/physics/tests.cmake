@@ -9,4 +9,4 @@ set_tests_properties(physics_discharge_rate_does_not_depend_on_fill_height PROPE
 # packings, about two minutes).
 add_test(NAME physics_janssen_wall_pressure
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/janssen_test.py $<TARGET_FILE:silodem>)
-set_tests_properties(physics_janssen_wall_pressure PROPERTIES LABELS physics TIMEOUT 600)
+set_tests_properties(physics_janssen_wall_pressure PROPERTIES LABELS physics PROCESSORS 2 TIMEOUT 900)
