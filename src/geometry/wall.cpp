@@ -8,11 +8,11 @@
 namespace silodem::geometry {
 
 Wall::Wall(std::vector<Vec3> vertices, std::int32_t material, bool active) : material_(material), active_(active) {
-  moveTo(std::move(vertices));
+  moveTo(vertices);
 }
 
-void Wall::moveTo(std::vector<Vec3> vertices) {
-  vertices_ = std::move(vertices);
+void Wall::moveTo(std::span<const Vec3> vertices) {
+  vertices_.assign(vertices.begin(), vertices.end());
   edgeInward_.clear();
   size_ = 0.0;
   // Newell's method: robust for any planar polygon, orientation by the right-hand rule.

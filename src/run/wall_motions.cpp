@@ -112,7 +112,7 @@ void WallMotions::place(double time, double dt, std::vector<geometry::Wall>& wal
 void WallMotions::placeWalls(double time, double dt, std::vector<geometry::Wall>& walls) {
   const double middle = time - 0.5 * dt;
   largestStep2_ = 0.0;
-  std::vector<int> order;
+  std::vector<int>& order = orderScratch_;
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const auto& mine = motionsOfWall_[w];
     if (mine.empty()) continue;
@@ -131,11 +131,12 @@ void WallMotions::placeWalls(double time, double dt, std::vector<geometry::Wall>
       pose.translation = step.rotation * pose.translation + step.translation;
       if (m.activeAt(middle)) velocity = m.velocity(middle);
     }
-    std::vector<Vec3> vertices;
+    std::vector<Vec3>& vertices = verticesScratch_;
+    vertices.clear();
     for (const auto& v : initialVertices_[w]) vertices.push_back(pose.apply(v));
     for (std::size_t k = 0; k < vertices.size(); ++k)
       largestStep2_ = std::max(largestStep2_, (vertices[k] - walls[w].vertices()[k]).squaredNorm());
-    walls[w].moveTo(std::move(vertices));
+    walls[w].moveTo(vertices);
     velocities_[w] = velocity;
   }
 }

@@ -21,8 +21,8 @@ uses the measured rho_b. z0 = (A/U)/(mu_w K).
   is left out). Every one of those bins, down to the floor, must lie within 10 % of the curve.
 - Surcharge: the vertical force balance of each loaded run, lid + weight = floor + wall friction,
   within 1 % over the 0.3 s mean. And one K fitted to both mean profiles at once (the loaded one with
-  the lid as its surface and the q the servo measured, over the bins whose bottom lies 2 d or more below
-  the lid), reported with its largest deviation (not judged yet: 15 % in this build).
+  the lid as its surface and the q the servo measured, over the bins wholly 2 d or more below the lid),
+  reported with its largest deviation (not judged yet: see check_surcharge).
 Why two packings: in a silo 10 beads wide the pressure of a 4 cm bin scatters by about 5 % from one
 packing to the next (force chains frozen into the sliding bed): single runs came within 2-9 % of the
 curve, the mean of seeds 7 and 8 within 4 % (the figures move with the compiler's rounding, as the
@@ -266,7 +266,7 @@ def check_surcharge(runs, loaded, unloaded_fit):
     diameter, density = mean([run.diameter for run in loaded]), mean([run.density for run in loaded])
     lower, upper = first.edges[:-1], first.edges[1:]
     saturated = density * GRAVITY * first.box.hydraulic_radius / first.mu_wall
-    judged = np.isfinite(pressure) & (lower <= lid - 2.0 * diameter)
+    judged = np.isfinite(pressure) & (upper <= lid - 2.0 * diameter)  # as for the unloaded: below the top layer
     u = unloaded_fit
 
     def models(k):
@@ -296,9 +296,10 @@ def check_surcharge(runs, loaded, unloaded_fit):
     worst = float(deviation.max())
     print(f"surcharge: largest deviation from the jointly fitted curves {100 * worst:.1f} % over {deviation.size} bins "
           f"(tolerance {100 * PROFILE_TOLERANCE:.0f} %)")
-    # Not yet a pass/fail criterion (issue 13 stays open on it): under the lid the pressure stays 8-15 %
+    # Not yet a pass/fail criterion (issue 13 stays open on it): under the lid the pressure stays 3-12 %
     # above the unloaded one down to the floor, deeper than one K's e^(-z/lambda) lets the surcharge
-    # reach (the joint fit: 15 % off, K 0.48 against 0.75 unloaded, for seeds 7 and 8).
+    # reach (the joint fit: 12 % off, K 0.63 against 0.75 unloaded, for seeds 7 and 8; lowering the
+    # loaded bed by 32 mm instead of 16 gave 11.8 %).
     print(f"surcharge: {'within' if worst <= PROFILE_TOLERANCE else 'NOT within'} the {100 * PROFILE_TOLERANCE:.0f} % "
           f"of the unloaded profile (reported, not judged yet)")
     return failures

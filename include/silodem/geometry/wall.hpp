@@ -3,6 +3,7 @@
 // points to; a moving wall is moved rigidly (moveTo).
 #include <array>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -29,8 +30,8 @@ struct WallVelocity {
 class Wall {
  public:
   Wall(std::vector<Vec3> vertices, std::int32_t material, bool active);
-  // The same polygon moved rigidly: its new vertices, in the same order.
-  void moveTo(std::vector<Vec3> vertices);
+  // The same polygon moved rigidly: its new vertices, in the same order (no allocation once placed).
+  void moveTo(std::span<const Vec3> vertices);
 
   const std::vector<Vec3>& vertices() const { return vertices_; }
   const Vec3& normal() const { return normal_; }

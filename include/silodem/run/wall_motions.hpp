@@ -77,6 +77,8 @@ class WallMotions {
   std::vector<std::vector<Vec3>> verticesAtRebuild_;  // moved walls only (others empty)
   std::vector<geometry::WallVelocity> velocities_;   // by wall; zero for walls at rest
   std::vector<int> servoWalls_;
+  std::vector<int> orderScratch_;          // placeWalls' buffers, kept so that a step allocates nothing
+  std::vector<Vec3> verticesScratch_;
   double largestStep2_ = 0.0;
 };
 
