@@ -15,12 +15,7 @@ using testing::kHead;
 
 using testing::replaced;
 
-// A valid wall (lines 12-15) for the head's material.
-const std::string kFloor = R"([[wall]]
-name = "floor"
-material = "glass"
-vertices = [[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]]
-)";
+using testing::kFloor;
 
 const std::string kSteel = R"([[material]]
 name = "steel"

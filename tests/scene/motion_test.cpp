@@ -15,11 +15,7 @@ namespace {
 using testing::failsAt;
 using testing::kHead;
 
-const std::string kFloor = R"([[wall]]
-name = "floor"
-material = "glass"
-vertices = [[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]]
-)";
+using testing::kFloor;
 
 std::string motion(const std::string& body) { return kHead + kFloor + "[[motion]]\n" + body + "\n"; }
 

@@ -23,6 +23,13 @@ between = ["glass", "glass"]
 normal = "hertz"
 )";
 
+// A valid wall after kHead (lines 12-15), of the head's material.
+inline const std::string kFloor = R"([[wall]]
+name = "floor"
+material = "glass"
+vertices = [[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]]
+)";
+
 // `text` with the first `from` replaced by `to` (a failure when there is none).
 inline std::string replaced(std::string text, const std::string& from, const std::string& to) {
   const auto at = text.find(from);
