@@ -44,11 +44,13 @@ std::vector<Vec3> World::wallForces() const {
   return forces;
 }
 
-std::vector<Vec3> World::globalWallForces(std::span<const int> which) const {
-  std::vector<ExactSum> sums;
+const std::vector<Vec3>& World::globalWallForces(std::span<const int> which) const {
+  std::vector<ExactSum>& sums = wallSumBuffer_;
+  sums.clear();
   for (int w : which) sums.insert(sums.end(), wallForceSums[w].begin(), wallForceSums[w].end());
   context->sumExact(sums);
-  std::vector<Vec3> forces(walls.size(), Vec3::Zero());
+  std::vector<Vec3>& forces = wallForceBuffer_;
+  forces.assign(walls.size(), Vec3::Zero());
   for (std::size_t k = 0; k < which.size(); ++k)
     forces[which[k]] = Vec3(sums[3 * k].value(), sums[3 * k + 1].value(), sums[3 * k + 2].value());
   return forces;

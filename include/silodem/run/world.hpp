@@ -123,8 +123,8 @@ struct World {
   }
   std::vector<Vec3> wallForces() const;  // the values of wallForceSums, N
   // Collective: the force on each wall over all ranks, exact; only the listed walls (the others zero),
-  // or all.
-  std::vector<Vec3> globalWallForces(std::span<const int> which) const;
+  // or all. The first keeps its buffers (a servo sums its walls every step).
+  const std::vector<Vec3>& globalWallForces(std::span<const int> which) const;
   std::vector<Vec3> globalWallForces() const;
   ExactSum kineticEnergySum() const;     // translational + rotational, this rank's particles
   double kineticEnergy() const { return kineticEnergySum().value(); }
@@ -145,6 +145,8 @@ struct World {
   // Saved before the timeline changed particles or walls (or read from a checkpoint), by particle id;
   // none: the next rebuild takes the springs from the current lists.
   std::optional<contact::SavedSprings> springsForRebuild_;
+  mutable std::vector<ExactSum> wallSumBuffer_;
+  mutable std::vector<Vec3> wallForceBuffer_;
 };
 
 }  // namespace silodem::run
