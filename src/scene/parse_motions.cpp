@@ -191,6 +191,39 @@ MoveAction SceneParser::parseMove(const TableReader& t) {
   return move;
 }
 
+// A servo's own speed enters the damping force of its walls' contacts, c v: with gain × c >= 1 the
+// load overshoots every step and the speed flips sign (chatter). c at its largest: one contact carrying
+// the servo's whole target (hkk: γn √ξ at that overlap; linear: γn; hertz: none).
+void SceneParser::warnOfServoChatter() {
+  for (const auto& m : scene_.motions) {
+    if (m.kind != WallMotion::Kind::Servo) continue;
+    double load = 0.0;
+    for (double f : m.targetForce.value) load = std::max(load, f);
+    double damping = 0.0;
+    forEachParticleKind(scene_, [&](const ParticleKind& kind) {
+      for (int w : m.walls) {
+        const Contact* c = scene_.contactBetween(kind.material, scene_.walls[w].material);
+        if (!c) continue;
+        if (c->normal == NormalLaw::Linear) {
+          damping = std::max(damping, c->normalDamping);
+        } else if (c->normal == NormalLaw::Hkk) {
+          const double eStar =
+              effectiveModulus(scene_.materials[kind.material], scene_.materials[scene_.walls[w].material]);
+          const double kn = 4.0 / 3.0 * eStar * std::sqrt(kind.radiusMin);
+          damping = std::max(damping, c->normalDamping * std::sqrt(std::pow(load / kn, 2.0 / 3.0)));
+        }
+      }
+    });
+    if (m.gain * damping < 0.5) continue;
+    const std::string where = m.where.file + ":" + std::to_string(m.where.line) + ":" + std::to_string(m.where.column);
+    scene_.warnings.push_back(where + ": warning: servo.gain = " + formatNumber(m.gain, 4) +
+                              " m/s per N times the damping of its walls' contacts (up to " +
+                              formatNumber(damping, 3) + " kg/s) is " + formatNumber(m.gain * damping, 3) +
+                              ": at 1 or more the servo's speed flips sign each step (chatter); keep gain below " +
+                              formatNumber(0.5 / damping, 3));
+  }
+}
+
 // After the stages: motions of one wall that overlap in time, and walls too fast for the time step.
 void SceneParser::checkMotions() {
   const auto& motions = scene_.motions;
@@ -208,6 +241,7 @@ void SceneParser::checkMotions() {
     }
   double smallest = kForever;
   forEachParticleKind(scene_, [&](const ParticleKind& kind) { smallest = std::min(smallest, kind.radiusMin); });
+  warnOfServoChatter();
   const double dt = scene_.simulation.dt;
   for (const auto& m : motions)
     if (m.fastestPoint * dt > kWallStepPerRadius * smallest)

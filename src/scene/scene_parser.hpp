@@ -70,6 +70,7 @@ class SceneParser {
   void parseMotion(const TableReader& t);
   MoveAction parseMove(const TableReader& t);
   void checkMotions();
+  void warnOfServoChatter();
   std::vector<bool> motionStarted_;  // by a move stage
 
   // parse_create.cpp

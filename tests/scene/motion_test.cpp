@@ -88,6 +88,27 @@ TEST(MotionErrors, OneWallOneMotionAtATime) {
                       "unknown motion \"lift\""));
 }
 
+// The servo's speed feeds the damping of its walls' contacts: gain × c >= 1 makes it chatter (found in
+// the servo column test), so check warns from half that, naming the gain to stay below.
+TEST(Motion, AServoThatWouldChatterIsWarnedOf) {
+  const std::string linearHead = testing::replaced(kHead, "normal = \"hertz\"",
+                                                   "normal = \"linear\"\nnormal_stiffness = 1e4\nnormal_damping = 10");
+  const std::string particle =
+      "[[stage]]\ncreate = { particles = [{ position = [0, 0, 0.5], radius = 0.01, material = \"glass\" }] }\n";
+  auto servo = [&](double gain) {
+    return linearHead + kFloor + "[[motion]]\nwalls = \"floor\"\nservo = { direction = [0, 0, 1], force = 1, gain = " +
+           std::to_string(gain) + ", max_speed = 0.01 }\n" + particle;
+  };
+  const Scene chattering = parseSceneText(servo(0.2), "scene.toml");
+  ASSERT_EQ(chattering.warnings.size(), 1u);
+  EXPECT_NE(chattering.warnings[0].find("scene.toml:18:1: warning: servo.gain = 0.2 m/s per N times the damping of its "
+                                        "walls' contacts (up to 10 kg/s) is 2"),
+            std::string::npos)
+      << chattering.warnings[0];
+  EXPECT_NE(chattering.warnings[0].find("keep gain below 0.05"), std::string::npos) << chattering.warnings[0];
+  EXPECT_TRUE(parseSceneText(servo(0.01), "scene.toml").warnings.empty());
+}
+
 TEST(MotionErrors, AWallTooFastForTheStepIsRefused) {
   const std::string particle =
       "[[stage]]\ncreate = { particles = [{ position = [0, 0, 0.5], radius = 0.01, material = \"glass\" }] }\n";
