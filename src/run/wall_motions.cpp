@@ -21,7 +21,11 @@ void WallMotions::setUp(const scene::Scene& scene) {
   }
   motionsOfWall_.assign(scene.walls.size(), {});
   initialVertices_.clear();
-  for (const auto& wall : scene.walls) initialVertices_.push_back(wall.vertices);
+  wallNames_.clear();
+  for (const auto& wall : scene.walls) {
+    initialVertices_.push_back(wall.vertices);
+    wallNames_.push_back(wall.name);
+  }
   for (std::size_t k = 0; k < motions_.size(); ++k)
     for (int w : motions_[k].spec.walls) motionsOfWall_[static_cast<std::size_t>(w)].push_back(static_cast<int>(k));
   verticesAtRebuild_.assign(scene.walls.size(), {});
@@ -92,8 +96,9 @@ void WallMotions::start(int motion, double time) {
       const Motion& o = motions_[static_cast<std::size_t>(other)];
       if (other != motion && o.started && time >= o.start && time < o.start + o.spec.duration)
         throw InputError(m.spec.where, "a move stage starts this [[motion]] at t = " + formatNumber(time, 6) +
-                                           " s while another [[motion]] still moves its wall " + std::to_string(w) +
-                                           " (until t = " + formatNumber(o.start + o.spec.duration, 6) +
+                                           " s while the [[motion]] at line " + std::to_string(o.spec.where.line) +
+                                           " still moves its wall \"" + wallNames_[static_cast<std::size_t>(w)] +
+                                           "\" (until t = " + formatNumber(o.start + o.spec.duration, 6) +
                                            " s); a wall takes one motion at a time: give the other a duration or stop");
     }
   m.started = true;

@@ -25,8 +25,6 @@ double polygonArea(const std::vector<Vec3>& v) {
   return 0.5 * n.norm();
 }
 
-}  // namespace
-
 // A constant (number or [x, y, z]) or { time = [...], value = [...] }, time from the motion's start.
 template <class T, class ReadOne>
 TimeTable<T> readTimeTable(const Source& src, const TableReader& t, std::string_view key, std::string_view what,
@@ -56,6 +54,8 @@ TimeTable<T> readTimeTable(const Source& src, const TableReader& t, std::string_
   }
   return out;
 }
+
+}  // namespace
 
 void SceneParser::parseMotion(const TableReader& t) {
   t.allowOnly({"name", "walls", "velocity", "oscillation", "rotation", "servo", "start", "stop", "duration"});

@@ -255,6 +255,32 @@ run = 4.0
   EXPECT_NE(r.err.find("The wall moves"), std::string::npos) << r.err;
 }
 
+// A move stage that starts a motion of a wall another motion still moves: an input error found at the
+// stage (exit 2), naming both motions' lines and the wall.
+TEST_F(Cli, AMoveStageOnAWallStillMovingIsAnInputError) {
+  write("scene.toml", header + R"(
+[[wall]]
+name = "floor"
+material = "glass"
+vertices = [[-0.05, -0.05, -0.05], [0.05, -0.05, -0.05], [0.05, 0.05, -0.05], [-0.05, 0.05, -0.05]]
+[[motion]]
+walls = "floor"
+velocity = [0.001, 0.0, 0.0]
+[[motion]]
+name = "lift"
+walls = "floor"
+velocity = [0.0, 0.0, 0.001]
+[[stage]]
+run = 1e-4
+[[stage]]
+move = ["lift"]
+)");
+  const auto r = silodem("run scene.toml --quiet", dir_);
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_NE(r.err.find("while the [[motion]] at line "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("still moves its wall \"floor\""), std::string::npos) << r.err;
+}
+
 TEST_F(Cli, DeepOverlapStopsTheRun) {
   write("scene.toml", header + R"(
 [[stage]]

@@ -159,5 +159,36 @@ TEST(ServoPiston, HoldsItsTargetForceOnAColumn) {
   EXPECT_LT(worstFloor, 0.01);
 }
 
+// A wall's place is a pure function of time: a quad turned about z at an angular velocity rising
+// linearly from 0 to 4 rad/s over 0.1 s (a table), ω = 40 t, stands at θ = ∫ω = 20 t² for t <= 0.1 s,
+// then θ(0.1) + 4 (t − 0.1); its points move at ω(t − dt/2) × (x − p).
+// Tolerances: vertices to 1e-12 m, velocities to 1e-12 m/s.
+TEST(RotatingWall, StandsAtTheIntegratedAngleAndMovesAtOmegaCrossR) {
+  const double dt = 1e-4;
+  auto s = testing::emptyScene(dt, Vec3(-1, -1, -1), Vec3(1, 1, 1));
+  const int rigid = testing::addMaterial(s, "rigid", 7800, 1e9, 0.3);
+  const Vec3 pivot(0.1, 0.0, 0.0);
+  testing::addWall(s, "paddle", rigid, {{0.1, 0, 0}, {0.3, 0, 0}, {0.3, 0, 0.1}, {0.1, 0, 0.1}});
+  auto m = motionOf({0}, WallMotion::Kind::Rotation, 0.0);
+  m.axis = Vec3::UnitZ();
+  m.point = pivot;
+  m.angularVelocity = {{0.0, 0.1}, {0.0, 4.0}};
+  m.fastestPoint = 4.0 * 0.2;
+  s.motions.push_back(m);
+  parallel::Context context;
+  run::Simulation sim(s, context);
+  for (const int steps : {500, 1500}) {  // t = 0.05 s on the ramp, then t = 0.2 s beyond it
+    sim.advanceSteps(steps - sim.world().step);
+    const double t = sim.world().time(), middle = t - 0.5 * dt;
+    const double angle = t <= 0.1 ? 20 * t * t : 0.2 + 4 * (t - 0.1);
+    const double omega = middle <= 0.1 ? 40 * middle : 4.0;
+    const Vec3 corner = sim.world().walls[0].vertices()[2];
+    const Vec3 expected = pivot + Vec3(0.2 * std::cos(angle), 0.2 * std::sin(angle), 0.1);
+    EXPECT_LT((corner - expected).norm(), 1e-12) << "t = " << t;
+    const Vec3 velocity = sim.world().motions.velocities()[0].at(corner);
+    EXPECT_LT((velocity - Vec3(0, 0, omega).cross(corner - pivot)).norm(), 1e-12) << "t = " << t;
+  }
+}
+
 }  // namespace
 }  // namespace silodem

@@ -30,7 +30,9 @@ struct TimeTable {
     T sum = (std::min(t, time.front()) - 0.0) * value.front();  // held before the first row
     for (std::size_t k = 1; k < time.size() && time[k - 1] < t; ++k) {
       const double end = std::min(t, time[k]);
-      sum += (end - time[k - 1]) * 0.5 * (value[k - 1] + at(end));
+      const double s = (end - time[k - 1]) / (time[k] - time[k - 1]);
+      const T atEnd = value[k - 1] + s * (value[k] - value[k - 1]);  // the row's segment only: one pass
+      sum += (end - time[k - 1]) * 0.5 * (value[k - 1] + atEnd);
     }
     if (t > time.back()) sum += (t - time.back()) * value.back();
     return sum;

@@ -74,6 +74,7 @@ class WallMotions {
   std::vector<Motion> motions_;
   std::vector<std::vector<int>> motionsOfWall_;      // by wall, in scene order
   std::vector<std::vector<Vec3>> initialVertices_;   // by wall, as the scene gives them
+  std::vector<std::string> wallNames_;
   std::vector<std::vector<Vec3>> verticesAtRebuild_;  // moved walls only (others empty)
   std::vector<geometry::WallVelocity> velocities_;   // by wall; zero for walls at rest
   std::vector<int> servoWalls_;
