@@ -6,10 +6,10 @@ with the same K.
 
 Runs tests/physics/janssen.toml (a flat-bottomed 0.04 m square silo, filled by pouring, then a floor
 lowered by 16 mm that mobilizes the wall friction as Janssen assumes, then a servo lid pressing
-q = 1000 Pa and the floor lowered by 16 mm more; the scene's comments say why) with seeds 7 and 8, two
-packings, side by side. Each run is measured the way tools/plot-janssen measures it (its functions are
-used, and the tool itself is run on each file): the wall-pressure profile is the mean over the last
-0.3 s of each sinking (the first ends when the lid's servo starts), in 4 cm bins; A/U from the bin
+about q = 350 Pa and the floor lowered by 16 mm more; the scene's comments say why) with seeds 7 and 8,
+two packings, side by side. Each run is measured the way tools/plot-janssen measures it (its functions
+are used, and the tool itself is run on each file): the wall-pressure profile is the mean over the last
+0.3 s of each sinking (the first ends when the lid's servo starts), in 3 cm bins; A/U from the bin
 walls; rho_b, the surface and the mean diameter d from the nearest snapshot; mu_w from /contacts. p_J
 uses the measured rho_b. z0 = (A/U)/(mu_w K).
 
@@ -20,12 +20,14 @@ uses the measured rho_b. z0 = (A/U)/(mu_w K).
   profile of the runs, over plot-janssen's bins (wholly deeper than 2 d below the surface: the top layer
   is left out). Every one of those bins, down to the floor, must lie within 10 % of the curve.
 - Surcharge: the vertical force balance of each loaded run, lid + weight = floor + wall friction,
-  within 1 % over the 0.3 s mean. And one K fitted to both mean profiles at once (the loaded one with
-  the lid as its surface and the q the servo measured, over the bins wholly 2 d or more below the lid),
-  reported with its largest deviation (not judged yet: see check_surcharge).
+  within 1 % over the 0.3 s mean. One K is fitted to both mean profiles at once (the loaded one with
+  the lid as its surface and the q the servo measured, over the bins wholly 2 d or more below the lid):
+  every bin of both must lie within 10 % of its curve. And the surcharge must show: without its term
+  (q = 0, the same K) the loaded profile's worst bin must be off by more than twice that.
 Why two packings: in a silo 10 beads wide the pressure of a 4 cm bin scatters by about 5 % from one
-packing to the next (force chains frozen into the sliding bed): single runs came within 2-9 % of the
-curve, the mean of seeds 7 and 8 within 4 % (the figures move with the compiler's rounding, as the
+packing to the next (force chains frozen into the sliding bed), of a 3 cm bin more: in 4 cm bins single
+runs came within 2-9 % of the curve, the mean of seeds 7 and 8 within 4 %; in 3 cm bins the mean came
+within 6.5 % unloaded and 7.2 % under the lid (the figures move with the compiler's rounding, as the
 packings are chaotic).
 
 usage: janssen_test.py SILODEM
@@ -250,7 +252,7 @@ def judge(outputs):
 
 def check_surcharge(runs, loaded, unloaded_fit):
     """One K for the unloaded and the loaded mean profiles, each bin within PROFILE_TOLERANCE of its
-    curve; the force balance of each loaded run within BALANCE_TOLERANCE."""
+    curve, and the surcharge visible; the force balance of each loaded run within BALANCE_TOLERANCE."""
     failures = []
     for seed, run in zip(SEEDS, loaded):
         balance = run.pressing / run.carried - 1.0
@@ -296,12 +298,17 @@ def check_surcharge(runs, loaded, unloaded_fit):
     worst = float(deviation.max())
     print(f"surcharge: largest deviation from the jointly fitted curves {100 * worst:.1f} % over {deviation.size} bins "
           f"(tolerance {100 * PROFILE_TOLERANCE:.0f} %)")
-    # Not yet a pass/fail criterion (issue 13 stays open on it): under the lid the pressure stays 3-12 %
-    # above the unloaded one down to the floor, deeper than one K's e^(-z/lambda) lets the surcharge
-    # reach (the joint fit: 12 % off, K 0.63 against 0.75 unloaded, for seeds 7 and 8; lowering the
-    # loaded bed by 32 mm instead of 16 gave 11.8 %).
-    print(f"surcharge: {'within' if worst <= PROFILE_TOLERANCE else 'NOT within'} the {100 * PROFILE_TOLERANCE:.0f} % "
-          f"of the unloaded profile (reported, not judged yet)")
+    if worst > PROFILE_TOLERANCE:
+        failures.append(f"with one K = {k:.3f} the profiles deviate from Janssen's curves by {100 * worst:.1f} %, "
+                        f"more than {100 * PROFILE_TOLERANCE:.0f} %")
+    # The check must see the surcharge: the same K without q's term misses the loaded bins near the lid.
+    unloaded_curve = surcharge_bin_mean(k, lower, upper, lid, saturated, first.box.hydraulic_radius, first.mu_wall, 0.0)
+    without = float(np.max(np.abs(pressure[judged] / unloaded_curve[judged] - 1.0)))
+    print(f"surcharge: without q's term the loaded profile would be off by {100 * without:.1f} % "
+          f"(must exceed {200 * PROFILE_TOLERANCE:.0f} %)")
+    if without <= 2.0 * PROFILE_TOLERANCE:
+        failures.append(f"the surcharge does not show: the loaded profile is within {100 * without:.1f} % of "
+                        f"the curve without it")
     return failures
 
 
