@@ -113,15 +113,18 @@ inline Handle collectiveTransfer() {
   return ok ? std::move(transfer) : Handle();
 }
 
-// Writes `rows` rows from `data` at row `offset` of `dataset` (of rank 1 to 3; each row the dataset's
+// The most dimensions a dataset written by rows has: (row, wall, map row, map column, component).
+constexpr int largestRowRank = 5;
+
+// Writes `rows` rows from `data` at row `offset` of `dataset` (of rank 1 to 5; each row the dataset's
 // whole extent in its other dimensions), with the transfer list `transfer`. Collective: a rank with
 // nothing to write selects none and still takes part. Returns false when HDF5 refuses a step.
 inline bool writeRowSlab(hid_t dataset, hid_t memoryType, const void* data, hsize_t offset, hsize_t rows,
                          hid_t transfer) {
   Handle fileSpace(H5Dget_space(dataset), H5Sclose);
   const int rankCount = fileSpace.get() < 0 ? -1 : H5Sget_simple_extent_ndims(fileSpace.get());
-  if (rankCount < 1 || rankCount > 3) return false;
-  std::array<hsize_t, 3> dims{}, start{}, count{};
+  if (rankCount < 1 || rankCount > largestRowRank) return false;
+  std::array<hsize_t, largestRowRank> dims{}, start{}, count{};
   if (H5Sget_simple_extent_dims(fileSpace.get(), dims.data(), nullptr) < 0) return false;
   start[0] = offset;
   count[0] = rows;

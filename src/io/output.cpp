@@ -89,6 +89,7 @@ struct OutputFile::Impl {
   };
   std::vector<SeriesColumn> columns;
   std::size_t stressBins = 0;
+  std::size_t mapCells = 0;  // walls x map rows x map columns
 
   [[noreturn]] void fail(const std::string& what) const { throwHdf5Failure("output file '" + path + "'", what); }
   hid_t check(hid_t id, const std::string& what) const {
@@ -155,9 +156,10 @@ struct OutputFile::Impl {
       const std::string name = "/series/" + c.name;
       c.dataset = Handle(check(H5Dopen2(file.get(), name.c_str(), H5P_DEFAULT), "opening " + name), H5Dclose);
       Handle space(check(H5Dget_space(c.dataset.get()), name), H5Sclose);
-      std::array<hsize_t, 3> dims{};
+      std::array<hsize_t, largestRowRank> dims{};
       const int rankCount = H5Sget_simple_extent_ndims(space.get());
-      if (rankCount != static_cast<int>(c.shape.size()) + 1) fail(name + " has another shape than this scene writes");
+      if (rankCount != static_cast<int>(c.shape.size()) + 1 || rankCount > largestRowRank)
+        fail(name + " has another shape than this scene writes");
       check(H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr), name);
       if (dims[0] < resume.seriesRows)
         throw std::runtime_error("output file '" + path + "': " + name + " has " + std::to_string(dims[0]) +
@@ -305,6 +307,25 @@ struct OutputFile::Impl {
       writeVector(stress.get(), "profile_walls", H5T_STD_I32LE, H5T_NATIVE_INT32, header.stressProfileWalls.data(),
                   {header.stressProfileWalls.size()});
       writeAttribute(stress.get(), "window", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &header.stressWindow);
+      if (header.mapRows > 0) {
+        const hsize_t rows = header.mapRows, columns = header.mapColumns;
+        writeAttribute(stress.get(), "map_rows", H5T_STD_I32LE, H5T_NATIVE_INT32, &header.mapRows);
+        writeAttribute(stress.get(), "map_columns", H5T_STD_I32LE, H5T_NATIVE_INT32, &header.mapColumns);
+        writeVector(stress.get(), "map_area", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, header.mapArea.data(),
+                    {w, rows, columns});
+        const auto flat = [](const std::vector<Vec3>& vectors) {
+          std::vector<double> out;
+          for (const Vec3& v : vectors) out.insert(out.end(), {v.x(), v.y(), v.z()});
+          return out;
+        };
+        const auto origin = flat(header.mapOrigin), across = flat(header.mapAcross), up = flat(header.mapUp);
+        writeVector(stress.get(), "map_origin", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, origin.data(), {w, 3});
+        writeVector(stress.get(), "map_across_axis", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, across.data(), {w, 3});
+        writeVector(stress.get(), "map_up_axis", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, up.data(), {w, 3});
+        writeVector(stress.get(), "map_across_range", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, header.mapAcrossRange.data(),
+                    {w, 2});
+        writeVector(stress.get(), "map_up_range", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, header.mapUpRange.data(), {w, 2});
+      }
     }
   }
 
@@ -371,6 +392,15 @@ struct OutputFile::Impl {
       doubleColumn("wall_shear", {w, b}, list(&SeriesRow::wallShear));
       doubleColumn("silo_wall_pressure", {b}, list(&SeriesRow::siloPressure));
       doubleColumn("silo_wall_shear", {b}, list(&SeriesRow::siloShear));
+    }
+    if (header.mapRows > 0) {
+      const hsize_t rows = header.mapRows, columns = header.mapColumns;
+      mapCells = w * rows * columns;
+      doubleColumn("wall_map_pressure", {w, rows, columns}, list(&SeriesRow::mapPressure));
+      doubleColumn("wall_map_pressure_max", {w, rows, columns}, list(&SeriesRow::mapPressureMax));
+      doubleColumn("wall_map_pressure_std", {w, rows, columns}, list(&SeriesRow::mapPressureStd));
+      doubleColumn("wall_map_shear", {w, rows, columns, 2}, list(&SeriesRow::mapShear));
+      doubleColumn("wall_map_friction_ratio", {w, rows, columns}, list(&SeriesRow::mapFrictionRatio));
     }
   }
 
@@ -547,6 +577,11 @@ struct OutputFile::Impl {
         wrong("wall shears", row.wallShear.size(), wallCount * stressBins);
       if (row.siloPressure.size() != stressBins) wrong("silo pressures", row.siloPressure.size(), stressBins);
       if (row.siloShear.size() != stressBins) wrong("silo shears", row.siloShear.size(), stressBins);
+    }
+    if (mapCells > 0) {
+      for (const auto* list : {&row.mapPressure, &row.mapPressureMax, &row.mapPressureStd, &row.mapFrictionRatio})
+        if (list->size() != mapCells) wrong("map cells", list->size(), mapCells);
+      if (row.mapShear.size() != 2 * mapCells) wrong("map shears", row.mapShear.size(), 2 * mapCells);
     }
     pending.push_back(row);
     if (pending.size() >= seriesBufferRows) flush();

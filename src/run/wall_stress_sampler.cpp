@@ -11,9 +11,11 @@ namespace silodem::run {
 WallStressSampler::WallStressSampler(const scene::WallStress& config, World& world, std::int64_t seriesInterval)
     : config_(config), world_(world) {
   if (config.bins == 0) return;
-  std::vector<Vec3> normals;
-  for (const auto& wall : world_.walls) normals.push_back(wall.normal());
-  world_.wallStress.setUp(config.bins, config.zMin, config.zMax, std::move(normals));
+  world_.wallStress.setUp(config.bins, config.zMin, config.zMax, world_.walls, config.mapRows, config.mapColumns);
+  for (std::size_t w = 0; w < world_.wallStress.frames.size(); ++w) {
+    const auto areas = world_.wallStress.frames[w].cellAreas(world_.walls[w], config.mapRows, config.mapColumns);
+    mapArea_.insert(mapArea_.end(), areas.begin(), areas.end());
+  }
   const double height = (config.zMax - config.zMin) / config.bins;
   area_.assign(world_.walls.size() * config.bins, 0.0);
   for (std::size_t w = 0; w < world_.walls.size(); ++w) {
@@ -47,7 +49,7 @@ void WallStressSampler::row(const parallel::Context& context, io::SeriesRow& row
   const int bins = sums.bins;
   const std::size_t walls = world_.walls.size();
   constexpr int C = contact::WallStressSums::components;
-  std::vector<double> window(walls * bins * C, 0.0);
+  std::vector<double> window(sums.sums.size(), 0.0);
   std::int64_t steps = 0;
   for (const auto& p : window_) {  // oldest first: a fixed order of rounding
     steps += p.steps;
@@ -70,6 +72,7 @@ void WallStressSampler::row(const parallel::Context& context, io::SeriesRow& row
       stress(v[0], Vec3(v[1], v[2], v[3]), area_[w * bins + b], row.wallPressure[w * bins + b],
              row.wallShear[w * bins + b]);
     }
+  mapRow(window, steps, row);
   row.siloPressure.resize(bins);
   row.siloShear.resize(bins);
   for (int b = 0; b < bins; ++b) {
@@ -85,6 +88,44 @@ void WallStressSampler::row(const parallel::Context& context, io::SeriesRow& row
   }
 }
 
+// The load map's part of the row: over the window, the mean of the cells' sums and, of their pressure
+// row by row, the largest and the standard deviation.
+void WallStressSampler::mapRow(const std::vector<double>& window, std::int64_t steps, io::SeriesRow& row) const {
+  const auto& sums = world_.wallStress;
+  if (sums.rows == 0) return;
+  constexpr int C = contact::WallStressSums::mapComponents;
+  const std::size_t cells = mapArea_.size(), offset = sums.heightSums();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  row.mapPressure.assign(cells, nan);
+  row.mapPressureMax.assign(cells, nan);
+  row.mapPressureStd.assign(cells, nan);
+  row.mapShear.assign(2 * cells, nan);
+  row.mapFrictionRatio.assign(cells, nan);
+  for (std::size_t k = 0; k < cells; ++k) {
+    const double area = mapArea_[k];
+    if (steps == 0 || !(area > 0.0)) continue;
+    const double* v = &window[offset + k * C];
+    const double perStep = 1.0 / (static_cast<double>(steps) * area);
+    row.mapPressure[k] = v[0] * perStep;
+    row.mapShear[2 * k] = v[1] * perStep;
+    row.mapShear[2 * k + 1] = v[2] * perStep;
+    if (v[4] > 0.0) row.mapFrictionRatio[k] = v[3] / v[4];
+    double largest = -std::numeric_limits<double>::infinity(), sum = 0.0, squares = 0.0;
+    int counted = 0;
+    for (const auto& part : window_) {
+      if (part.steps == 0) continue;
+      const double p = part.sums[offset + k * C] / (static_cast<double>(part.steps) * area);
+      largest = std::max(largest, p);
+      sum += p;
+      squares += p * p;
+      ++counted;
+    }
+    row.mapPressureMax[k] = largest;
+    const double mean = sum / counted;
+    row.mapPressureStd[k] = std::sqrt(std::max(0.0, squares / counted - mean * mean));
+  }
+}
+
 void WallStressSampler::describe(io::FileHeader& header, std::int64_t seriesInterval) const {
   if (!active()) return;
   for (int b = 0; b <= config_.bins; ++b)
@@ -92,6 +133,22 @@ void WallStressSampler::describe(io::FileHeader& header, std::int64_t seriesInte
   header.stressWallArea = area_;
   header.stressProfileWalls.assign(config_.profileWalls.begin(), config_.profileWalls.end());
   header.stressWindow = static_cast<double>(windowRows_ * seriesInterval) * world_.dt;
+  const auto& sums = world_.wallStress;
+  if (sums.rows == 0) return;
+  header.mapRows = sums.rows;
+  header.mapColumns = sums.columns;
+  header.mapArea = mapArea_;
+  for (std::size_t w = 0; w < sums.frames.size(); ++w) {
+    const auto& frame = sums.frames[w];
+    Vec3 across, up;
+    frame.axes(world_.walls[w], across, up);
+    header.mapOrigin.push_back(world_.walls[w].vertices()[0]);
+    header.mapAcross.push_back(across);
+    header.mapUp.push_back(up);
+    header.mapAcrossRange.insert(header.mapAcrossRange.end(),
+                                 {frame.acrossMin, frame.acrossMin + sums.columns / frame.acrossPerCell});
+    header.mapUpRange.insert(header.mapUpRange.end(), {frame.upMin, frame.upMin + sums.rows / frame.upPerCell});
+  }
 }
 
 // The window's intervals and the sums since the last row, over all ranks.

@@ -33,9 +33,12 @@ class WallStressSampler {
     std::vector<double> sums;
     std::int64_t steps = 0;
   };
+  void mapRow(const std::vector<double>& window, std::int64_t steps, io::SeriesRow& row) const;
+
   const scene::WallStress& config_;
   World& world_;
   std::vector<double> area_;      // m², (wall, bin)
+  std::vector<double> mapArea_;   // m², (wall, row, column)
   std::vector<Interval> window_;  // the last windowRows_ intervals, oldest first
   std::int64_t windowRows_ = 1;
 };

@@ -124,7 +124,7 @@ std::optional<std::string> SceneParser::readView(const TableReader& r, render::V
 void SceneParser::parseWallStress() {
   if (!wallStressTable_) return;
   const TableReader t(src_, *wallStressTable_, "[output.wall_stress]", "wall_stress.");
-  t.allowOnly({"bins", "z_min", "z_max", "window", "profile_walls"});
+  t.allowOnly({"bins", "z_min", "z_max", "window", "profile_walls", "map"});
   WallStress& w = scene_.output.wallStress;
   w.where = t.where();
   if (scene_.walls.empty()) src_.fail(t.where(), "[output.wall_stress] needs walls, but the scene has none");
@@ -155,6 +155,16 @@ void SceneParser::parseWallStress() {
       t.fail("window", "wall_stress.window = " + formatNumber(w.window, 6) +
                            " s must be a whole number of series intervals (series_every = " + formatNumber(series, 6) +
                            " s)");
+  }
+  if (t.has("map")) {
+    const TableReader map = t.subTable("map", "wall_stress.map", "wall_stress.map.");
+    map.allowOnly({"rows", "columns"});
+    for (auto [key, cells] : {std::pair{"rows", &w.mapRows}, std::pair{"columns", &w.mapColumns}}) {
+      const std::int64_t n = map.integer(key);
+      if (n < 1 || n > 1000)
+        map.fail(key, std::string("wall_stress.map.") + key + " must be in 1..1000, got " + std::to_string(n));
+      *cells = static_cast<int>(n);
+    }
   }
   if (t.has("profile_walls")) {
     const SwitchWallsAction named = parseSwitch(t, "profile_walls");

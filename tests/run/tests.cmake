@@ -4,11 +4,12 @@ silodem_test(test_run LABEL physics MPI
 silodem_test(test_generated_walls LABEL physics MPI
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/generated_walls_test.cpp
   DEPS silodem_run)
-# The silo workflow on one rank: source pours, settled run ends, wall stress by height (read back from
-# the output file).
+# The silo workflow on one rank: source pours, settled run ends, wall stress by height and load maps
+# (read back from the output file).
 silodem_test(test_workflow LABEL physics MPI
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/pour_test.cpp ${CMAKE_CURRENT_LIST_DIR}/settled_test.cpp
-          ${CMAKE_CURRENT_LIST_DIR}/wall_stress_test.cpp ${CMAKE_CURRENT_LIST_DIR}/contact_records_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/wall_stress_test.cpp ${CMAKE_CURRENT_LIST_DIR}/wall_map_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/contact_records_test.cpp
   DEPS silodem_run ${HDF5_C_LIBRARIES})
 target_include_directories(test_workflow PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(test_workflow PRIVATE ${HDF5_C_DEFINITIONS})

@@ -39,6 +39,14 @@ TEST(SceneErrors, WallStressKeys) {
   EXPECT_TRUE(failsAt(withWallStress("wall_stress = { bins = 4, window = 0.004 }"), 23, 36,
                       "must be a whole number of series intervals"));
   EXPECT_NO_THROW((void)parseSceneText(withWallStress("wall_stress = { bins = 4, window = 0.03 }"), "scene.toml"));
+  EXPECT_TRUE(failsAt(withWallStress("wall_stress = { bins = 4, map = { rows = 0, columns = 3 } }"), 23, 42,
+                      "wall_stress.map.rows must be in 1..1000, got 0"));
+  EXPECT_TRUE(failsAt(withWallStress("wall_stress = { bins = 4, map = { rows = 2, column = 3 } }"), 23, 45,
+                      "unknown key 'column' in wall_stress.map; did you mean 'columns'?"));
+  const auto mapped = parseSceneText(withWallStress("wall_stress = { bins = 4, map = { rows = 5, columns = 3 } }"),
+                                     "scene.toml");
+  EXPECT_EQ(mapped.output.wallStress.mapRows, 5);
+  EXPECT_EQ(mapped.output.wallStress.mapColumns, 3);
   EXPECT_TRUE(
       failsAt(withWallStress("wall_stress = { bins = 0 }"), 23, 24, "wall_stress.bins must be in 1..100000, got 0"));
   EXPECT_TRUE(failsAt(withWallStress("wall_stress = { bins = 100001 }"), 23, 24,

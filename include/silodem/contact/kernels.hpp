@@ -321,7 +321,7 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
         if constexpr (Law::Rolling::onOwnSpin) rollingCapacity += Law::Rolling::capacity(params, r, fw.normal);
         f += fw.onA;
         for (int axis = 0; axis < 3; ++axis) wallForce[w][axis].add(-fw.onA[axis]);
-        if constexpr (sampleStress) stress->add(w, c.closest.point.z(), -fw.onA);
+        if constexpr (sampleStress) stress->add(w, geometry[w], c.closest.point, -fw.onA, params.friction);
         ++report.wallContacts;
         // A wall contact ends once the centre is behind the wall, at an overlap of one radius, so a sphere
         // pressed through a wall slowly would never show a deeper one: it counts as trouble within a

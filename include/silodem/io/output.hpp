@@ -85,6 +85,10 @@ struct SeriesRow {
   std::vector<Vec3> wallFrictionForce;  // one per wall, N, in its plane
   // With wall stress: (wall, bin) and (bin), Pa, means over the window ending at this row.
   std::vector<double> wallPressure, wallShear, siloPressure, siloShear;
+  // With a load map, per (wall, row, column), over the window: mean pressure (Pa), its largest and its
+  // standard deviation over the window's rows; the mean shear along the map's axes (across, up; Pa);
+  // the mobilised friction sum |f_t| / sum mu f_n.
+  std::vector<double> mapPressure, mapPressureMax, mapPressureStd, mapShear, mapFrictionRatio;
   // With moving walls: each wall's centroid from where it started (m); each servo's target and the force
   // the particles press it back with (N).
   std::vector<Vec3> wallDisplacement;
@@ -104,6 +108,12 @@ struct FileHeader {
   std::vector<double> stressWallArea;
   std::vector<std::int32_t> stressProfileWalls;
   double stressWindow = 0.0;  // s
+  // Load map (0 rows: none): cells per wall, (wall, row, column) areas (m²), per wall the axes (unit,
+  // at the start), the origin (vertex 0) and the ranges of the coordinates along them (m).
+  int mapRows = 0, mapColumns = 0;
+  std::vector<double> mapArea;
+  std::vector<Vec3> mapOrigin, mapAcross, mapUp;
+  std::vector<double> mapAcrossRange, mapUpRange;  // (wall, 2)
   bool movingWalls = false;             // the series has wall_displacement, the snapshots wall_vertices
   std::vector<std::string> servoNames;  // the series has servo_target and servo_force, one column each
 };

@@ -35,6 +35,7 @@ struct WallStress {
   double zMin = 0.0, zMax = 0.0;  // m, the binned height range
   double window = 0.0;            // s, a whole number of series intervals
   std::vector<int> profileWalls;  // summed into the silo profile
+  int mapRows = 0, mapColumns = 0;  // load map cells per wall (up its slope, along it); 0: no map
   SourceLocation where;
 };
 
