@@ -90,6 +90,7 @@ struct OutputFile::Impl {
   std::vector<SeriesColumn> columns;
   std::size_t stressBins = 0;
   std::size_t mapCells = 0;  // walls x map rows x map columns
+  std::size_t sensorCount = 0, sensorBins = 0;
 
   [[noreturn]] void fail(const std::string& what) const { throwHdf5Failure("output file '" + path + "'", what); }
   hid_t check(hid_t id, const std::string& what) const {
@@ -296,6 +297,20 @@ struct OutputFile::Impl {
     writeVector(contacts.get(), "between", H5T_STD_I32LE, H5T_NATIVE_INT32, header.contactBetween.data(), {c, 2});
     writeVector(contacts.get(), "friction", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, header.contactFriction.data(), {c});
 
+    if (!header.sensorNames.empty()) {
+      Handle sensors(
+          check(H5Gcreate2(file.get(), "sensors", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "creating /sensors"), H5Gclose);
+      const hsize_t s = header.sensorNames.size(), bins = header.sensorProfileBins;
+      writeNames(sensors.get(), "name", header.sensorNames);
+      std::vector<double> vertices, across;
+      for (const Vec3& v : header.sensorVertices) vertices.insert(vertices.end(), {v.x(), v.y(), v.z()});
+      for (const Vec3& v : header.sensorAcross) across.insert(across.end(), {v.x(), v.y(), v.z()});
+      writeVector(sensors.get(), "vertices", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, vertices.data(), {s, 4, 3});
+      writeVector(sensors.get(), "profile_axis", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, across.data(), {s, 3});
+      writeVector(sensors.get(), "profile_edges", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, header.sensorProfileEdges.data(),
+                  {s, bins + 1});
+    }
+
     if (!header.stressBinEdges.empty()) {
       Handle stress(
           check(H5Gcreate2(file.get(), "wall_stress", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "creating /wall_stress"),
@@ -392,6 +407,24 @@ struct OutputFile::Impl {
       doubleColumn("wall_shear", {w, b}, list(&SeriesRow::wallShear));
       doubleColumn("silo_wall_pressure", {b}, list(&SeriesRow::siloPressure));
       doubleColumn("silo_wall_shear", {b}, list(&SeriesRow::siloShear));
+    }
+    if (!header.sensorNames.empty()) {
+      const hsize_t s = header.sensorNames.size(), bins = header.sensorProfileBins;
+      sensorCount = s;
+      sensorBins = bins;
+      doubleColumn("sensor_mass", {s}, list(&SeriesRow::sensorMass));
+      doubleColumn("sensor_total_mass", {s}, list(&SeriesRow::sensorTotalMass));
+      SeriesColumn crossings;
+      crossings.name = "sensor_crossings";
+      crossings.shape = {s, 2};
+      crossings.integer = true;
+      crossings.integers = [](const SeriesRow& row, std::int64_t* out) {
+        std::copy(row.sensorCrossings.begin(), row.sensorCrossings.end(), out);
+      };
+      columns.push_back(std::move(crossings));
+      doubleColumn("sensor_velocity", {s, 3}, list(&SeriesRow::sensorVelocity));
+      doubleColumn("sensor_profile_mass", {s, bins}, list(&SeriesRow::sensorProfileMass));
+      doubleColumn("sensor_profile_speed", {s, bins}, list(&SeriesRow::sensorProfileSpeed));
     }
     if (header.mapRows > 0) {
       const hsize_t rows = header.mapRows, columns = header.mapColumns;
@@ -577,6 +610,14 @@ struct OutputFile::Impl {
         wrong("wall shears", row.wallShear.size(), wallCount * stressBins);
       if (row.siloPressure.size() != stressBins) wrong("silo pressures", row.siloPressure.size(), stressBins);
       if (row.siloShear.size() != stressBins) wrong("silo shears", row.siloShear.size(), stressBins);
+    }
+    if (sensorCount > 0) {
+      for (const auto& [list, width] : {std::pair{&row.sensorMass, 1}, std::pair{&row.sensorTotalMass, 1},
+                                        std::pair{&row.sensorVelocity, 3}})
+        if (list->size() != sensorCount * width) wrong("sensor values", list->size(), sensorCount * width);
+      if (row.sensorCrossings.size() != 2 * sensorCount) wrong("sensor crossings", row.sensorCrossings.size(), 2 * sensorCount);
+      for (const auto* list : {&row.sensorProfileMass, &row.sensorProfileSpeed})
+        if (list->size() != sensorCount * sensorBins) wrong("sensor profile bins", list->size(), sensorCount * sensorBins);
     }
     if (mapCells > 0) {
       for (const auto* list : {&row.mapPressure, &row.mapPressureMax, &row.mapPressureStd, &row.mapFrictionRatio})

@@ -49,6 +49,7 @@ io::SeriesRow Simulation::seriesRow() {
     row.wallFrictionForce.push_back(row.wallForce[k] + pressing * n);
   }
   if (stress_->active()) stress_->row(context_, row);
+  if (world_.sensors.any()) world_.sensors.row(context_, row);
   if (world_.motions.any()) {
     row.wallDisplacement = world_.motions.displacements(world_.walls);
     for (const auto& servo : world_.motions.servoFigures()) {
@@ -124,6 +125,7 @@ io::FileHeader Simulation::fileHeader() const {
   stress_->describe(header, schedule_->seriesInterval());
   header.movingWalls = world_.motions.any();
   header.servoNames = world_.motions.servoNames();
+  world_.sensors.describe(header);
   return header;
 }
 

@@ -38,7 +38,9 @@ class StepLoop final : public Stepper {
     const double halfSkin = 0.5 * w.skin;
     for (std::int64_t n = 0; n < steps; ++n) {
       const auto t0 = Clock::now();
+      if (w.sensors.any()) w.sensors.beforeDrift(w.store);
       const auto drift = integrate::kickDrift<Law::needsRotation>(w.store, w.gravity, w.dt);
+      if (w.sensors.any()) w.sensors.afterDrift(w.store, w.dt);
       ++w.step;
       if (w.motions.any()) w.motions.advance(w.time(), w.dt, w.walls);
       const double cell = w.grid.smallestEdge();

@@ -46,6 +46,7 @@ void World::save(io::CheckpointWriter& out) const {
   for (const auto& wall : walls) active.push_back(wall.active() ? 1 : 0);
   out.global("walls_active", active);
   motions.save(out);
+  sensors.save(out, *context);
   std::int64_t removed = context->sum(removedCount);
   out.global("removed_count", std::span<const std::int64_t>(&removed, 1));
   ExactSum mass = removedMass;
@@ -96,6 +97,7 @@ void World::restore(const io::CheckpointReader& in, const std::vector<double>& m
   for (std::size_t w = 0; w < active.size(); ++w) walls[w].setActive(active[w] != 0);
   motions.restore(in);
   if (motions.any()) motions.place(time(), dt, walls);
+  sensors.restore(in, context->isRoot());
   // The totals go to root alone: summed over ranks, they come out the same.
   removedCount = 0;
   removedMass = ExactSum{};

@@ -55,6 +55,7 @@ void World::setUp(const scene::Scene& scene, const scene::Composition& compositi
   }
   wallForceSums.resize(walls.size());
   motions.setUp(scene);
+  sensors.setUp(scene);
   // The skin is set once from the radii the scene creates, so the cell grid keeps its shape: a tenth of
   // the largest diameter, but at most the smallest diameter, so that wide size ratios do not give the
   // small spheres huge candidate lists.

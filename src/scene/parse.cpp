@@ -22,7 +22,7 @@ SceneParser::SceneParser(const toml::table& root, const std::string& path)
 }
 
 Scene SceneParser::parse() {
-  root_.allowOnly({"simulation", "output", "material", "contact", "wall", "silo", "mesh", "motion", "stage"});
+  root_.allowOnly({"simulation", "output", "material", "contact", "wall", "silo", "mesh", "motion", "sensor", "stage"});
   if (!root_.has("simulation")) src_.fail(rootWhere(), "the scene has no [simulation] table (it sets dt and domain)");
   parseSimulation(root_.subTable("simulation", "[simulation]", ""));
   if (root_.has("output")) parseOutput(root_.subTable("output", "[output]", ""));
@@ -32,6 +32,7 @@ Scene SceneParser::parse() {
   parseGeneratedWalls();
   parseWallStress();
   for (const auto* t : tableArray("motion")) parseMotion(TableReader(src_, *t, "[[motion]]"));
+  for (const auto* t : tableArray("sensor")) parseSensor(TableReader(src_, *t, "[[sensor]]"));
   for (const auto* t : tableArray("stage")) parseStage(TableReader(src_, *t, "[[stage]]"));
   checkMotions();
   checkContactCoverage();

@@ -66,6 +66,9 @@ class SceneParser {
   SwitchWallsAction parseSwitch(const TableReader& t, std::string_view action) const;
   std::vector<int> wallsNamed(const TableReader& t, std::string_view key) const;
 
+  // parse_sensors.cpp
+  void parseSensor(const TableReader& t);
+
   // parse_motions.cpp
   void parseMotion(const TableReader& t);
   MoveAction parseMove(const TableReader& t);

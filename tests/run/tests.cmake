@@ -9,7 +9,7 @@ silodem_test(test_generated_walls LABEL physics MPI
 silodem_test(test_workflow LABEL physics MPI
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/pour_test.cpp ${CMAKE_CURRENT_LIST_DIR}/settled_test.cpp
           ${CMAKE_CURRENT_LIST_DIR}/wall_stress_test.cpp ${CMAKE_CURRENT_LIST_DIR}/wall_map_test.cpp
-          ${CMAKE_CURRENT_LIST_DIR}/contact_records_test.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/contact_records_test.cpp ${CMAKE_CURRENT_LIST_DIR}/flow_sensor_test.cpp
   DEPS silodem_run ${HDF5_C_LIBRARIES})
 target_include_directories(test_workflow PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(test_workflow PRIVATE ${HDF5_C_DEFINITIONS})

@@ -73,6 +73,23 @@ TEST(SceneErrors, WallStressNeedsSeriesAndWalls) {
                       "[output.wall_stress] needs walls, but the scene has none"));
 }
 
+// [[sensor]] after the walls of withWallStress (an empty [output] line 23): the table starts at line 24.
+TEST(SceneErrors, SensorKeys) {
+  const auto sensor = [](const std::string& body) { return withWallStress("") + "[[sensor]]\n" + body; };
+  EXPECT_TRUE(failsAt(sensor("name = \"out\"\nwall = \"floor\"\nvertices = [[0, 0, 0], [1, 0, 0], [1, 1, 0]]\n"), 27,
+                      12, "a sensor needs one of wall"));
+  EXPECT_TRUE(failsAt(sensor("name = \"out\"\n"), 25, 8, "got neither"));
+  EXPECT_TRUE(failsAt(sensor("name = \"out\"\nwall = \"flor\"\n"), 26, 8, "flor"));
+  EXPECT_TRUE(failsAt(sensor("name = \"out\"\nvertices = [[0, 0, 0], [1, 0, 0]]\n"), 26, 12,
+                      "a sensor needs 3 or 4 vertices"));
+  EXPECT_TRUE(failsAt(sensor("name = \"out\"\nwall = \"floor\"\nprofile_bins = 0\n"), 27, 16,
+                      "sensor.profile_bins must be in 1..10000, got 0"));
+  const auto parsed = parseSceneText(sensor("name = \"out\"\nwall = \"floor\"\nprofile_bins = 4\n"), "scene.toml");
+  ASSERT_EQ(parsed.sensors.size(), 1u);
+  EXPECT_EQ(parsed.sensors[0].profileBins, 4);
+  EXPECT_EQ(parsed.sensors[0].vertices, parsed.walls[0].vertices);
+}
+
 TEST(SceneErrors, RadiusTableWithBothFractionForms) {
   EXPECT_TRUE(failsAt(kHead +
                           "[[stage]]\nsource = { region = { min = [0.1, 0.1, 0.1], max = [0.9, 0.9, 0.9] }, rate = 10, "

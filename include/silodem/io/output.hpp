@@ -89,6 +89,11 @@ struct SeriesRow {
   // standard deviation over the window's rows; the mean shear along the map's axes (across, up; Pa);
   // the mobilised friction sum |f_t| / sum mu f_n.
   std::vector<double> mapPressure, mapPressureMax, mapPressureStd, mapShear, mapFrictionRatio;
+  // With [[sensor]]s, per sensor: the net mass crossed in the row's interval and since the start (kg),
+  // the crossings forward and back, the mean velocity of the forward ones (m/s), and per profile bin
+  // the mass crossing forward and its mean speed along the flow.
+  std::vector<double> sensorMass, sensorTotalMass, sensorVelocity, sensorProfileMass, sensorProfileSpeed;
+  std::vector<std::int64_t> sensorCrossings;
   // With moving walls: each wall's centroid from where it started (m); each servo's target and the force
   // the particles press it back with (N).
   std::vector<Vec3> wallDisplacement;
@@ -115,6 +120,12 @@ struct FileHeader {
   std::vector<Vec3> mapOrigin, mapAcross, mapUp;
   std::vector<double> mapAcrossRange, mapUpRange;  // (wall, 2)
   bool movingWalls = false;             // the series has wall_displacement, the snapshots wall_vertices
+  // Flow sensors: names, (sensor, 4) vertices (a triangle's fourth NaN), the profile axis, its bins'
+  // edges along it from vertex 0, (sensor, bins + 1) (NaN past a sensor's own bins).
+  std::vector<std::string> sensorNames;
+  std::vector<Vec3> sensorVertices, sensorAcross;
+  int sensorProfileBins = 0;
+  std::vector<double> sensorProfileEdges;
   std::vector<std::string> servoNames;  // the series has servo_target and servo_force, one column each
 };
 

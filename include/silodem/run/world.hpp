@@ -20,6 +20,7 @@
 #include "silodem/parallel/decomposition.hpp"
 #include "silodem/parallel/halo.hpp"
 #include "silodem/particles/store.hpp"
+#include "silodem/run/flow_sensors.hpp"
 #include "silodem/run/wall_motions.hpp"
 #include "silodem/scene/composition.hpp"
 #include "silodem/scene/scene.hpp"
@@ -43,6 +44,7 @@ struct World {
   std::vector<geometry::Wall> walls;
   std::vector<std::string> wallNames;
   WallMotions motions;  // none: the walls are at rest
+  FlowSensors sensors;  // none: no [[sensor]]
   geometry::CellGrid grid;
   std::unique_ptr<parallel::Decomposition> domains;  // on one rank too: all blocks its own
   parallel::Halo halo;

@@ -97,6 +97,15 @@ struct Wall {
   SourceLocation where;
 };
 
+// [[sensor]]: a planar polygon counting the particles whose centres cross it, from the side its
+// right-hand normal points to (upstream, as a wall's active side) to the other.
+struct FlowSensor {
+  std::string name;
+  std::vector<Vec3> vertices;  // 3 or 4, planar, convex
+  int profileBins = 10;        // across the opening, along the first edge
+  SourceLocation where;
+};
+
 // Walls named together (a generated silo's "bin", an STL mesh): stages and outputs may name the group.
 struct WallGroup {
   std::string name;
@@ -227,6 +236,7 @@ struct Scene {
   std::vector<Wall> walls;
   std::vector<WallGroup> wallGroups;
   std::vector<WallMotion> motions;
+  std::vector<FlowSensor> sensors;
   std::vector<Stage> stages;
   std::vector<std::string> warnings;  // "FILE:LINE:COL: warning: ..."; the command line prints them once
 
