@@ -1,6 +1,6 @@
-"""Reading a silodem output file for the analysis tools (plot-janssen, plot-discharge): the bin's box
-from its walls, the bed surface, the bulk density, the mean diameter, the wall friction. One concept,
-one place: both tools measure these the same way.
+"""Reading a silodem output file for the analysis tools (plot-janssen, plot-discharge, plot-wall-loads):
+the bin's box from its walls, the bed surface, the bulk density, the mean diameter, the wall friction,
+the load maps. One concept, one place: the tools measure these the same way.
 
 Layout: docs/output-format.md. Every function raises ToolError with a message for the user when the
 file lacks what it needs; the tools print it and exit 2.
@@ -309,3 +309,58 @@ def steady_discharge(times, removed, start_time):
     onset = int(candidates[(candidates < rows[0]) & (fraction <= ONSET)][-1])
     largest_jump = int(candidates[1:][np.argmax(np.diff(removed[candidates]))])
     return Discharge(rows=rows, onset=onset, start=int(candidates[0]), base=base, mass=mass, largest_jump=largest_jump)
+
+
+# ---- load maps ---------------------------------------------------------------------------------------
+
+class LoadMaps:
+    """/series/wall_map_* and /wall_stress/map_* ([output.wall_stress] map = { rows, columns })."""
+
+    def __init__(self, h5):
+        require(h5, ["series/wall_map_pressure", "wall_stress/map_area"],
+                "the scene's [output.wall_stress] needs map = { rows = R, columns = C }")
+        self.names = wall_names(h5)
+        self.time = np.asarray(h5["series/time"][()], dtype=float)
+        self.pressure = np.asarray(h5["series/wall_map_pressure"][()], dtype=float)  # (T, W, R, C)
+        self.shear = np.asarray(h5["series/wall_map_shear"][()], dtype=float)        # (T, W, R, C, 2)
+        self.friction_ratio = np.asarray(h5["series/wall_map_friction_ratio"][()], dtype=float)
+        self.area = np.asarray(h5["wall_stress/map_area"][()], dtype=float)          # (W, R, C)
+        self.across_range = np.asarray(h5["wall_stress/map_across_range"][()], dtype=float)
+        self.up_range = np.asarray(h5["wall_stress/map_up_range"][()], dtype=float)
+        self.origin = np.asarray(h5["wall_stress/map_origin"][()], dtype=float)
+        self.up_axis = np.asarray(h5["wall_stress/map_up_axis"][()], dtype=float)
+        self.rows, self.columns = self.pressure.shape[2], self.pressure.shape[3]
+
+    def rows_between(self, start, end):
+        """Series rows with start <= t <= end (the nearest row when none lies between)."""
+        tolerance = 1e-9 * max(abs(end), 1e-12)
+        rows = np.nonzero((self.time >= start - tolerance) & (self.time <= end + tolerance))[0]
+        if len(rows) == 0:
+            rows = np.array([int(np.argmin(np.abs(self.time - end)))])
+        return rows
+
+    def cell_heights(self, wall):
+        """z of the centre of each map row of `wall` at the start (its up axis and range)."""
+        lo, hi = self.up_range[wall]
+        centres = lo + (np.arange(self.rows) + 0.5) * (hi - lo) / self.rows
+        # The across axis is horizontal, so a row's height does not change along it.
+        return self.origin[wall, 2] + centres * self.up_axis[wall, 2]
+
+
+def silo_layout(names):
+    """The walls a [silo] generates, unfolded: the bin walls side by side (x0, y0, x1, y1: around the
+    silo), under each its hopper wall; the rest (floor, outlet, others) in a third row. Returns
+    [[wall index or None, ...] per row]."""
+    sides = ["x0", "y0", "x1", "y1"]
+    bins = [names.index(f"bin_{s}") if f"bin_{s}" in names else None for s in sides]
+    hoppers = [names.index(f"hopper_{s}") if f"hopper_{s}" in names else None for s in sides]
+    placed = {w for w in bins + hoppers if w is not None}
+    others = [w for w in range(len(names)) if w not in placed]
+    layout = []
+    if any(w is not None for w in bins):
+        layout.append(bins)
+    if any(w is not None for w in hoppers):
+        layout.append(hoppers)
+    for start in range(0, len(others), 4):
+        layout.append(others[start:start + 4] + [None] * (4 - len(others[start:start + 4])))
+    return layout

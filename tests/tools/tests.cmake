@@ -4,3 +4,6 @@ foreach(tool janssen discharge)
   add_test(NAME tools_plot_${tool} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/plot_tools_test.py -k ${tool})
   set_tests_properties(tools_plot_${tool} PROPERTIES LABELS unit TIMEOUT 60)
 endforeach()
+# tools/plot-wall-loads on a synthetic file with load maps of known values.
+add_test(NAME tools_plot_wall_loads COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/wall_loads_test.py)
+set_tests_properties(tools_plot_wall_loads PROPERTIES LABELS unit TIMEOUT 60)
