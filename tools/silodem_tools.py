@@ -364,3 +364,14 @@ def silo_layout(names):
     for start in range(0, len(others), 4):
         layout.append(others[start:start + 4] + [None] * (4 - len(others[start:start + 4])))
     return layout
+
+
+def hopper_half_angle(h5):
+    """The mean angle (rad) of the walls named hopper_* to the vertical, or None without them."""
+    walls = [i for i, name in enumerate(wall_names(h5)) if name.startswith("hopper_")]
+    angles = []
+    for w in walls:
+        v = wall_vertices(h5, w)
+        n = np.cross(v[1] - v[0], v[2] - v[0])
+        angles.append(math.asin(min(1.0, abs(n[2]) / np.linalg.norm(n))))
+    return float(np.mean(angles)) if angles else None

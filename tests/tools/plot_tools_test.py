@@ -214,6 +214,28 @@ class PlotToolsTest(unittest.TestCase):
         self.assertAlmostEqual(value(out, "ratio measured/Beverloo"), value(out, "W measured") / beverloo, delta=1e-3)
         assert_png(self, os.path.join(self.dir, "discharge-discharge.png"))
 
+    def test_discharge_through_a_flow_sensor_over_a_hopper(self):
+        # The sensor's mass is taken over the domain's removed mass (half of it here, so the two differ);
+        # the hopper wall (36.87 deg from the vertical) with alpha = 45 deg: Rose & Tanaka's
+        # F = (tan 36.87 tan 45)^-0.35 = 0.75^-0.35.
+        path = os.path.join(self.dir, "sensor.h5")
+        write_discharge_file(path)
+        with h5py.File(path, "a") as h5:
+            h5["sensors/name"] = np.array([b"outlet"], dtype="S6")
+            h5["series/sensor_total_mass"] = 0.5 * h5["series/removed_mass"][()][:, None]
+        result = run_tool("plot-discharge", path, "--stagnant-angle", 45)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        out = result.stdout
+        self.assertIn("discharged mass: flow sensor 'outlet'", out)
+        self.assertAlmostEqual(value(out, "W measured") / (0.5 * FLOW_RATE), 1.0, delta=0.01, msg=out)
+        rho_b, d = value(out, "bulk density"), 2 * RADIUS
+        flat = 1.03 * rho_b * math.sqrt(GRAVITY) * (0.05 - 1.4 * d) * (0.02 - 1.4 * d) ** 1.5
+        self.assertAlmostEqual(value(out, "W Beverloo") / (flat * 0.75 ** -0.35), 1.0, delta=1e-4, msg=out)
+        self.assertIn("Rose & Tanaka's hopper factor 1.106", out)
+        result = run_tool("plot-discharge", path, "--sensor", "gate")
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("no flow sensor named 'gate' (sensors: outlet)", result.stderr)
+
     def test_discharge_warns_of_a_remove_stage_and_start_time_skips_it(self):
         path = os.path.join(self.dir, "levelled.h5")
         write_discharge_file(path, levelling=0.3)

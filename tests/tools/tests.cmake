@@ -1,4 +1,4 @@
-# The analysis tools (tools/plot-janssen, tools/plot-discharge) on synthetic output files with known
+# The analysis tools (tools/plot-janssen, tools/plot-discharge and the ones below) on synthetic output files with known
 # answers. Debian's python3 is the one with numpy, h5py and matplotlib.
 foreach(tool janssen discharge)
   add_test(NAME tools_plot_${tool} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/plot_tools_test.py -k ${tool})
@@ -7,3 +7,7 @@ endforeach()
 # tools/plot-wall-loads on a synthetic file with load maps of known values.
 add_test(NAME tools_plot_wall_loads COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/wall_loads_test.py)
 set_tests_properties(tools_plot_wall_loads PROPERTIES LABELS unit TIMEOUT 60)
+# tools/plot-design-code: EN 1991-4's hopper formulas against their defining properties, and the tool on a
+# synthetic Janssen profile.
+add_test(NAME tools_plot_design_code COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/design_code_test.py)
+set_tests_properties(tools_plot_design_code PROPERTIES LABELS unit TIMEOUT 60)
