@@ -61,10 +61,15 @@ def wall_index(h5, name):
     return names.index(name)
 
 
-def wall_vertices(h5, wall):
-    """The wall's 3 or 4 vertices (a triangle's NaN 4th row dropped), (k, 3) m."""
+def wall_vertices(h5, wall, time=None):
+    """The wall's 3 or 4 vertices (a triangle's NaN 4th row dropped), (k, 3) m: where it was at the start,
+    or, given a time and a run with moving walls, in the snapshot nearest it."""
     require(h5, ["walls/vertices"])
     vertices = np.asarray(h5["walls/vertices"][wall], dtype=float)
+    if time is not None and "snapshots" in h5 and len(h5["snapshots"]):
+        name, _ = min(snapshot_times(h5), key=lambda entry: abs(entry[1] - time))
+        if "wall_vertices" in h5["snapshots"][name]:
+            vertices = np.asarray(h5["snapshots"][name]["wall_vertices"][wall], dtype=float)
     return vertices[np.all(np.isfinite(vertices), axis=1)]
 
 
@@ -330,6 +335,8 @@ class LoadMaps:
         self.origin = np.asarray(h5["wall_stress/map_origin"][()], dtype=float)
         self.up_axis = np.asarray(h5["wall_stress/map_up_axis"][()], dtype=float)
         self.rows, self.columns = self.pressure.shape[2], self.pressure.shape[3]
+        self.displacement = (np.asarray(h5["series/wall_displacement"][()], dtype=float)
+                             if "series/wall_displacement" in h5 else None)
 
     def rows_between(self, start, end):
         """Series rows with start <= t <= end (the nearest row when none lies between)."""
@@ -339,12 +346,14 @@ class LoadMaps:
             rows = np.array([int(np.argmin(np.abs(self.time - end)))])
         return rows
 
-    def cell_heights(self, wall):
-        """z of the centre of each map row of `wall` at the start (its up axis and range)."""
+    def cell_heights(self, wall, row=None):
+        """z of the centre of each map row of `wall`: at the start, or at series row `row` (a moving wall
+        displaced; its axes taken as they were, which holds for translations)."""
         lo, hi = self.up_range[wall]
         centres = lo + (np.arange(self.rows) + 0.5) * (hi - lo) / self.rows
         # The across axis is horizontal, so a row's height does not change along it.
-        return self.origin[wall, 2] + centres * self.up_axis[wall, 2]
+        shift = float(self.displacement[row, wall, 2]) if row is not None and self.displacement is not None else 0.0
+        return self.origin[wall, 2] + shift + centres * self.up_axis[wall, 2]
 
 
 def silo_layout(names):
@@ -366,12 +375,12 @@ def silo_layout(names):
     return layout
 
 
-def hopper_half_angle(h5):
+def hopper_half_angle(h5, time=None):
     """The mean angle (rad) of the walls named hopper_* to the vertical, or None without them."""
     walls = [i for i, name in enumerate(wall_names(h5)) if name.startswith("hopper_")]
     angles = []
     for w in walls:
-        v = wall_vertices(h5, w)
+        v = wall_vertices(h5, w, time)
         n = np.cross(v[1] - v[0], v[2] - v[0])
         angles.append(math.asin(min(1.0, abs(n[2]) / np.linalg.norm(n))))
     return float(np.mean(angles)) if angles else None
