@@ -70,24 +70,43 @@ MapFrame MapFrame::of(const geometry::Wall& wall, int rows, int columns) {
   return f;
 }
 
-std::vector<double> MapFrame::cellAreas(const geometry::Wall& wall, int rows, int columns) const {
+namespace {
+
+// The wall's polygon in map coordinates (from vertex 0, along the current axes), cut to one cell.
+std::vector<Point2> partInCell(const MapFrame& f, const geometry::Wall& wall, int row, int column) {
   Vec3 acrossAxis, upAxis;
-  axes(wall, acrossAxis, upAxis);
+  f.axes(wall, acrossAxis, upAxis);
   const auto& v = wall.vertices();
   std::vector<Point2> polygon;
   for (const Vec3& vertex : v) polygon.push_back({(vertex - v[0]).dot(acrossAxis), (vertex - v[0]).dot(upAxis)});
+  const double a0 = f.acrossMin + column / f.acrossPerCell, a1 = f.acrossMin + (column + 1) / f.acrossPerCell;
+  const double b0 = f.upMin + row / f.upPerCell, b1 = f.upMin + (row + 1) / f.upPerCell;
+  auto part = clip(polygon, true, 1.0, a0);
+  part = clip(part, true, -1.0, -a1);
+  part = clip(part, false, 1.0, b0);
+  return clip(part, false, -1.0, -b1);
+}
+
+}  // namespace
+
+std::vector<double> MapFrame::cellAreas(const geometry::Wall& wall, int rows, int columns) const {
   std::vector<double> areas;
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < columns; ++c) {
-      const double a0 = acrossMin + c / acrossPerCell, a1 = acrossMin + (c + 1) / acrossPerCell;
-      const double b0 = upMin + r / upPerCell, b1 = upMin + (r + 1) / upPerCell;
-      auto part = clip(polygon, true, 1.0, a0);
-      part = clip(part, true, -1.0, -a1);
-      part = clip(part, false, 1.0, b0);
-      part = clip(part, false, -1.0, -b1);
+      const auto part = partInCell(*this, wall, r, c);
       areas.push_back(part.size() >= 3 ? area(part) : 0.0);
     }
   return areas;
+}
+
+std::vector<Vec3> MapFrame::cellPolygon(const geometry::Wall& wall, int row, int column) const {
+  const auto part = partInCell(*this, wall, row, column);
+  if (part.size() < 3 || !(area(part) > 0.0)) return {};
+  Vec3 acrossAxis, upAxis;
+  axes(wall, acrossAxis, upAxis);
+  std::vector<Vec3> out;
+  for (const Point2& p : part) out.push_back(wall.vertices()[0] + p.a * acrossAxis + p.b * upAxis);
+  return out;
 }
 
 }  // namespace silodem::contact

@@ -5,11 +5,13 @@
 #include <filesystem>
 
 #include "hdf5_handle.hpp"
+#include "silodem/contact/wall_stress.hpp"
 #include "silodem/core/error.hpp"
 #include "silodem/render/frame.hpp"
 
 namespace silodem::io {
 namespace {
+
 
 class Reader {
  public:
@@ -45,8 +47,10 @@ class Reader {
     Handle dataset(id, H5Dclose);
     Handle space(H5Dget_space(dataset.get()), H5Sclose);
     const int rankCount = H5Sget_simple_extent_ndims(space.get());
-    std::array<hsize_t, 3> dims{0, 1, 1}, start{first, 0, 0}, size{count, 1, 1};
-    if (rankCount < 1 || rankCount > 3 || H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr) < 0)
+    std::array<hsize_t, largestRowRank> dims{}, start{}, size{};
+    dims.fill(1), size.fill(1);
+    start[0] = first, size[0] = count;
+    if (rankCount < 1 || rankCount > largestRowRank || H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr) < 0)
       fail("dataset " + name + " has the wrong shape");
     hsize_t perRow = 1;
     for (int d = 1; d < rankCount; ++d) {
@@ -68,8 +72,10 @@ class Reader {
     if (id < 0) fail("dataset " + name + " is missing");
     Handle dataset(id, H5Dclose);
     Handle space(H5Dget_space(dataset.get()), H5Sclose);
-    std::array<hsize_t, 3> dims{0, 0, 0};
-    if (H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr) < 1) fail("dataset " + name + " has no rows");
+    std::array<hsize_t, largestRowRank> dims{};
+    if (H5Sget_simple_extent_ndims(space.get()) > largestRowRank ||
+        H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr) < 1)
+      fail("dataset " + name + " has no rows");
     return dims[0];
   }
 
@@ -114,6 +120,49 @@ class Reader {
   std::string path_;
   Handle file_;
 };
+
+// The load map's cells of each wall (where the snapshot saw the wall), as faces coloured by the pressure
+// of the series row nearest the snapshot's time; the walls themselves keep only their edges.
+void addPressureCells(const Reader& in, const std::string& path, double time, std::uint64_t wallCount,
+                      render::FrameData& frame) {
+  if (!in.exists("/series/wall_map_pressure"))
+    throw InputError({path}, "walls coloured by pressure need the run's load maps: add map = { rows = R, "
+                             "columns = C } to the scene's [output.wall_stress]");
+  const int rows = in.attribute<std::int32_t>("/wall_stress", "map_rows");
+  const int columns = in.attribute<std::int32_t>("/wall_stress", "map_columns");
+  const std::uint64_t seriesRows = in.rowCount("/series/time");
+  const auto times = in.rows<double>("/series/time", 0, seriesRows, 1);
+  std::uint64_t nearest = 0;
+  for (std::uint64_t k = 1; k < seriesRows; ++k)
+    if (std::abs(times[k] - time) < std::abs(times[nearest] - time)) nearest = k;
+  const hsize_t cells = wallCount * static_cast<hsize_t>(rows) * columns;
+  const auto pressure = in.rows<double>("/series/wall_map_pressure", nearest, 1, cells);
+  const auto start = in.rows<double>("/walls/vertices", 0, wallCount, 12);
+  for (std::uint64_t w = 0; w < wallCount; ++w) {
+    const render::FrameData::WallShape shape = frame.walls[w];  // a copy: the cells are appended
+    frame.walls[w].face = false;
+    std::vector<Vec3> initial;
+    for (int v = 0; v < shape.vertexCount; ++v)
+      initial.emplace_back(start[12 * w + 3 * v], start[12 * w + 3 * v + 1], start[12 * w + 3 * v + 2]);
+    const geometry::Wall atStart(initial, 0, true);
+    const geometry::Wall now(std::vector<Vec3>(shape.vertices.begin(), shape.vertices.begin() + shape.vertexCount), 0,
+                             true);
+    const auto map = contact::MapFrame::of(atStart, rows, columns);
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < columns; ++c) {
+        const std::vector<Vec3> piece = map.cellPolygon(now, r, c);
+        for (std::size_t k = 1; k + 1 < piece.size(); ++k) {  // a fan of triangles: the renderer draws 3 or 4
+          render::FrameData::WallShape cell;
+          cell.vertexCount = 3;
+          cell.vertices = {piece[0], piece[k], piece[k + 1], Vec3::Zero()};
+          cell.active = shape.active;
+          cell.edges = false;
+          cell.value = pressure[(w * rows + r) * columns + c];
+          frame.walls.push_back(cell);
+        }
+      }
+  }
+}
 
 std::vector<Vec3> vectors(const std::vector<double>& flat) {
   std::vector<Vec3> v(flat.size() / 3);
@@ -243,6 +292,7 @@ RenderSnapshot readRenderSnapshot(const std::string& path, const SnapshotChoice&
       frame.walls.push_back(shape);
     }
   }
+  if (view.wallColor == render::WallColor::Pressure) addPressureCells(in, path, result.time, wallCount, frame);
 
   const std::string domains = group + "/domains";
   if ((view.cells != render::CellStyle::None || view.domains) && !in.exists(domains))

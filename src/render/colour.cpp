@@ -1,5 +1,5 @@
 // Colour maps: viridis (van der Walt & Smith, matplotlib) sampled at 17 points and interpolated linearly;
-// matplotlib's tab10 for categories.
+// a light-to-dark heat map for the walls' pressure; matplotlib's tab10 for categories.
 #include <cmath>
 
 #include "detail.hpp"
@@ -16,6 +16,21 @@ Rgb viridis(double t) {
   if (t > 1.0) t = 1.0;
   const double x = t * 16.0;
   const int k = std::min(static_cast<int>(x), 15);
+  const double w = x - k;
+  auto mix = [&](int c) {
+    return static_cast<std::uint8_t>(std::lround(table[k][c] + w * (table[k + 1][c] - table[k][c])));
+  };
+  return {mix(0), mix(1), mix(2)};
+}
+
+Rgb heat(double t) {
+  // ColorBrewer's YlOrRd (Brewer 2002), its 9-class samples 1, 3, 5, 7, 9.
+  static constexpr std::uint8_t table[5][3] = {
+      {255, 255, 204}, {254, 217, 118}, {253, 141, 60}, {227, 26, 28}, {128, 0, 38}};
+  if (!(t > 0.0)) t = 0.0;
+  if (t > 1.0) t = 1.0;
+  const double x = t * 4.0;
+  const int k = std::min(static_cast<int>(x), 3);
   const double w = x - k;
   auto mix = [&](int c) {
     return static_cast<std::uint8_t>(std::lround(table[k][c] + w * (table[k + 1][c] - table[k][c])));

@@ -27,6 +27,7 @@ inline std::uint32_t shade(Rgb base, double factor) {
 
 // Colour maps: viridis by piecewise-linear interpolation of 17 samples, matplotlib's tab10 by index mod 10.
 Rgb viridis(double t);  // t clamped to [0, 1]
+Rgb heat(double t);     // light yellow to dark red (ColorBrewer's YlOrRd), t clamped to [0, 1]
 Rgb tab10(long index);
 
 inline constexpr std::uint64_t emptyKey = ~std::uint64_t{0};
@@ -113,6 +114,8 @@ struct LegendContent {
   double lo = 0.0, hi = 1.0;
   std::string label;
   std::vector<std::string> categories;
+  bool left = false;            // at the top left (the walls' legend) instead of the top right
+  Rgb (*map)(double) = viridis;  // a continuous legend's colour map
 };
 void drawLegend(const LegendContent& legend, Image& image);
 

@@ -115,12 +115,15 @@ void drawLegend(const LegendContent& legend, Image& image) {
     const int labelWidth = std::max(Canvas::textWidth(hiText, scale), Canvas::textWidth(loText, scale));
     const int barHeight = std::clamp(static_cast<int>(0.28 * h), 8, 200);
     const int barWidth = std::max(3, barHeight / 10);
-    const int x1 = w - margin - labelWidth - gap, x0 = x1 - barWidth;
+    const int x1 = legend.left ? margin + barWidth : w - margin - labelWidth - gap, x0 = x1 - barWidth;
     const int y0 = margin + (title.empty() ? 0 : textHeight + gap) + textHeight / 2, y1 = y0 + barHeight;
-    const int titleX = std::max(0, w - margin - titleWidth);
-    canvas.veil(std::min(x0, titleX) - gap, 0, w, y1 + textHeight / 2 + gap + 1);
+    const int titleX = legend.left ? margin : std::max(0, w - margin - titleWidth);
+    if (legend.left)
+      canvas.veil(0, 0, std::max(x1 + gap + labelWidth, titleX + titleWidth) + gap, y1 + textHeight / 2 + gap + 1);
+    else
+      canvas.veil(std::min(x0, titleX) - gap, 0, w, y1 + textHeight / 2 + gap + 1);
     if (!title.empty()) canvas.text(titleX, margin, title, scale);
-    for (int y = y0; y < y1; ++y) canvas.fill(x0, y, x1, y + 1, viridis(1.0 - (y - y0 + 0.5) / barHeight));
+    for (int y = y0; y < y1; ++y) canvas.fill(x0, y, x1, y + 1, legend.map(1.0 - (y - y0 + 0.5) / barHeight));
     canvas.outline(x0, y0, x1, y1);
     canvas.text(x1 + gap, y0 - textHeight / 2, hiText, scale);
     canvas.text(x1 + gap, y1 - textHeight / 2, loText, scale);

@@ -47,6 +47,8 @@ Image render(const ViewOptions& o, const FrameData& mine, const parallel::Contex
   const Box* clip = o.clip ? &*o.clip : nullptr;
   auto shown = [clip](const Vec3& p) { return !clip || inside(*clip, p); };
   const bool coloured = o.particles && o.color != ColorField::Grey;
+  bool wallLegend = false;  // root: walls coloured by pressure, and the range of the colours
+  double wallLegendLo = 0.0, wallLegendHi = 1.0;
 
   // Everything reduced over ranks, as maxima: -min and max of the bounds, -min and max of the field, the
   // largest force, whether some rank's data is bad, whether some particle is shown.
@@ -187,22 +189,35 @@ Image render(const ViewOptions& o, const FrameData& mine, const parallel::Contex
       edge.clip = clip;
       SegmentStyle dashed = edge;
       dashed.dashed = true;
+      // Walls by pressure: the map cells' colours between the range's ends.
+      double wallLo = INFINITY, wallHi = -INFINITY;
+      if (o.wallColor == WallColor::Pressure) {
+        for (const auto& w : mine.walls)
+          if (w.active && std::isfinite(w.value)) wallLo = std::min(wallLo, w.value), wallHi = std::max(wallHi, w.value);
+        if (o.wallRange) wallLo = (*o.wallRange)[0], wallHi = (*o.wallRange)[1];
+        if (!(wallHi > wallLo)) wallHi = wallLo + 1.0;
+      }
+      wallLegend = o.wallColor == WallColor::Pressure && std::isfinite(wallLo);
+      wallLegendLo = wallLo, wallLegendHi = wallHi;
       for (const auto& w : mine.walls) {
         const SegmentStyle* outline = nullptr;
         if (w.active) {
-          if (faces) {
+          if (faces && w.face) {
             const Vec3 n = wallNormal(w);
             if (n != Vec3::Zero()) {
               // The side the camera sees: along the view direction (parallel) or from the camera (perspective).
               const double facing = o.projection == Projection::Parallel ? -n.dot(camera.forward)
                                                                          : n.dot(camera.position - w.vertices[0]);
               const double light = 0.55 + 0.45 * std::abs(n.dot(camera.lightWorld));
-              const Rgb base = facing > 0.0 ? Rgb{190, 195, 205} : Rgb{215, 160, 120};
+              const Rgb base = o.wallColor == WallColor::Pressure && std::isfinite(w.value)
+                                   ? heat((w.value - wallLo) / (wallHi - wallLo))
+                               : facing > 0.0 ? Rgb{190, 195, 205}
+                                              : Rgb{215, 160, 120};
               drawPolygon(camera, w.vertices.data(), w.vertexCount, shade(base, light), clip, buffer);
             }
           }
-          if (edges) outline = &edge;
-        } else if (o.inactiveWalls == InactiveWalls::Dashed) {
+          if (edges && w.edges) outline = &edge;
+        } else if (o.inactiveWalls == InactiveWalls::Dashed && w.edges) {
           outline = &dashed;
         }
         if (outline)
@@ -252,6 +267,15 @@ Image render(const ViewOptions& o, const FrameData& mine, const parallel::Contex
         for (long k = 0; k <= last; ++k) legend.categories.push_back(std::to_string(k));
       }
     }
+    drawLegend(legend, image);
+  }
+  if (context.isRoot() && o.legend && wallLegend) {
+    LegendContent legend;
+    legend.lo = wallLegendLo;
+    legend.hi = wallLegendHi;
+    legend.label = "wall pressure [Pa]";
+    legend.left = true;
+    legend.map = heat;
     drawLegend(legend, image);
   }
   const auto finished = Clock::now();

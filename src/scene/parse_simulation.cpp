@@ -115,6 +115,10 @@ std::optional<std::string> SceneParser::readView(const TableReader& r, render::V
       continue;
     }
     applyViewOption(view, name, viewText(node), src_.at(node), r.label(name));
+    if (name == "color_walls" && view.wallColor == render::WallColor::Pressure)
+      src_.fail(src_.at(node), r.label(name) + " = \"pressure\" colours the walls by the load maps a run has "
+                                                "written: draw them from the file, silodem render OUT.h5 "
+                                                "--color-walls pressure");
   }
   if (fileRequired && !file) r.missing("file", "the PNG file to write");
   return file;

@@ -168,6 +168,17 @@ const std::vector<Entry>& entries() {
       choice<InactiveWalls>("inactive_walls", "\"hidden\" or \"dashed\"",
                             {{"hidden", InactiveWalls::Hidden}, {"dashed", InactiveWalls::Dashed}},
                             &ViewOptions::inactiveWalls),
+      choice<render::WallColor>("color_walls", "\"plain\" or \"pressure\" (the load map's cells, from a file)",
+                                {{"plain", render::WallColor::Plain}, {"pressure", render::WallColor::Pressure}},
+                                &ViewOptions::wallColor),
+      {{"wall_range", "two numbers low, high with low < high (the walls' colour map's ends, Pa)"},
+       [](ViewOptions& v, const std::string& text) {
+         const auto value = numbers(text, 2);
+         if (!value || !((*value)[0] < (*value)[1]))
+           return std::string("must be two numbers low, high with low < high (the walls' colour map's ends, Pa)");
+         v.wallRange = std::array<double, 2>{(*value)[0], (*value)[1]};
+         return std::string();
+       }},
       choice<CellStyle>("cells", "\"none\", \"all\" or \"occupied\"",
                         {{"none", CellStyle::None}, {"all", CellStyle::All}, {"occupied", CellStyle::Occupied}},
                         &ViewOptions::cells),

@@ -425,6 +425,8 @@ TEST_F(CliRender, BadViewOptionsSayWhatIsWrong) {
       {"--snapshot 7", "--snapshot 7 is not in the file: it has snapshots 0 to 1"},
       {"--forces", "has no contacts, which --forces draws: set [output] contacts = true"},
       {"--size 10x10", "--size must be width and height in pixels, 16 to 16384 each"},
+      {"--color-walls pressure", "walls coloured by pressure need the run's load maps: add map = { rows = R, columns = C }"},
+      {"--color-walls hot", "--color-walls must be \"plain\" or \"pressure\""},
   };
   for (const auto& c : cases) {
     const auto r = silodem("render out/run.h5 " + c.args + " -o bad.png", dir_);

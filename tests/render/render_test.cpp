@@ -10,6 +10,7 @@
 #include <numbers>
 #include <random>
 #include <string>
+#include <tuple>
 
 #include "silodem/core/error.hpp"
 #include "silodem/render/render.hpp"
@@ -278,6 +279,47 @@ TEST(Render, SolidWallHidesWhatIsBehind) {
   }
   EXPECT_NEAR(dark, 96 * 8 / 14, 8);
   EXPECT_NEAR(gaps, 96 * 6 / 14, 8);
+}
+
+// Walls by pressure: a wall drawn as its edges alone and two map cells (its left and right halves) as faces
+// coloured by their pressure between the range's ends, light (the low end) to dark red (the high end),
+// shaded as plain walls are; the walls' colour bar sits at the top left.
+TEST(Render, WallCellsColouredByPressure) {
+  parallel::Context context;
+  ViewOptions o = frontParallel(200, 200, 4.0);
+  o.walls = WallStyle::Combined;
+  o.wallColor = WallColor::Pressure;
+  FrameData d;
+  FrameData::WallShape wall = squareWall(1.0);
+  wall.face = false;
+  d.walls.push_back(wall);
+  for (const auto& [x0, x1, value] : {std::tuple{-1.0, 0.0, 100.0}, std::tuple{0.0, 1.0, 300.0}}) {
+    FrameData::WallShape cell;
+    cell.vertices = {Vec3(x0, 0, -1), Vec3(x1, 0, -1), Vec3(x1, 0, 1), Vec3(x0, 0, 1)};
+    cell.edges = false;
+    cell.value = value;
+    d.walls.push_back(cell);
+  }
+  addParticle(d, Vec3(0, 5, 0), 0.01);  // behind the wall: something to draw besides it
+  const double light = 0.55 + 0.45 * (1.0 / std::sqrt(0.09 + 1.0 + 0.25));
+  auto scaled = [&](int r, int g, int b) {
+    return Pixel{static_cast<int>(std::lround(r * light)), static_cast<int>(std::lround(g * light)),
+                 static_cast<int>(std::lround(b * light))};
+  };
+  const Image image = render(o, d, context);
+  EXPECT_EQ(at(image, 70, 120), scaled(255, 255, 204)) << "the low end (100 Pa)";
+  EXPECT_EQ(at(image, 130, 120), scaled(128, 0, 38)) << "the high end (300 Pa)";
+  EXPECT_EQ(at(image, 100, 50), (Pixel{40, 40, 40})) << "the wall's own edge";
+  o.wallRange = std::array<double, 2>{0.0, 400.0};
+  const Image ranged = render(o, d, context);
+  EXPECT_EQ(at(ranged, 70, 120), scaled(254, 217, 118)) << "100 Pa of 0..400: a quarter up the map";
+  o.legend = true;
+  const Image legend = render(o, d, context);
+  int heat = 0;  // the bar's dark red end, in the top left corner
+  for (int j = 0; j < 60; ++j)
+    for (int i = 0; i < 30; ++i)
+      if (at(legend, i, j) == Pixel{128, 0, 38} || at(legend, i, j).r > 120 && at(legend, i, j).g < 20) ++heat;
+  EXPECT_GT(heat, 5);
 }
 
 // 5. Force lines: width forceWidth × force / forceMax (±1 px), flat colours: pairs blue, walls red.

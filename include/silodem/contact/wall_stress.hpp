@@ -25,6 +25,8 @@ struct MapFrame {
   static MapFrame of(const geometry::Wall& wall, int rows, int columns);
   // m², per (row, column): the part of the polygon in each cell.
   std::vector<double> cellAreas(const geometry::Wall& wall, int rows, int columns) const;
+  // The part of the wall (as it is now) in cell (row, column): a convex polygon, empty when none.
+  std::vector<Vec3> cellPolygon(const geometry::Wall& wall, int row, int column) const;
   // The axes of the wall as it is now.
   void axes(const geometry::Wall& wall, Vec3& acrossAxis, Vec3& upAxis) const {
     const auto& v = wall.vertices();

@@ -8,6 +8,7 @@
 // fragment being drawn twice. Compositing is then one element-wise minimum over ranks.
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,6 +41,8 @@ struct FrameData {
     std::array<Vec3, 4> vertices{};
     int vertexCount = 4;  // 3 or 4; the active side is where the right-hand-rule normal points
     bool active = true;
+    bool face = true, edges = true;  // a load map's cell: its face alone; its wall: the edges alone
+    double value = std::numeric_limits<double>::quiet_NaN();  // Pa, with WallColor::Pressure
   };
   std::vector<WallShape> walls;
 

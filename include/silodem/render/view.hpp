@@ -14,6 +14,7 @@ enum class ColorField { Grey, Speed, Radius, Material, Id, Rank, Contacts };
 enum class WallStyle { None, Wireframe, Solid, Combined };
 enum class InactiveWalls { Hidden, Dashed };  // walls switched off
 enum class CellStyle { None, All, Occupied };
+enum class WallColor { Plain, Pressure };  // pressure: each wall's load map cells by their pressure
 
 struct Box {
   Vec3 min = Vec3::Zero(), max = Vec3::Zero();
@@ -37,6 +38,8 @@ struct ViewOptions {
   std::optional<double> forceMax;  // N; default the largest force shown
   WallStyle walls = WallStyle::Combined;
   InactiveWalls inactiveWalls = InactiveWalls::Hidden;
+  WallColor wallColor = WallColor::Plain;
+  std::optional<std::array<double, 2>> wallRange;  // Pa, of the walls' colour map; default their min and max
   CellStyle cells = CellStyle::None;
   bool domains = false;     // rank domains: each rank's blocks of cells in its colour
   std::optional<Box> clip;  // only what lies inside
