@@ -81,6 +81,14 @@ int check(const silodem::scene::Scene& scene) {
                 m.startedByStage ? "started by a move stage" : ("from t = " + formatNumber(m.start, 4) + " s").c_str(),
                 m.fastestPoint, m.fastestPoint * dt);
   }
+  for (const auto& sensor : scene.sensors)
+    std::printf("sensor           %s: a %zu-gon counting what crosses it, %d profile bins\n", sensor.name.c_str(),
+                sensor.vertices.size(), sensor.profileBins);
+  if (const auto& stress = scene.output.wallStress; stress.bins > 0)
+    std::printf("wall stress      %d height bins from z = %.4g to %.4g m%s\n", stress.bins, stress.zMin, stress.zMax,
+                stress.mapRows > 0 ? (", load maps of " + std::to_string(stress.mapRows) + " x " +
+                                      std::to_string(stress.mapColumns) + " cells a wall").c_str()
+                                   : "");
   std::printf("impact speed     %.4g m/s (for the Hertz contact time)\n", estimate.characteristicSpeed);
   std::printf("contact time     %.4g s   dt = contact time / %.1f\n", estimate.contactTime, estimate.contactTime / dt);
   std::printf("Rayleigh step    %.4g s   dt = %.3f of it\n", estimate.rayleighStep, dt / estimate.rayleighStep);
