@@ -11,3 +11,6 @@ set_tests_properties(tools_plot_wall_loads PROPERTIES LABELS unit TIMEOUT 60)
 # synthetic Janssen profile.
 add_test(NAME tools_plot_design_code COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/design_code_test.py)
 set_tests_properties(tools_plot_design_code PROPERTIES LABELS unit TIMEOUT 60)
+# tools/hopper-study's measurements on a synthetic file of known rate, pressures and flow pattern.
+add_test(NAME tools_hopper_study COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/hopper_study_test.py)
+set_tests_properties(tools_hopper_study PROPERTIES LABELS unit TIMEOUT 60)
