@@ -67,7 +67,7 @@ def write_file(path):
         h5["wall_stress/map_up_range"] = np.tile([0.0, 0.05], (len(WALLS), 1))
         h5["wall_stress/map_origin"] = origin
         h5["wall_stress/map_up_axis"] = up
-        for index, t in enumerate([0.6, 0.7, 0.8]):
+        for index, t in enumerate([0.65, 0.7, 0.8]):
             g = h5.create_group(f"snapshots/{index:06d}")
             g.attrs["time"] = t
             position = np.array([[-0.048, 0.0, 0.06], [0.048, 0.01, 0.07], [0.0, 0.0, 0.065], [0.005, -0.005, 0.06],
