@@ -506,6 +506,10 @@ struct OutputFile::Impl {
     }
     const std::vector<std::int32_t> owner(n, rows.rank);
     write("rank", H5T_STD_I32LE, H5T_NATIVE_INT32, false, owner.data());
+    // Each row's own index: the XDMF's vertex cells (ParaView draws points only as cells).
+    std::vector<std::int64_t> vertex(n);
+    for (std::size_t k = 0; k < n; ++k) vertex[k] = static_cast<std::int64_t>(offset + k);
+    write("vertex", H5T_STD_I64LE, H5T_NATIVE_INT64, false, vertex.data());
     if (rows.contacts) {
       if (rows.contactCount.size() != n)
         throw std::runtime_error("output file '" + path + "': snapshot at step " + std::to_string(rows.step) +

@@ -27,6 +27,7 @@ constexpr Field fields[] = {
     {"id", "Scalar", "UInt", 8, 1},
     {"material", "Scalar", "Int", 4, 1},
 };
+constexpr Field vertexField = {"vertex", nullptr, "Int", 8, 1};  // each row's index: the vertex cells
 
 std::string escaped(std::string_view text) {
   std::string out;
@@ -73,7 +74,10 @@ std::string document(const std::string& h5FileName, const std::vector<XdmfSnapsh
     const std::string count = std::to_string(snapshot.count);
     xml += "      <Grid Name=\"" + escaped(name) + "\" GridType=\"Uniform\">\n";
     xml += "        <Time Value=\"" + exact(snapshot.time) + "\"/>\n";
-    xml += "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + count + "\" NodesPerElement=\"1\"/>\n";
+    // Explicit connectivity: without it ParaView makes points but no cells, and draws nothing.
+    xml += "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + count + "\" NodesPerElement=\"1\">\n";
+    appendDataItem(xml, vertexField, snapshot.count, h5FileName, group, "          ");
+    xml += "        </Topology>\n";
     for (const Field& field : fields) {
       if (field.attributeType == nullptr) {
         xml += "        <Geometry GeometryType=\"XYZ\">\n";

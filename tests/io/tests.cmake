@@ -20,3 +20,7 @@ target_include_directories(io_checkpoint_test PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(io_checkpoint_test PRIVATE ${HDF5_C_DEFINITIONS})
 target_link_libraries(io_checkpoint_test PRIVATE ${HDF5_C_LIBRARIES})
 silodem_mpi_test(io_checkpoint_mpi_2 RANKS 2 COMMAND $<TARGET_FILE:io_checkpoint_test>)
+# The XDMF file in a real ParaView (pvpython under xvfb-run; tools/install-deps installs them): points,
+# radii and vertex cells at every time against the HDF5 file, and the default view not empty.
+add_test(NAME paraview_opens_the_run COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/paraview_test.py $<TARGET_FILE:silodem>)
+set_tests_properties(paraview_opens_the_run PROPERTIES LABELS paraview TIMEOUT 600)

@@ -400,6 +400,11 @@ vertices = [[-0.02, 0, 0.01], [0.02, 0, 0.01], [0.02, 0, 0.03], [-0.02, 0, 0.03]
 name = "paddle_b"
 material = "glass"
 vertices = [[-0.02, 0, 0.01], [-0.02, 0, 0.03], [0.02, 0, 0.03], [0.02, 0, 0.01]]
+[[wall]]
+name = "outlet"
+material = "glass"
+vertices = [[-0.02, -0.02, 0], [0.02, -0.02, 0], [0.02, 0.02, 0], [-0.02, 0.02, 0]]
+active = false
 )";
   int examples = 0;
   std::string line, block;
@@ -416,7 +421,7 @@ vertices = [[-0.02, 0, 0.01], [-0.02, 0, 0.03], [0.02, 0, 0.03], [0.02, 0, 0.01]
       block += line + "\n";
     }
   }
-  EXPECT_EQ(examples, 7);  // one per stage action and create form, and the motions
+  EXPECT_EQ(examples, 8);  // one per stage action and create form, the motions and the sensor
 }
 
 TEST(SceneParse, ErrorCarriesItsLocation) {

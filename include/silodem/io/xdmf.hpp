@@ -13,7 +13,8 @@ struct XdmfSnapshot {
   std::uint64_t count = 0;  // particles (rows of its datasets)
 };
 
-// Writes xdmfPath: a temporal collection with one uniform Polyvertex grid per snapshot whose datasets
+// Writes xdmfPath: a temporal collection with one uniform Polyvertex grid per snapshot (one vertex cell
+// per particle, its connectivity the snapshot's `vertex` dataset) whose datasets
 // are referenced as h5FileName:group/name (h5FileName relative to the XDMF file's folder, usually the
 // bare name of the HDF5 file beside it). Snapshots with count 0 get no grid: readers reject zero-size
 // DataItems, so such an instant is simply absent from the time series (with none left, the collection

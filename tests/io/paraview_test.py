@@ -1,0 +1,94 @@
+#!/usr/bin/python3
+"""The XDMF file in a real ParaView (Debian's python3-paraview, pvpython under xvfb-run): tests/mpi/
+moving.toml (800 beads poured into a bin, pressed, stirred, its floor lowered) run on one rank, then at
+every time of the XDMF: as many points as the snapshot has particles, their positions and radii equal to
+the HDF5 file's (bit for bit: ParaView reads the same doubles), one vertex cell per point; and the
+default view (Show, Render; the orientation axes hidden) drawn offscreen must colour more than 100
+pixels (with points but no cells it colours none).
+
+usage: paraview_test.py SILODEM       (the driver; it runs pvpython on this file with --inside OUT.xdmf)
+"""
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+here = os.path.dirname(os.path.abspath(__file__))
+
+
+def inside(xdmf):
+    import h5py
+    import numpy as np
+    from paraview import servermanager
+    from paraview.simple import GetActiveViewOrCreate, Render, ResetCamera, SaveScreenshot, Show, Xdmf3ReaderS
+    from vtkmodules.numpy_interface import dataset_adapter as dsa
+
+    reader = Xdmf3ReaderS(FileName=[xdmf])
+    times = list(reader.TimestepValues)
+    h5 = h5py.File(os.path.splitext(xdmf)[0] + ".h5", "r")
+    snapshots = {float(g.attrs["time"]): g for g in h5["snapshots"].values() if g["id"].shape[0] > 0}
+    failures = []
+    if sorted(times) != sorted(snapshots):
+        failures.append(f"times {times} against the file's non-empty snapshots {sorted(snapshots)}")
+    for t in times:
+        reader.UpdatePipeline(t)
+        data = dsa.WrapDataObject(servermanager.Fetch(reader))
+        group = snapshots[t]
+        n = group["id"].shape[0]
+        points = np.asarray(data.Points)
+        if points.shape != (n, 3) or not np.array_equal(points, group["position"][()]):
+            failures.append(f"t = {t}: the points differ from {group.name}/position ({points.shape} against {n})")
+        if not np.array_equal(np.asarray(data.PointData["radius"]), group["radius"][()]):
+            failures.append(f"t = {t}: radius differs from {group.name}/radius")
+        cells = data.VTKObject.GetNumberOfCells()
+        if cells != n:
+            failures.append(f"t = {t}: {cells} cells for {n} points: ParaView's default view would draw nothing")
+    # The default view, offscreen.
+    view = GetActiveViewOrCreate("RenderView")
+    view.ViewSize = [400, 300]
+    view.OrientationAxesVisibility = 0  # only the data draws
+    reader.UpdatePipeline(times[-1])
+    Show(reader, view)
+    ResetCamera(view)
+    Render(view)
+    png = os.path.join(os.path.dirname(xdmf), "default.png")
+    SaveScreenshot(png, view, ImageResolution=[400, 300])
+    from PIL import Image
+    image = np.asarray(Image.open(png).convert("RGB")).astype(int)
+    background = image[0, 0]
+    coloured = int(np.count_nonzero(np.any(np.abs(image - background) > 30, axis=-1)))
+    print(f"default view: {coloured} pixels drawn of {image.shape[0] * image.shape[1]}")
+    if coloured <= 100:
+        failures.append(f"the default view draws {coloured} pixels: empty")
+    for failure in failures:
+        print("FAIL:", failure)
+    print(f"checked {len(times)} times")
+    return 1 if failures else 0
+
+
+def main(silodem):
+    pvpython = shutil.which("pvpython")
+    xvfb = shutil.which("xvfb-run")
+    if not pvpython or not xvfb:
+        print("FAIL: pvpython or xvfb-run is missing: tools/install-deps installs python3-paraview and xvfb")
+        return 1
+    with tempfile.TemporaryDirectory() as work:
+        subprocess.run([os.path.abspath(silodem), "run", os.path.join(here, "..", "mpi", "moving.toml"), "--quiet"],
+                       cwd=work, check=True)
+        # A 24-bit screen and Mesa's software renderer: ParaView needs OpenGL 3.2, which Xvfb's default
+        # 8-bit screen does not give.
+        environment = dict(os.environ, LIBGL_ALWAYS_SOFTWARE="1")
+        done = subprocess.run([xvfb, "-a", "-s", "-screen 0 1024x768x24", pvpython, os.path.abspath(__file__),
+                               "--inside", os.path.join(work, "out.xdmf")], cwd=work, env=environment)
+        return done.returncode
+
+
+if __name__ == "__main__":
+    if len(sys.argv) == 3 and sys.argv[1] == "--inside":
+        code = inside(sys.argv[2])
+        sys.stdout.flush()
+        os._exit(code)  # ParaView's X teardown under Xvfb fails (GLXBadContext) after the work is done
+    if len(sys.argv) != 2:
+        sys.exit(__doc__.strip().splitlines()[-1])
+    sys.exit(main(sys.argv[1]))
