@@ -96,8 +96,10 @@ TEST_F(XdmfTest, EveryDataItemNamesADatasetOfTheFileWithItsShapeAndType) {
   EXPECT_EQ(occurrences(xml, "<Time Value=\"0\"/>"), 1u);
   EXPECT_EQ(occurrences(xml, "<Time Value=\"0.1\"/>"), 1u);
   EXPECT_EQ(occurrences(xml, "000001"), 0u);
-  EXPECT_NE(xml.find("<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"5\" NodesPerElement=\"1\"/>"),
+  // One vertex cell per particle, its connectivity the snapshot's vertex dataset (checked with the items).
+  EXPECT_NE(xml.find("<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"5\" NodesPerElement=\"1\">"),
             std::string::npos);
+  EXPECT_EQ(occurrences(xml, "/vertex</DataItem>"), 2u);
   EXPECT_EQ(occurrences(xml, "<Geometry GeometryType=\"XYZ\">"), 2u);
   for (const char* attribute : {"<Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">",
                                 "<Attribute Name=\"angular_velocity\" AttributeType=\"Vector\" Center=\"Node\">",
@@ -145,7 +147,7 @@ TEST_F(XdmfTest, EveryDataItemNamesADatasetOfTheFileWithItsShapeAndType) {
     H5Dclose(dataset);
   }
   H5Fclose(file);
-  EXPECT_EQ(items, 2 * 6);
+  EXPECT_EQ(items, 2 * 7);  // per grid: the connectivity, the geometry and five attributes
 }
 
 TEST_F(XdmfTest, ParsesAsXmlWithPythonsElementTree) {
