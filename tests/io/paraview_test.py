@@ -4,10 +4,13 @@ moving.toml (800 beads poured into a bin, pressed, stirred, its floor lowered) r
 every time of the XDMF: as many points as the snapshot has particles, their positions and radii equal to
 the HDF5 file's (bit for bit: ParaView reads the same doubles), one vertex cell per point; and the
 default view (Show, Render; the orientation axes hidden) drawn offscreen must colour more than 100
-pixels (with points but no cells it colours none).
+pixels (with points but no cells it colours none), and tools/paraview-view's ready view (spheres by
+radius, coloured by speed) more than 200 pixels far from grey.
 
 usage: paraview_test.py SILODEM       (the driver; it runs pvpython on this file with --inside OUT.xdmf)
 """
+import importlib.machinery
+import importlib.util
 import os
 import shutil
 import subprocess
@@ -61,6 +64,18 @@ def inside(xdmf):
     print(f"default view: {coloured} pixels drawn of {image.shape[0] * image.shape[1]}")
     if coloured <= 100:
         failures.append(f"the default view draws {coloured} pixels: empty")
+    # tools/paraview-view's ready view: spheres coloured by speed (viridis: pixels far from grey).
+    loader = importlib.machinery.SourceFileLoader("paraview_view", os.path.join(here, "..", "..", "tools", "paraview-view"))
+    tool = importlib.util.module_from_spec(importlib.util.spec_from_loader("paraview_view", loader))
+    loader.exec_module(tool)
+    ready = tool.view(xdmf, "velocity", (300, 400))
+    png = os.path.join(os.path.dirname(xdmf), "ready.png")
+    tool.save(*ready, times[-1], png)
+    image = np.asarray(Image.open(png).convert("RGB")).astype(int)
+    hues = int(np.count_nonzero(image.max(axis=-1) - image.min(axis=-1) > 60))
+    print(f"ready view: {hues} coloured pixels of {image.shape[0] * image.shape[1]}")
+    if hues <= 200:
+        failures.append(f"tools/paraview-view's view has {hues} coloured pixels: no spheres drawn")
     for failure in failures:
         print("FAIL:", failure)
     print(f"checked {len(times)} times")
