@@ -12,6 +12,7 @@
 
 #include "silodem/run/simulation.hpp"
 #include "support/read_output.hpp"
+#include "support/run_to_file.hpp"
 #include "support/scenes.hpp"
 
 namespace silodem {
@@ -60,16 +61,9 @@ TEST(FlowSensor, CountsEachCrossingOnceWithItsMassAndSpeed) {
   s.stages.push_back(stage);
   s.output.seriesEvery = 0.01;
 
-  const fs::path dir = fs::path(::testing::TempDir()) / "silodem_flow_sensor";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  s.output.file = (dir / "out.h5").string();
-  {
-    parallel::Context context;
-    run::Simulation sim(s, context, {.quiet = true});
-    sim.run();
-  }
-  const hid_t file = H5Fopen(s.output.file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const std::string path = testing::runToFile(std::move(s), "silodem_flow_sensor");
+  const fs::path dir = fs::path(path).parent_path();
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(file, 0);
   const Dataset removedMass = readDoubles(file, "/series/removed_mass"), removedCount = readDoubles(file, "/series/removed_count");
   const Dataset mass = readDoubles(file, "/series/sensor_mass"), total = readDoubles(file, "/series/sensor_total_mass");

@@ -14,6 +14,7 @@
 
 #include "silodem/run/simulation.hpp"
 #include "support/read_output.hpp"
+#include "support/run_to_file.hpp"
 #include "support/scenes.hpp"
 
 namespace silodem {
@@ -56,17 +57,10 @@ struct Maps {
 };
 
 Maps runAndRead(scene::Scene s, const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("silodem_wall_map_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  s.output.file = (dir / "out.h5").string();
-  {
-    parallel::Context context;
-    run::Simulation sim(s, context, {.quiet = true});
-    sim.run();
-  }
+  const std::string path = testing::runToFile(std::move(s), "silodem_wall_map_" + name);
+  const fs::path dir = fs::path(path).parent_path();
   Maps out;
-  const hid_t file = H5Fopen(s.output.file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   EXPECT_GE(file, 0);
   if (file < 0) return out;
   for (const char* set : {"/series/time", "/series/wall_force", "/series/wall_map_pressure",
