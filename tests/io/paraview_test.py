@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The XDMF file in a real ParaView (Debian's python3-paraview, pvpython under xvfb-run): tests/mpi/
+"""The XDMF file in a real ParaView (Debian's python3-paraview, pvpython under Xvfb): tests/mpi/
 moving.toml (800 beads poured into a bin, pressed, stirred, its floor lowered) run on one rank, then at
 every time of the XDMF: as many points as the snapshot has particles, their positions and radii equal to
 the HDF5 file's (bit for bit: ParaView reads the same doubles), one vertex cell per point; and the
@@ -7,7 +7,7 @@ default view (Show, Render; the orientation axes hidden) drawn offscreen must co
 pixels (with points but no cells it colours none), and tools/paraview-view's ready view (spheres by
 radius, coloured by speed) more than 200 pixels far from grey.
 
-usage: paraview_test.py SILODEM       (the driver; it runs pvpython on this file with --inside OUT.xdmf)
+usage: paraview_test.py SILODEM       (the driver; it starts Xvfb and runs pvpython on this file with --inside OUT.xdmf)
 """
 import importlib.machinery
 import importlib.util
@@ -84,19 +84,30 @@ def inside(xdmf):
 
 def main(silodem):
     pvpython = shutil.which("pvpython")
-    xvfb = shutil.which("xvfb-run")
+    xvfb = shutil.which("Xvfb")
     if not pvpython or not xvfb:
-        print("FAIL: pvpython or xvfb-run is missing: tools/install-deps installs python3-paraview and xvfb")
+        print("FAIL: pvpython or Xvfb is missing: tools/install-deps installs python3-paraview and xvfb")
         return 1
     with tempfile.TemporaryDirectory() as work:
         subprocess.run([os.path.abspath(silodem), "run", os.path.join(here, "..", "mpi", "moving.toml"), "--quiet"],
                        cwd=work, check=True)
-        # A 24-bit screen and Mesa's software renderer: ParaView needs OpenGL 3.2, which Xvfb's default
-        # 8-bit screen does not give.
-        environment = dict(os.environ, LIBGL_ALWAYS_SOFTWARE="1")
-        done = subprocess.run([xvfb, "-a", "-s", "-screen 0 1024x768x24", pvpython, os.path.abspath(__file__),
-                               "--inside", os.path.join(work, "out.xdmf")], cwd=work, env=environment)
-        return done.returncode
+        # Our own X server on a free display, which it names once it accepts connections (xvfb-run -a
+        # raced for :99 under a loaded suite). A 24-bit screen and Mesa's software renderer: ParaView
+        # needs OpenGL 3.2, which Xvfb's default 8-bit screen does not give.
+        server = subprocess.Popen([xvfb, "-displayfd", "1", "-screen", "0", "1024x768x24", "-nolisten", "tcp"],
+                                  stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+        try:
+            display = server.stdout.readline().decode().strip()
+            if not display.isdigit():
+                print(f"FAIL: Xvfb did not start (it said {display!r})")
+                return 1
+            environment = dict(os.environ, DISPLAY=":" + display, LIBGL_ALWAYS_SOFTWARE="1")
+            done = subprocess.run([pvpython, os.path.abspath(__file__), "--inside", os.path.join(work, "out.xdmf")],
+                                  cwd=work, env=environment)
+            return done.returncode
+        finally:
+            server.terminate()
+            server.wait()
 
 
 if __name__ == "__main__":
