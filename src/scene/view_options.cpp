@@ -90,6 +90,16 @@ Entry vector3(std::string_view name, std::optional<Vec3> ViewOptions::*member) {
           }};
 }
 
+// Two numbers low < high: a colour map's ends (`accepts` a literal: the info keeps a view of it).
+Entry range(std::string_view name, std::string_view accepts, std::optional<std::array<double, 2>> ViewOptions::*member) {
+  return {{name, accepts}, [member, accepts](ViewOptions& v, const std::string& text) {
+            const auto value = numbers(text, 2);
+            if (!value || !((*value)[0] < (*value)[1])) return expect(accepts);
+            v.*member = std::array<double, 2>{(*value)[0], (*value)[1]};
+            return std::string();
+          }};
+}
+
 Entry flag(std::string_view name, bool ViewOptions::*member) {
   return {{name, "true or false", true}, [member](ViewOptions& v, const std::string& text) {
             if (text == "true" || text == "yes" || text == "on")
@@ -146,14 +156,8 @@ const std::vector<Entry>& entries() {
                           {"grey", ColorField::Grey},
                           {"gray", ColorField::Grey}},
                          &ViewOptions::color),
-      {{"range", "two numbers low, high with low < high (the colour map's ends, in the field's unit)"},
-       [](ViewOptions& v, const std::string& text) {
-         const auto value = numbers(text, 2);
-         if (!value || !((*value)[0] < (*value)[1]))
-           return std::string("must be two numbers low, high with low < high (the colour map's ends)");
-         v.range = std::array<double, 2>{(*value)[0], (*value)[1]};
-         return std::string();
-       }},
+      range("range", "two numbers low, high with low < high (the colour map's ends, in the field's unit)",
+            &ViewOptions::range),
       flag("particles", &ViewOptions::particles),
       flag("forces", &ViewOptions::forces),
       number("force_width", "a width in pixels > 0 and at most 100", 0.0, true, 100.0,
@@ -171,14 +175,8 @@ const std::vector<Entry>& entries() {
       choice<render::WallColor>("color_walls", "\"plain\" or \"pressure\" (the load map's cells, from a file)",
                                 {{"plain", render::WallColor::Plain}, {"pressure", render::WallColor::Pressure}},
                                 &ViewOptions::wallColor),
-      {{"wall_range", "two numbers low, high with low < high (the walls' colour map's ends, Pa)"},
-       [](ViewOptions& v, const std::string& text) {
-         const auto value = numbers(text, 2);
-         if (!value || !((*value)[0] < (*value)[1]))
-           return std::string("must be two numbers low, high with low < high (the walls' colour map's ends, Pa)");
-         v.wallRange = std::array<double, 2>{(*value)[0], (*value)[1]};
-         return std::string();
-       }},
+      range("wall_range", "two numbers low, high with low < high (the walls' colour map's ends, Pa)",
+            &ViewOptions::wallRange),
       choice<CellStyle>("cells", "\"none\", \"all\" or \"occupied\"",
                         {{"none", CellStyle::None}, {"all", CellStyle::All}, {"occupied", CellStyle::Occupied}},
                         &ViewOptions::cells),
