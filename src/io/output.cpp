@@ -63,8 +63,10 @@ struct OutputFile::Impl {
   std::string path;
   std::string xdmfPath;  // beside the file: same name, .xdmf
   std::vector<XdmfSnapshot> xdmfSnapshots;
+  XdmfWalls xdmfWalls;
   int rank = 0;
   std::size_t wallCount = 0;
+  std::vector<std::size_t> wallCorners;  // each wall's vertex count (3 or 4)
   int snapshotCount = 0;
   hsize_t seriesRows = 0;  // rows already in the series datasets
   std::vector<SeriesRow> pending;
@@ -112,7 +114,7 @@ struct OutputFile::Impl {
       if (header.wallVertices[w].size() != 3 && header.wallVertices[w].size() != 4)
         throw std::runtime_error("output file '" + path + "': wall '" + header.wallNames[w] + "' has " +
                                  std::to_string(header.wallVertices[w].size()) + " vertices, not 3 or 4");
-    wallCount = header.wallNames.size();
+    describeWalls(header);
 
     createParentFolders();
 
@@ -138,7 +140,7 @@ struct OutputFile::Impl {
     MPI_Comm_rank(comm, &rank);
     xdmfPath = std::filesystem::path(path).replace_extension(".xdmf").string();
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    wallCount = header.wallNames.size();
+    describeWalls(header);
     int exists = std::filesystem::exists(path) ? 1 : 0;
     MPI_Allreduce(MPI_IN_PLACE, &exists, 1, MPI_INT, MPI_MIN, comm);
     if (!exists)
@@ -191,6 +193,18 @@ struct OutputFile::Impl {
       hsize_t count = 0;
       check(H5Sget_simple_extent_dims(space.get(), &count, nullptr), entry.group);
       entry.count = count;
+      entry.contacts = H5Lexists(group.get(), "contacts", H5P_DEFAULT) > 0;
+      if (entry.contacts) {
+        Handle nodes(check(H5Dopen2(group.get(), "contacts/line_nodes", H5P_DEFAULT),
+                           "opening " + entry.group + "/contacts/line_nodes"),
+                     H5Dclose);
+        Handle nodeSpace(check(H5Dget_space(nodes.get()), entry.group), H5Sclose);
+        hsize_t dims[2] = {0, 0};
+        check(H5Sget_simple_extent_dims(nodeSpace.get(), dims, nullptr), entry.group);
+        entry.contactLines = dims[0];
+      }
+      entry.movingWalls = H5Lexists(group.get(), "wall_points", H5P_DEFAULT) > 0;
+      entry.wallLoads = H5Lexists(group.get(), "wall_mean_pressure", H5P_DEFAULT) > 0;
       xdmfSnapshots.push_back(entry);
     }
     snapshotCount = resume.snapshotCount;
@@ -201,12 +215,31 @@ struct OutputFile::Impl {
   void writeXdmfFile() {
     std::string error;
     if (rank == 0) try {
-        writeXdmf(xdmfPath, std::filesystem::path(path).filename().string(), xdmfSnapshots);
+        writeXdmf(xdmfPath, std::filesystem::path(path).filename().string(), xdmfWalls, xdmfSnapshots);
       } catch (const std::exception& e) {
         error = e.what();
       }
     error = broadcastError(error, rank, comm);
     if (!error.empty()) throw std::runtime_error(error);
+  }
+
+  void describeWalls(const FileHeader& header) {
+    wallCount = header.wallNames.size();
+    wallCorners.clear();
+    xdmfWalls = {wallCount, 0, 0};
+    for (const auto& vertices : header.wallVertices) {
+      wallCorners.push_back(vertices.size());
+      xdmfWalls.points += vertices.size();
+      xdmfWalls.cellEntries += 1 + vertices.size();
+    }
+  }
+
+  // (W, 4, 3) vertices, a triangle's 4th row unused, as the (V, 3) points of the walls' cells.
+  std::vector<double> wallPoints(const double* vertices) const {
+    std::vector<double> points;
+    for (std::size_t w = 0; w < wallCount; ++w)
+      points.insert(points.end(), vertices + w * 12, vertices + w * 12 + 3 * wallCorners[w]);
+    return points;
   }
 
   void createParentFolders() {
@@ -283,6 +316,20 @@ struct OutputFile::Impl {
     Handle dataset =
         createDataset(walls.get(), "vertices", H5T_IEEE_F64LE, {w, 4, 3}, {w, 4, 3}, {std::max<hsize_t>(w, 1), 4, 3});
     writeRows(dataset.get(), H5T_NATIVE_DOUBLE, vertices.data(), 0, rank == 0 ? w : 0, "writing /walls/vertices");
+    // The walls as XDMF cells (ParaView draws them): their points, per wall the XDMF cell type (4 a
+    // triangle, 5 a quadrilateral) and its points' indices, and each wall's index as cell data.
+    const std::vector<double> points = wallPoints(vertices.data());
+    writeVector(walls.get(), "points", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, points.data(), {xdmfWalls.points, 3});
+    std::vector<std::int64_t> cells;
+    std::vector<std::int32_t> index;
+    std::int64_t next = 0;
+    for (std::size_t i = 0; i < wallCount; ++i) {
+      cells.push_back(wallCorners[i] == 3 ? 4 : 5);
+      for (std::size_t v = 0; v < wallCorners[i]; ++v) cells.push_back(next++);
+      index.push_back(static_cast<std::int32_t>(i));
+    }
+    writeVector(walls.get(), "cells", H5T_STD_I64LE, H5T_NATIVE_INT64, cells.data(), {cells.size()});
+    writeVector(walls.get(), "index", H5T_STD_I32LE, H5T_NATIVE_INT32, index.data(), {w});
     if (header.wallMaterial.size() == wallCount)
       writeVector(walls.get(), "material", H5T_STD_I32LE, H5T_NATIVE_INT32, header.wallMaterial.data(), {w});
     if (!header.servoNames.empty()) writeNames(walls.get(), "servo_name", header.servoNames);
@@ -407,6 +454,8 @@ struct OutputFile::Impl {
       doubleColumn("wall_shear", {w, b}, list(&SeriesRow::wallShear));
       doubleColumn("silo_wall_pressure", {b}, list(&SeriesRow::siloPressure));
       doubleColumn("silo_wall_shear", {b}, list(&SeriesRow::siloShear));
+      doubleColumn("wall_mean_pressure", {w}, list(&SeriesRow::wallMeanPressure));
+      doubleColumn("wall_mean_shear", {w}, list(&SeriesRow::wallMeanShear));
     }
     if (!header.sensorNames.empty()) {
       const hsize_t s = header.sensorNames.size(), bins = header.sensorProfileBins;
@@ -478,6 +527,7 @@ struct OutputFile::Impl {
     writeAttribute(group.get(), "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &rows.time);
     writeAttribute(group.get(), "step", H5T_STD_I64LE, H5T_NATIVE_INT64, &rows.step);
 
+    XdmfSnapshot entry{where, rows.time, static_cast<std::uint64_t>(total)};
     const hsize_t chunk = std::clamp<hsize_t>(total, 1, snapshotChunkRows);
     auto write = [&](const char* dataset, hid_t fileType, hid_t memoryType, bool vector, const void* data) {
       Handle handle = vector ? createDataset(group.get(), dataset, fileType, {total, 3}, {total, 3}, {chunk, 3})
@@ -515,17 +565,36 @@ struct OutputFile::Impl {
         throw std::runtime_error("output file '" + path + "': snapshot at step " + std::to_string(rows.step) +
                                  " has a contact count span of the wrong length");
       write("contact_count", H5T_STD_I32LE, H5T_NATIVE_INT32, false, rows.contactCount.data());
-      writeContacts(group.get(), *rows.contacts, where);
+      entry.contacts = true;
+      entry.contactLines = writeContacts(group.get(), *rows.contacts, where);
     }
     if (rows.domains) writeDomains(group.get(), *rows.domains, where);
     writeGathered(group.get(), "wall_active", H5T_STD_I32LE, H5T_NATIVE_INT32, {}, rows.wallActive.data(),
                   rank == 0 ? rows.wallActive.size() : 0, where);
-    if (!rows.wallVertices.empty())
+    if (!rows.wallVertices.empty()) {
+      if (rows.wallVertices.size() != 12 * wallCount)
+        throw std::runtime_error("output file '" + path + "': snapshot at step " + std::to_string(rows.step) +
+                                 " has wall vertices of the wrong length");
       writeGathered(group.get(), "wall_vertices", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {4, 3}, rows.wallVertices.data(),
-                    rank == 0 ? rows.wallVertices.size() / 12 : 0, where);
+                    rank == 0 ? wallCount : 0, where);
+      const std::vector<double> points = wallPoints(rows.wallVertices.data());
+      writeGathered(group.get(), "wall_points", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {3}, points.data(),
+                    rank == 0 ? xdmfWalls.points : 0, where);
+      entry.movingWalls = true;
+    }
+    if (!rows.wallMeanPressure.empty()) {
+      if (rows.wallMeanPressure.size() != wallCount || rows.wallMeanShear.size() != wallCount)
+        throw std::runtime_error("output file '" + path + "': snapshot at step " + std::to_string(rows.step) +
+                                 " has wall loads of the wrong length");
+      for (const auto& [name, values] : {std::pair{"wall_mean_pressure", rows.wallMeanPressure},
+                                         std::pair{"wall_mean_shear", rows.wallMeanShear}})
+        writeGathered(group.get(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, values.data(),
+                      rank == 0 ? wallCount : 0, where);
+      entry.wallLoads = true;
+    }
     group.reset();
     ++snapshotCount;
-    xdmfSnapshots.push_back({where, rows.time, static_cast<std::uint64_t>(total)});
+    xdmfSnapshots.push_back(entry);
 
     // The series up to this snapshot goes to disk with it.
     writePendingSeries();
@@ -548,7 +617,8 @@ struct OutputFile::Impl {
     writeRows(handle.get(), memoryType, data, offset, rows, "writing " + where + "/" + name);
   }
 
-  void writeContacts(hid_t snapshot, const SnapshotContacts& c, const std::string& snapshotPath) {
+  // Returns the contact lines: pair and wall contacts over all ranks.
+  std::uint64_t writeContacts(hid_t snapshot, const SnapshotContacts& c, const std::string& snapshotPath) {
     const std::string where = snapshotPath + "/contacts";
     Handle group(check(H5Gcreate2(snapshot, "contacts", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "creating " + where),
                  H5Gclose);
@@ -566,6 +636,55 @@ struct OutputFile::Impl {
     writeGathered(g, "wall_point", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {3}, c.wallPoint.data(), walls, where);
     writeGathered(g, "wall_normal_force", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, c.wallNormalForce.data(), walls,
                   where);
+    return writeContactLines(g, c, where);
+  }
+
+  // The contacts as XDMF lines (ParaView draws them): line k is pair row k for k < P, wall row k - P
+  // after, so each rank writes its pairs' lines where its pair rows are and its wall lines P further.
+  std::uint64_t writeContactLines(hid_t g, const SnapshotContacts& c, const std::string& where) {
+    std::array<std::uint64_t, 2> mine{c.pairId.size(), c.wallParticleId.size()}, total{}, offset{};
+    MPI_Allreduce(mine.data(), total.data(), 2, MPI_UINT64_T, MPI_SUM, comm);
+    MPI_Exscan(mine.data(), offset.data(), 2, MPI_UINT64_T, MPI_SUM, comm);
+    if (rank == 0) offset = {0, 0};
+    const std::uint64_t lines = total[0] + total[1];
+    const hsize_t chunk = std::clamp<hsize_t>(lines, 1, snapshotChunkRows);
+    // One dataset of `rowsPerLine` rows of `width` values per line: this rank's pair lines, then its wall lines.
+    auto write = [&](const char* name, hid_t fileType, hid_t memoryType, hsize_t rowsPerLine, hsize_t width,
+                     const void* pairRows, const void* wallRows) {
+      const std::string what = "writing " + where + "/" + name;
+      std::vector<hsize_t> dims{lines * rowsPerLine}, chunks{chunk * rowsPerLine};
+      if (width > 1) {
+        dims.push_back(width);
+        chunks.push_back(width);
+      }
+      Handle dataset = createDataset(g, name, fileType, dims, dims, chunks);
+      writeRows(dataset.get(), memoryType, pairRows, offset[0] * rowsPerLine, mine[0] * rowsPerLine, what);
+      writeRows(dataset.get(), memoryType, wallRows, (total[0] + offset[1]) * rowsPerLine, mine[1] * rowsPerLine, what);
+    };
+    const std::size_t P = mine[0], Q = mine[1];
+    std::vector<double> wallEnds;  // the wall lines' ends: centre, contact point
+    for (std::size_t k = 0; k < Q; ++k)
+      for (const Vec3& end : {c.wallCentre[k], c.wallPoint[k]})
+        wallEnds.insert(wallEnds.end(), {end.x(), end.y(), end.z()});
+    write("line_points", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 2, 3, c.pairPosition.data(), wallEnds.data());
+    std::vector<std::int64_t> pairNodes, wallNodes;
+    for (std::size_t k = 0; k < P; ++k)
+      for (std::uint64_t end : {0, 1}) pairNodes.push_back(static_cast<std::int64_t>(2 * (offset[0] + k) + end));
+    for (std::size_t k = 0; k < Q; ++k)
+      for (std::uint64_t end : {0, 1})
+        wallNodes.push_back(static_cast<std::int64_t>(2 * (total[0] + offset[1] + k) + end));
+    write("line_nodes", H5T_STD_I64LE, H5T_NATIVE_INT64, 1, 2, pairNodes.data(), wallNodes.data());
+    write("line_normal_force", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, 1, c.pairNormalForce.data(),
+          c.wallNormalForce.data());
+    const std::vector<std::int32_t> pairKind(P, 0), wallKind(Q, 1), noWall(P, -1);
+    write("line_kind", H5T_STD_I32LE, H5T_NATIVE_INT32, 1, 1, pairKind.data(), wallKind.data());
+    std::vector<std::int64_t> pairIds, wallIds;  // a wall line's second id is -1: no particle
+    for (const auto& ids : c.pairId)
+      pairIds.insert(pairIds.end(), {static_cast<std::int64_t>(ids[0]), static_cast<std::int64_t>(ids[1])});
+    for (ParticleId id : c.wallParticleId) wallIds.insert(wallIds.end(), {static_cast<std::int64_t>(id), -1});
+    write("line_particle_id", H5T_STD_I64LE, H5T_NATIVE_INT64, 1, 2, pairIds.data(), wallIds.data());
+    write("line_wall", H5T_STD_I32LE, H5T_NATIVE_INT32, 1, 1, noWall.data(), c.wall.data());
+    return lines;
   }
 
   void writeDomains(hid_t snapshot, const SnapshotDomains& d, const std::string& snapshotPath) {
@@ -614,6 +733,8 @@ struct OutputFile::Impl {
         wrong("wall shears", row.wallShear.size(), wallCount * stressBins);
       if (row.siloPressure.size() != stressBins) wrong("silo pressures", row.siloPressure.size(), stressBins);
       if (row.siloShear.size() != stressBins) wrong("silo shears", row.siloShear.size(), stressBins);
+      if (row.wallMeanPressure.size() != wallCount || row.wallMeanShear.size() != wallCount)
+        wrong("wall mean loads", row.wallMeanPressure.size(), wallCount);
     }
     if (sensorCount > 0) {
       for (const auto& [list, width] : {std::pair{&row.sensorMass, 1}, std::pair{&row.sensorTotalMass, 1},

@@ -257,7 +257,8 @@ RenderSnapshot readRenderSnapshot(const std::string& path, const SnapshotChoice&
     if (!in.exists(c))
       throw InputError({path}, "snapshot " + std::to_string(result.index) +
                                    " has no contacts, which --forces draws: set "
-                                   "[output] contacts = true in the scene and run it again");
+                                   "[output] contacts = true in the scene and run it again (with contacts_every, "
+                                   "draw a snapshot at one of its multiples)");
     const std::uint64_t pairs = in.rowCount(c + "/pair_normal_force"), walls = in.rowCount(c + "/wall_normal_force");
     const std::uint64_t pairFirst = pairs * me / ranks, pairCount = pairs * (me + 1) / ranks - pairFirst;
     const auto ends = in.rows<double>(c + "/pair_position", pairFirst, pairCount, 6);

@@ -11,23 +11,31 @@
 namespace silodem::io {
 namespace {
 
-// One snapshot dataset as XDMF sees it; the types match what OutputFile writes (docs/output-format.md).
+// A dataset as XDMF sees it; the types match what OutputFile writes (docs/output-format.md).
 struct Field {
-  const char* name;
-  const char* attributeType;  // nullptr: the geometry
+  const char* name;  // its path below the snapshot's group, or from the root when it starts with '/'
+  const char* attributeType;
   const char* numberType;
-  int precision;  // bytes
-  int components;
+  int precision;   // bytes
+  int components;  // per row; 1: a scalar
+  const char* label = nullptr;  // the array's name in ParaView; nullptr: the dataset's
 };
-constexpr Field fields[] = {
-    {"position", nullptr, "Float", 8, 3},
-    {"velocity", "Vector", "Float", 8, 3},
-    {"angular_velocity", "Vector", "Float", 8, 3},
-    {"radius", "Scalar", "Float", 8, 1},
-    {"id", "Scalar", "UInt", 8, 1},
-    {"material", "Scalar", "Int", 4, 1},
+constexpr Field particleFields[] = {
+    {"velocity", "Vector", "Float", 8, 3}, {"angular_velocity", "Vector", "Float", 8, 3},
+    {"radius", "Scalar", "Float", 8, 1},   {"id", "Scalar", "UInt", 8, 1},
+    {"material", "Scalar", "Int", 4, 1},   {"rank", "Scalar", "Int", 4, 1},
 };
-constexpr Field vertexField = {"vertex", nullptr, "Int", 8, 1};  // each row's index: the vertex cells
+constexpr Field position = {"position", nullptr, "Float", 8, 3};
+constexpr Field vertex = {"vertex", nullptr, "Int", 8, 1};  // each row's index: the vertex cells
+constexpr Field contactCount = {"contact_count", "Scalar", "Int", 4, 1};
+constexpr Field wallFields[] = {{"/walls/index", "Scalar", "Int", 4, 1, "wall"},
+                                {"wall_active", "Scalar", "Int", 4, 1, "active"}};
+constexpr Field wallLoadFields[] = {{"wall_mean_pressure", "Scalar", "Float", 8, 1, "pressure"},
+                                    {"wall_mean_shear", "Scalar", "Float", 8, 1, "shear"}};
+constexpr Field lineFields[] = {{"contacts/line_normal_force", "Scalar", "Float", 8, 1, "normal_force"},
+                                {"contacts/line_kind", "Scalar", "Int", 4, 1, "kind"},
+                                {"contacts/line_particle_id", "Vector", "Int", 8, 2, "particle_id"},
+                                {"contacts/line_wall", "Scalar", "Int", 4, 1, "wall"}};
 
 std::string escaped(std::string_view text) {
   std::string out;
@@ -51,58 +59,98 @@ std::string exact(double value) {
   return std::string(buffer, result.ptr);
 }
 
-void appendDataItem(std::string& xml, const Field& field, std::uint64_t count, const std::string& h5FileName,
-                    const std::string& group, const char* indent) {
-  xml += indent;
-  xml += "<DataItem Dimensions=\"" + std::to_string(count) + (field.components > 1 ? " 3" : "") + "\" NumberType=\"" +
-         field.numberType + "\" Precision=\"" + std::to_string(field.precision) + "\" Format=\"HDF\">" +
-         escaped(h5FileName + ":" + group + "/" + field.name) + "</DataItem>\n";
-}
+struct Writer {
+  std::string xml;
+  std::string h5FileName;
+  std::string group;  // the snapshot's
 
-std::string document(const std::string& h5FileName, const std::vector<XdmfSnapshot>& snapshots) {
-  std::string xml =
+  void item(const Field& field, std::uint64_t rows, const char* indent) {
+    const std::string path = field.name[0] == '/' ? field.name : group + "/" + field.name;
+    std::string dimensions = std::to_string(rows);
+    if (field.components > 1) dimensions += ' ' + std::to_string(field.components);
+    xml += indent;
+    xml += "<DataItem Dimensions=\"" + dimensions + "\" NumberType=\"" + field.numberType + "\" Precision=\"" +
+           std::to_string(field.precision) + "\" Format=\"HDF\">" + escaped(h5FileName + ":" + path) + "</DataItem>\n";
+  }
+  void topology(const char* type, std::uint64_t cells, const char* nodesPerCell, const Field& connectivity,
+                std::uint64_t entries) {
+    xml += std::string("          <Topology TopologyType=\"") + type + "\" NumberOfElements=\"" + std::to_string(cells) +
+           "\"" + (nodesPerCell ? std::string(" NodesPerElement=\"") + nodesPerCell + "\"" : "") + ">\n";
+    item(connectivity, entries, "            ");
+    xml += "          </Topology>\n";
+  }
+  void geometry(const Field& points, std::uint64_t rows) {
+    xml += "          <Geometry GeometryType=\"XYZ\">\n";
+    item(points, rows, "            ");
+    xml += "          </Geometry>\n";
+  }
+  void attribute(const Field& field, std::uint64_t rows, const char* centre) {
+    xml += std::string("          <Attribute Name=\"") + displayName(field) + "\" AttributeType=\"" + field.attributeType +
+           "\" Center=\"" + centre + "\">\n";
+    item(field, rows, "            ");
+    xml += "          </Attribute>\n";
+  }
+  // What ParaView lists: the label, or the dataset's name.
+  static std::string displayName(const Field& field) { return field.label ? field.label : field.name; }
+  void uniform(const char* name) { xml += std::string("        <Grid Name=\"") + name + "\" GridType=\"Uniform\">\n"; }
+  void end() { xml += "        </Grid>\n"; }
+};
+
+std::string document(const std::string& h5FileName, const XdmfWalls& walls, const std::vector<XdmfSnapshot>& snapshots) {
+  Writer out{"", h5FileName, ""};
+  out.xml =
       "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
       "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
       "<Xdmf xmlns:xi=\"http://www.w3.org/2001/XInclude\" Version=\"3.0\">\n"
       "  <Domain>\n"
-      "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+      "    <Grid Name=\"run\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (const XdmfSnapshot& snapshot : snapshots) {
-    if (snapshot.count == 0) continue;  // see the header: no zero-size DataItems
-    std::string group = snapshot.group;
-    while (group.size() > 1 && group.back() == '/') group.pop_back();
-    const std::string name = group.substr(group.find_last_of('/') + 1);
-    const std::string count = std::to_string(snapshot.count);
-    xml += "      <Grid Name=\"" + escaped(name) + "\" GridType=\"Uniform\">\n";
-    xml += "        <Time Value=\"" + exact(snapshot.time) + "\"/>\n";
-    // Explicit connectivity: without it ParaView makes points but no cells, and draws nothing.
-    xml += "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + count + "\" NodesPerElement=\"1\">\n";
-    appendDataItem(xml, vertexField, snapshot.count, h5FileName, group, "          ");
-    xml += "        </Topology>\n";
-    for (const Field& field : fields) {
-      if (field.attributeType == nullptr) {
-        xml += "        <Geometry GeometryType=\"XYZ\">\n";
-        appendDataItem(xml, field, snapshot.count, h5FileName, group, "          ");
-        xml += "        </Geometry>\n";
-      } else {
-        xml += std::string("        <Attribute Name=\"") + field.name + "\" AttributeType=\"" + field.attributeType +
-               "\" Center=\"Node\">\n";
-        appendDataItem(xml, field, snapshot.count, h5FileName, group, "          ");
-        xml += "        </Attribute>\n";
-      }
+    if (snapshot.count == 0 && walls.count == 0) continue;  // see the header: no zero-size DataItems
+    out.group = snapshot.group;
+    while (out.group.size() > 1 && out.group.back() == '/') out.group.pop_back();
+    const std::string name = out.group.substr(out.group.find_last_of('/') + 1);
+    out.xml += "      <Grid Name=\"" + escaped(name) + "\" GridType=\"Collection\" CollectionType=\"Spatial\">\n";
+    out.xml += "        <Time Value=\"" + exact(snapshot.time) + "\"/>\n";
+    if (snapshot.count > 0) {
+      out.uniform("particles");
+      // Explicit connectivity: without it ParaView makes points but no cells, and draws nothing.
+      out.topology("Polyvertex", snapshot.count, "1", vertex, snapshot.count);
+      out.geometry(position, snapshot.count);
+      for (const Field& field : particleFields) out.attribute(field, snapshot.count, "Node");
+      if (snapshot.contacts) out.attribute(contactCount, snapshot.count, "Node");
+      out.end();
     }
-    xml += "      </Grid>\n";
+    if (walls.count > 0) {
+      out.uniform("walls");
+      out.topology("Mixed", walls.count, nullptr, {"/walls/cells", nullptr, "Int", 8, 1}, walls.cellEntries);
+      out.geometry({snapshot.movingWalls ? "wall_points" : "/walls/points", nullptr, "Float", 8, 3}, walls.points);
+      for (const Field& field : wallFields) out.attribute(field, walls.count, "Cell");
+      if (snapshot.wallLoads)
+        for (const Field& field : wallLoadFields) out.attribute(field, walls.count, "Cell");
+      out.end();
+    }
+    if (snapshot.contactLines > 0) {
+      out.uniform("contacts");
+      out.topology("Polyline", snapshot.contactLines, "2", {"contacts/line_nodes", nullptr, "Int", 8, 2},
+                   snapshot.contactLines);
+      out.geometry({"contacts/line_points", nullptr, "Float", 8, 3}, 2 * snapshot.contactLines);
+      for (const Field& field : lineFields) out.attribute(field, snapshot.contactLines, "Cell");
+      out.end();
+    }
+    out.xml += "      </Grid>\n";
   }
-  xml +=
+  out.xml +=
       "    </Grid>\n"
       "  </Domain>\n"
       "</Xdmf>\n";
-  return xml;
+  return out.xml;
 }
 
 }  // namespace
 
-void writeXdmf(const std::string& xdmfPath, const std::string& h5FileName, const std::vector<XdmfSnapshot>& snapshots) {
-  const std::string xml = document(h5FileName, snapshots);
+void writeXdmf(const std::string& xdmfPath, const std::string& h5FileName, const XdmfWalls& walls,
+               const std::vector<XdmfSnapshot>& snapshots) {
+  const std::string xml = document(h5FileName, walls, snapshots);
   const std::string temporary = xdmfPath + ".tmp";
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);

@@ -42,7 +42,8 @@ void fillField(FrameData& frame, ColorField field, const FieldInputs& in) {
       if (in.contactCount.size() != n)
         throw InputError({},
                          "colour by contacts needs the snapshot's contact_count: set [output] contacts = true "
-                         "in the scene and run it again, or choose another color");
+                         "in the scene and run it again (with contacts_every, draw a snapshot at one of its "
+                         "multiples), or choose another color");
       frame.fieldLabel = "contacts";
       for (std::size_t i = 0; i < n; ++i) frame.field.push_back(in.contactCount[i]);
       return;

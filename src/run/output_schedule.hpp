@@ -15,10 +15,13 @@ class OutputSchedule {
   OutputSchedule(const scene::Output& output, double dt)
       : seriesInterval_(stepsFor(output.seriesEvery, dt)),
         snapshotInterval_(stepsFor(output.snapshotEvery, dt)),
-        renderInterval_(stepsFor(output.renderEvery, dt)) {}
+        renderInterval_(stepsFor(output.renderEvery, dt)),
+        contacts_(output.contacts),
+        contactsInterval_(stepsFor(output.contactsEvery, dt)) {}
 
   struct Due {
     bool series = false, snapshot = false, picture = false;
+    bool contacts = false;  // the snapshot stores the contacts
     bool any() const { return series || snapshot || picture; }
   };
   // Series rows and snapshots at the start, at their intervals and at the end; pictures at theirs.
@@ -29,6 +32,8 @@ class OutputSchedule {
     d.snapshot = lastSnapshot_ != step &&
                  (lastSnapshot_ < 0 || atEnd || (snapshotInterval_ > 0 && step % snapshotInterval_ == 0));
     d.picture = renderInterval_ > 0 && lastRender_ != step && step % renderInterval_ == 0;
+    d.contacts = d.snapshot && contacts_ &&
+                 (contactsInterval_ == 0 || lastSnapshot_ < 0 || atEnd || step % contactsInterval_ == 0);
     return d;
   }
   void written(const Due& d, std::int64_t step) {
@@ -56,6 +61,8 @@ class OutputSchedule {
 
  private:
   std::int64_t seriesInterval_, snapshotInterval_, renderInterval_;  // steps; 0: start and end only (no pictures)
+  bool contacts_;
+  std::int64_t contactsInterval_;  // steps between snapshots with contacts; 0: every snapshot
   std::int64_t lastSeries_ = -1, lastSnapshot_ = -1, lastRender_ = -1;
 };
 

@@ -21,7 +21,7 @@ void Simulation::sampleIfDue(bool atEnd) {
   if (!due.any()) return;
   refreshForces();
   if (due.series) output_->appendSeries(seriesRow());
-  if (due.snapshot) writeSnapshot();
+  if (due.snapshot) writeSnapshot(due.contacts);
   if (due.picture) {
     char number[16];
     std::snprintf(number, sizeof number, "_%06lld.png", static_cast<long long>(step / schedule_->renderInterval()));
@@ -62,7 +62,7 @@ io::SeriesRow Simulation::seriesRow() {
 
 // The particle fields the field table marks for snapshots, as columns (zeros for a field the scene's
 // law does not have).
-void Simulation::writeSnapshot() {
+void Simulation::writeSnapshot(bool withContacts) {
   const auto& s = world_.store;
   io::SnapshotRows rows;
   rows.time = world_.time();
@@ -85,7 +85,7 @@ void Simulation::writeSnapshot() {
   rows.rank = context_.rank();
   contact::ContactRecords records;
   io::SnapshotContacts contacts;
-  if (scene_.output.contacts) {
+  if (withContacts) {
     stepper_->recordContacts(world_, records);
     contacts = snapshotContacts(records);
     rows.contactCount = records.count;
@@ -104,6 +104,10 @@ void Simulation::writeSnapshot() {
           wallVertices.push_back(k < wall.vertices().size() ? wall.vertices()[k][c]
                                                             : std::numeric_limits<double>::quiet_NaN());
   rows.wallVertices = wallVertices;
+  std::vector<double> wallMeanPressure, wallMeanShear;
+  if (stress_->active()) stress_->latestWallMeans(wallMeanPressure, wallMeanShear);
+  rows.wallMeanPressure = wallMeanPressure;
+  rows.wallMeanShear = wallMeanShear;
   output_->writeSnapshot(rows);
 }
 

@@ -49,21 +49,12 @@ void WallStressSampler::row(const parallel::Context& context, io::SeriesRow& row
   const int bins = sums.bins;
   const std::size_t walls = world_.walls.size();
   constexpr int C = contact::WallStressSums::components;
-  std::vector<double> window(sums.sums.size(), 0.0);
   std::int64_t steps = 0;
-  for (const auto& p : window_) {  // oldest first: a fixed order of rounding
-    steps += p.steps;
-    for (std::size_t k = 0; k < window.size(); ++k) window[k] += p.sums[k];
-  }
-  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<double> window = windowSums(steps);
   auto stress = [&](double normal, const Vec3& inPlane, double area, double& pressure, double& shear) {
-    if (steps == 0 || !(area > 0.0)) {
-      pressure = shear = nan;
-      return;
-    }
-    pressure = normal / (static_cast<double>(steps) * area);
-    shear = inPlane.norm() / (static_cast<double>(steps) * area);
+    meanStress(normal, inPlane, area, steps, pressure, shear);
   };
+  wallMeans(window, steps, row.wallMeanPressure, row.wallMeanShear);
   row.wallPressure.resize(walls * bins);
   row.wallShear.resize(walls * bins);
   for (std::size_t w = 0; w < walls; ++w)
@@ -86,6 +77,53 @@ void WallStressSampler::row(const parallel::Context& context, io::SeriesRow& row
     }
     stress(normal, inPlane, area, row.siloPressure[b], row.siloShear[b]);
   }
+}
+
+std::vector<double> WallStressSampler::windowSums(std::int64_t& steps) const {
+  std::vector<double> window(world_.wallStress.sums.size(), 0.0);
+  steps = 0;
+  for (const auto& p : window_) {  // oldest first: a fixed order of rounding
+    steps += p.steps;
+    for (std::size_t k = 0; k < window.size(); ++k) window[k] += p.sums[k];
+  }
+  return window;
+}
+
+void WallStressSampler::meanStress(double normal, const Vec3& inPlane, double area, std::int64_t steps,
+                                   double& pressure, double& shear) {
+  if (steps == 0 || !(area > 0.0)) {
+    pressure = shear = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
+  pressure = normal / (static_cast<double>(steps) * area);
+  shear = inPlane.norm() / (static_cast<double>(steps) * area);
+}
+
+// Per wall, its bins together.
+void WallStressSampler::wallMeans(const std::vector<double>& window, std::int64_t steps,
+                                  std::vector<double>& pressure, std::vector<double>& shear) const {
+  const int bins = world_.wallStress.bins;
+  constexpr int C = contact::WallStressSums::components;
+  const std::size_t walls = world_.walls.size();
+  pressure.resize(walls);
+  shear.resize(walls);
+  for (std::size_t w = 0; w < walls; ++w) {
+    double normal = 0.0, area = 0.0;
+    Vec3 inPlane = Vec3::Zero();
+    for (int b = 0; b < bins; ++b) {
+      const double* v = &window[(w * bins + b) * C];
+      normal += v[0];
+      inPlane += Vec3(v[1], v[2], v[3]);
+      area += area_[w * bins + b];
+    }
+    meanStress(normal, inPlane, area, steps, pressure[w], shear[w]);
+  }
+}
+
+void WallStressSampler::latestWallMeans(std::vector<double>& pressure, std::vector<double>& shear) const {
+  std::int64_t steps = 0;
+  const std::vector<double> window = windowSums(steps);
+  wallMeans(window, steps, pressure, shear);
 }
 
 // The load map's part of the row: over the window, the mean of the cells' sums and, of their pressure

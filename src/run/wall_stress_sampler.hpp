@@ -20,6 +20,9 @@ class WallStressSampler {
   bool active() const { return config_.bins > 0; }
   // Collective: the row's wall and silo pressure and shear.
   void row(const parallel::Context& context, io::SeriesRow& row);
+  // Per wall, the latest row's mean pressure and shear over its part within the bins (NaN before the
+  // first row that covers steps): what a snapshot's walls carry.
+  void latestWallMeans(std::vector<double>& pressure, std::vector<double>& shear) const;
   // The bins, their areas and the window, as the output file's header describes them.
   void describe(io::FileHeader& header, std::int64_t seriesInterval) const;
 
@@ -34,6 +37,11 @@ class WallStressSampler {
     std::int64_t steps = 0;
   };
   void mapRow(const std::vector<double>& window, std::int64_t steps, io::SeriesRow& row) const;
+  std::vector<double> windowSums(std::int64_t& steps) const;  // over the window's intervals
+  void wallMeans(const std::vector<double>& window, std::int64_t steps, std::vector<double>& pressure,
+                 std::vector<double>& shear) const;
+  static void meanStress(double normal, const Vec3& inPlane, double area, std::int64_t steps, double& pressure,
+                         double& shear);
 
   const scene::WallStress& config_;
   World& world_;

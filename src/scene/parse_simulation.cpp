@@ -74,7 +74,7 @@ void SceneParser::parseSimulation(const TableReader& t) {
 
 void SceneParser::parseOutput(const TableReader& t) {
   t.allowOnly({"file", "snapshot_every", "series_every", "checkpoint_every", "checkpoint_file", "wall_stress",
-               "contacts", "render_every", "render"});
+               "contacts", "contacts_every", "render_every", "render"});
   Output& o = scene_.output;
   o.where = t.where();
   o.file = t.string("file");
@@ -90,6 +90,15 @@ void SceneParser::parseOutput(const TableReader& t) {
   if (t.has("wall_stress"))
     wallStressTable_ = &t.subTable("wall_stress", "[output.wall_stress]", "wall_stress.").table();
   o.contacts = t.boolean("contacts", false);
+  o.contactsEvery = t.nonNegative("contacts_every", "s", 0.0);
+  if (t.has("contacts_every")) {
+    if (!o.contacts) t.fail("contacts_every", "contacts_every needs contacts = true");
+    const double ratio = o.snapshotEvery > 0.0 ? o.contactsEvery / o.snapshotEvery : 0.0;
+    if (!(ratio >= 1.0) || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio)
+      t.fail("contacts_every", "contacts_every must be a whole multiple of snapshot_every (" +
+                                   formatNumber(o.snapshotEvery, 6) + " s): the snapshots that store contacts, got " +
+                                   formatNumber(o.contactsEvery, 6));
+  }
   o.renderEvery = t.nonNegative("render_every", "s", 0.0);
   const std::string stem = o.file.size() > 3 && o.file.ends_with(".h5") ? o.file.substr(0, o.file.size() - 3) : o.file;
   o.renderFile = stem + "_frame";

@@ -67,6 +67,8 @@ interrupt() {
     fi
     (cd "$work/$label" && mpiexec -n "$again" --oversubscribe "$silodem" run "$here/$scene" --quiet --restart out.checkpoint.h5)
     /usr/bin/python3 "$compare" "$work/whole/out.h5" "$work/$label/out.h5"
+    # The XDMF rebuilt from the file on restart describes the same grids.
+    cmp "$work/whole/out.xdmf" "$work/$label/out.xdmf" || { echo "$label: the XDMF files differ"; return 1; }
     return 0
   done
   echo "$label: could not stop the run where wanted (stage $wanted, source $pour)"

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # usage: run-and-compare.sh SILODEM SCENE RANKS [CHECK]
 # Runs SCENE on 1 rank and on RANKS ranks and compares the output files bit for bit (every snapshot by
-# id, the whole series). CHECK names an extra check of the RANKS-rank run's timing lines:
+# id, the whole series) and their XDMF files as text (the same grids; only the datasets' rank-dependent
+# row order, which the XDMF does not spell out, differs). CHECK names an extra check of the RANKS-rank run's timing lines:
 #   migrated   some particle moved to another rank
 #   rebalanced the domains were repartitioned and the imbalance dropped below its peak
 set -euo pipefail
@@ -15,6 +16,7 @@ for n in 1 "$ranks"; do
   (cd "$work/$n" && mpiexec -n "$n" --oversubscribe "$silodem" run "$here/$scene" --quiet --timings > timings.txt)
 done
 /usr/bin/python3 "$here/../../tools/compare-runs" "$work/1/out.h5" "$work/$ranks/out.h5"
+cmp "$work/1/out.xdmf" "$work/$ranks/out.xdmf" || { echo "the XDMF files differ on 1 and $ranks ranks"; exit 1; }
 last=$(grep '^timing' "$work/$ranks/timings.txt" | tail -n 1)
 echo "$ranks ranks: $last"
 field() { sed -n "s/.* $1=\([0-9.]*\).*/\1/p" <<< "$last"; }

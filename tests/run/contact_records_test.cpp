@@ -16,7 +16,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-TEST(SnapshotContacts, StackedSpheresCarryTheirWeight) {
+// The two spheres on the floor, settled for `seconds`, with contacts in the snapshots.
+scene::Scene stackedSpheres(double seconds) {
   const double R = 0.002, g = 9.81;
   auto s = testing::emptyScene(1e-5, Vec3(-0.02, -0.02, -0.01), Vec3(0.02, 0.02, 0.03), Vec3(0, 0, -g));
   const int m = testing::addMaterial(s, "m", 2500, 1e7, 0.3);
@@ -27,13 +28,20 @@ TEST(SnapshotContacts, StackedSpheresCarryTheirWeight) {
   testing::addParticles(s, {testing::particle(Vec3(0.001, 0.002, R), Vec3::Zero(), R, m),
                             testing::particle(Vec3(0.001, 0.002, 3 * R), Vec3::Zero(), R, m)});
   scene::Stage run;
-  run.action = scene::RunAction{0.3, 0.0};
+  run.action = scene::RunAction{seconds, 0.0};
   s.stages.push_back(run);
+  s.output.contacts = true;
+  return s;
+}
+
+TEST(SnapshotContacts, StackedSpheresCarryTheirWeight) {
+  const double R = 0.002, g = 9.81;
+  const double mass = 2500 * 4.0 / 3.0 * std::numbers::pi * R * R * R;
+  auto s = stackedSpheres(0.3);
   const fs::path dir = fs::path(::testing::TempDir()) / "silodem_snapshot_contacts";
   fs::remove_all(dir);
   fs::create_directories(dir);
   s.output.file = (dir / "out.h5").string();
-  s.output.contacts = true;
   {
     parallel::Context context;
     run::Simulation sim(s, context, {.quiet = true});
@@ -72,6 +80,39 @@ TEST(SnapshotContacts, StackedSpheresCarryTheirWeight) {
   EXPECT_EQ(wallPoint[2], 0.0);
   ASSERT_EQ(id.size(), 2u);
   for (std::size_t k = 0; k < 2; ++k) EXPECT_EQ(count[k], id[k] == 0 ? 2.0 : 1.0) << "particle " << id[k];
+}
+
+// contacts_every: the first, the last and the snapshots at its multiples store contacts, no others.
+TEST(SnapshotContacts, ContactsEveryKeepsThemInItsSnapshotsOnly) {
+  auto s = stackedSpheres(0.35);
+  s.output.snapshotEvery = 0.05;
+  s.output.contactsEvery = 0.1;
+  const fs::path dir = fs::path(::testing::TempDir()) / "silodem_contacts_every";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  s.output.file = (dir / "out.h5").string();
+  {
+    parallel::Context context;
+    run::Simulation sim(s, context, {.quiet = true});
+    sim.run();
+  }
+  const hid_t file = H5Fopen(s.output.file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  std::vector<int> withContacts;
+  for (int k = 0; k < 8; ++k) {
+    char group[32];
+    std::snprintf(group, sizeof group, "/snapshots/%06d", k);
+    ASSERT_GT(H5Lexists(file, group, H5P_DEFAULT), 0) << group;
+    const std::string contacts = std::string(group) + "/contacts", count = std::string(group) + "/contact_count";
+    const bool has = H5Lexists(file, contacts.c_str(), H5P_DEFAULT) > 0;
+    EXPECT_EQ(has, H5Lexists(file, count.c_str(), H5P_DEFAULT) > 0) << group;
+    if (has) withContacts.push_back(k);
+  }
+  EXPECT_EQ(H5Lexists(file, "/snapshots/000008", H5P_DEFAULT), 0);
+  H5Fclose(file);
+  fs::remove_all(dir);
+  // Snapshots at 0, 0.05, ..., 0.35 s: contacts at 0, 0.1, 0.2, 0.3 and the last, 0.35.
+  EXPECT_EQ(withContacts, (std::vector<int>{0, 2, 4, 6, 7}));
 }
 
 }  // namespace

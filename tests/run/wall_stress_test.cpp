@@ -30,7 +30,7 @@ using testing::readDoubles;
 
 // The whole run, its output file read back.
 struct Output {
-  Dataset time, pressure, shear, normalForce, siloPressure, area, edges;
+  Dataset time, pressure, shear, normalForce, siloPressure, area, edges, meanPressure, lastSnapshotPressure;
   std::vector<Dataset> velocity;  // per snapshot
   double window = 0;
   std::size_t walls = 0, bins = 0;
@@ -53,6 +53,7 @@ Output runAndRead(scene::Scene s, const std::string& name) {
   out.shear = readDoubles(file, "/series/wall_shear");
   out.normalForce = readDoubles(file, "/series/wall_normal_force");
   out.siloPressure = readDoubles(file, "/series/silo_wall_pressure");
+  out.meanPressure = readDoubles(file, "/series/wall_mean_pressure");
   out.area = readDoubles(file, "/wall_stress/wall_area");
   out.edges = readDoubles(file, "/wall_stress/bin_edges");
   out.window = readAttribute(file, "/wall_stress", "window");
@@ -61,6 +62,7 @@ Output runAndRead(scene::Scene s, const std::string& name) {
     std::snprintf(group, sizeof group, "/snapshots/%06zu", k);
     if (H5Lexists(file, group, H5P_DEFAULT) <= 0) break;
     out.velocity.push_back(readDoubles(file, std::string(group) + "/velocity"));
+    out.lastSnapshotPressure = readDoubles(file, std::string(group) + "/wall_mean_pressure");
   }
   H5Fclose(file);
   fs::remove_all(dir);
@@ -168,6 +170,22 @@ TEST(WallStress, BedAtRestCarriesItsWeightOnTheFloor) {
     EXPECT_NEAR(out.siloPressure.values[last * out.bins + b], force / area, 1e-12 * std::abs(force / area) + 1e-300)
         << "bin " << b;
   }
+  // Each wall's mean over its bins: their area-weighted mean (to rounding, 1e-12); the floor's is its one
+  // bin's; the lid, in no bin, has none. The last snapshot (at the last row's step) carries the same.
+  ASSERT_EQ(out.meanPressure.dims, (std::vector<hsize_t>{out.rows(), out.walls}));
+  for (std::size_t w = 0; w < 4; ++w) {
+    double force = 0, area = 0;
+    for (std::size_t b = 0; b < 4; ++b) {
+      force += out.p(last, w, b) * out.a(w, b);
+      area += out.a(w, b);
+    }
+    EXPECT_NEAR(out.meanPressure.values[last * out.walls + w], force / area, 1e-12 * force / area) << "wall " << w;
+  }
+  EXPECT_EQ(out.meanPressure.values[last * out.walls + floor], out.p(last, floor, 0));
+  EXPECT_TRUE(std::isnan(out.meanPressure.values[last * out.walls + lid]));
+  ASSERT_EQ(out.lastSnapshotPressure.values.size(), out.walls);
+  for (std::size_t w = 0; w < 5; ++w)
+    EXPECT_EQ(out.lastSnapshotPressure.values[w], out.meanPressure.values[last * out.walls + w]) << "wall " << w;
 }
 
 // One sphere bouncing on a floor (restitution about 0.5), series and snapshots every 0.01 s, a window

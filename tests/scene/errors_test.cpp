@@ -264,6 +264,17 @@ TEST(SceneErrors, NegativeOutputInterval) {
       failsAt(kHead + "[output]\nfile = \"a.h5\"\nseries_every = -1e-5\n", 14, 16, "series_every must be >= 0 s"));
 }
 
+TEST(SceneErrors, ContactsEvery) {
+  const std::string head = kHead + "[output]\nfile = \"a.h5\"\nsnapshot_every = 0.1\n";
+  EXPECT_TRUE(failsAt(head + "contacts_every = 0.5\n", 15, 18, "contacts_every needs contacts = true"));
+  EXPECT_TRUE(failsAt(head + "contacts = true\ncontacts_every = 0.25\n", 16, 18,
+                      "contacts_every must be a whole multiple of snapshot_every (0.1 s): the snapshots that store "
+                      "contacts, got 0.25"));
+  EXPECT_TRUE(failsAt(head + "contacts = true\ncontacts_every = 0.05\n", 16, 18, "whole multiple of snapshot_every"));
+  const scene::Scene scene = parseSceneText(head + "contacts = true\ncontacts_every = 0.3\n", "scene.toml");
+  EXPECT_EQ(scene.output.contactsEvery, 0.3);
+}
+
 TEST(SceneErrors, NonPositiveRun) {
   EXPECT_TRUE(failsAt(stage("run = 0"), 13, 7, "run must be > 0 s"));
   EXPECT_TRUE(failsAt(stage("run = -0.5"), 13, 7, "run must be > 0 s"));

@@ -69,6 +69,8 @@ struct SnapshotRows {
   const SnapshotDomains* domains = nullptr;    // nullptr: none
   std::span<const std::int32_t> wallActive;    // per wall, 1 on, 0 off (the same on every rank)
   std::span<const double> wallVertices;        // moving walls: (W, 4, 3) where they are now; empty: none
+  // With wall stress, per wall: the mean pressure and shear of the latest series row (Pa); empty: none.
+  std::span<const double> wallMeanPressure, wallMeanShear;
 };
 
 // One row of the series; values are global (already summed over ranks), identical on every rank.
@@ -85,6 +87,8 @@ struct SeriesRow {
   std::vector<Vec3> wallFrictionForce;  // one per wall, N, in its plane
   // With wall stress: (wall, bin) and (bin), Pa, means over the window ending at this row.
   std::vector<double> wallPressure, wallShear, siloPressure, siloShear;
+  // With wall stress, per wall: the same over the wall's part within the bins, Pa.
+  std::vector<double> wallMeanPressure, wallMeanShear;
   // With a load map, per (wall, row, column), over the window: mean pressure (Pa), its largest and its
   // standard deviation over the window's rows; the mean shear along the map's axes (across, up; Pa);
   // the mobilised friction sum |f_t| / sum mu f_n.

@@ -70,7 +70,7 @@ class Simulation {
   // Output (sampling.cpp, picture.cpp).
   void sampleIfDue(bool atEnd);
   io::SeriesRow seriesRow();
-  void writeSnapshot();
+  void writeSnapshot(bool withContacts);  // withContacts: with [output] contacts, at the snapshots that store them
   io::FileHeader fileHeader() const;
   void refreshForces();
   io::SnapshotContacts snapshotContacts(const contact::ContactRecords& records) const;

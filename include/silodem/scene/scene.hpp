@@ -47,6 +47,7 @@ struct Output {
   double checkpointEvery = 0.0;    // s of simulated time; 0: only at the end and on a signal
   std::string checkpointFile;      // empty: file with ".h5" replaced by ".checkpoint.h5"
   bool contacts = false;           // snapshots store the contacts and each particle's contact count
+  double contactsEvery = 0.0;      // s: only the snapshots at its multiples (and the first and last) do; 0: all
   double renderEvery = 0.0;        // s of simulated time; 0: no pictures during the run
   std::string renderFile;          // numbered PNGs: renderFile + "_NNNNNN.png"
   render::ViewOptions renderView;  // [output.render]
