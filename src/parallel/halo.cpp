@@ -57,6 +57,7 @@ struct Halo::Plan {
   std::vector<std::vector<std::byte>> sendBuffer, recvBuffer;
   std::vector<MPI_Request> requests;
   MPI_Comm comm = MPI_COMM_NULL;
+  std::int64_t messagesSent = 0;
 };
 
 Halo::Halo() : plan_(std::make_unique<Plan>()) {}
@@ -109,7 +110,11 @@ void Halo::start(const particles::ParticleStore& store) {
     MPI_Isend(plan.sendBuffer[k].data(), static_cast<int>(plan.sendBuffer[k].size()), MPI_BYTE, plan.ranks[k], tagState,
               plan.comm, &plan.requests[n + k]);
   }
+  plan.messagesSent += static_cast<std::int64_t>(n);
 }
+
+std::size_t Halo::neighbourCount() const { return plan_->ranks.size(); }
+std::int64_t Halo::messagesSent() const { return plan_->messagesSent; }
 
 void Halo::finish(particles::ParticleStore& store) {
   Plan& plan = *plan_;

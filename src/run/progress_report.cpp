@@ -50,7 +50,12 @@ void ProgressReport::line(bool final, const World& world) {
 }
 
 ProgressReport::StageTimer::StageTimer(const World& world)
-    : begin_(Clock::now()), before_(world.times), firstStep_(world.step), rebuildsBefore_(world.rebuildCount) {}
+    : begin_(Clock::now()),
+      before_(world.times),
+      workBefore_(world.work),
+      messagesBefore_(world.halo.messagesSent()),
+      firstStep_(world.step),
+      rebuildsBefore_(world.rebuildCount) {}
 
 void ProgressReport::StageTimer::print(const World& world, const parallel::Context& context,
                                        std::size_t stageIndex) const {
@@ -69,17 +74,35 @@ void ProgressReport::StageTimer::print(const World& world, const parallel::Conte
   const std::int64_t migrations = context.sum(world.migratedCount);
   // Contacts per particle as a coordination number: a pair contact counts for both its particles.
   const std::int64_t contacts = context.sum(world.contactCount + world.pairContactCount);
+  // The work per rank against the mean, in counts (pair evaluations, particle-steps), the ghosts per
+  // owned particle and the halo messages per step, each the largest rank's.
+  const std::int64_t steps = world.step - firstStep_;
+  const auto pairsHere = world.work.pairEvaluations - workBefore_.pairEvaluations;
+  const auto ownedHere = static_cast<std::int64_t>(particleSteps_);
+  auto overMean = [&](std::int64_t here) {
+    const std::int64_t sum = context.sum(here);
+    return sum > 0 ? context.max(static_cast<double>(here)) * context.size() / static_cast<double>(sum) : 1.0;
+  };
+  const double pairBalance = overMean(pairsHere), ownedBalance = overMean(ownedHere);
+  const double ghostsPerOwned = context.max(
+      ownedHere > 0 ? static_cast<double>(world.work.ghostSteps - workBefore_.ghostSteps) / static_cast<double>(ownedHere)
+                    : 0.0);
+  const double messagesPerStep = context.max(
+      steps > 0 ? static_cast<double>(world.halo.messagesSent() - messagesBefore_) / static_cast<double>(steps) : 0.0);
+  const double neighbours = context.max(static_cast<double>(world.halo.neighbourCount()));
   if (context.isRoot())
     std::printf(
         "timing stage=%zu steps=%lld particles=%lld seconds=%.4f us_per_particle_step=%.5f contacts_per_particle=%.3f "
         "force_us=%.5f integrate_us=%.5f neighbour_us=%.5f other_us=%.5f comm_us=%.5f rebuilds=%lld ranks=%d "
-        "imbalance=%.3f peak_imbalance=%.3f rebalances=%lld migrations=%lld\n",
+        "imbalance=%.3f peak_imbalance=%.3f rebalances=%lld migrations=%lld pair_balance=%.4f owned_balance=%.4f "
+        "ghosts_per_owned=%.4f halo_messages_per_step=%.3f neighbour_ranks=%.0f\n",
         stageIndex, static_cast<long long>(world.step - firstStep_), static_cast<long long>(particles), total,
         total * perStep, particles > 0 ? static_cast<double>(contacts) / particles : 0.0, force * perStep,
         integrate * perStep, neighbour * perStep,
         std::max(0.0, wall - force - integrate - neighbour - communication) * perStep, communication * perStep,
         static_cast<long long>(world.rebuildCount - rebuildsBefore_), context.size(), world.imbalance,
-        world.peakImbalance, static_cast<long long>(world.rebalanceCount), static_cast<long long>(migrations));
+        world.peakImbalance, static_cast<long long>(world.rebalanceCount), static_cast<long long>(migrations),
+        pairBalance, ownedBalance, ghostsPerOwned, messagesPerStep, neighbours);
 }
 
 }  // namespace silodem::run

@@ -33,6 +33,8 @@ class ProgressReport {
     using Clock = std::chrono::steady_clock;
     Clock::time_point begin_;
     PhaseTimes before_;
+    WorkCounts workBefore_;
+    std::int64_t messagesBefore_;
     std::int64_t firstStep_, rebuildsBefore_;
     double particleSteps_ = 0.0;
   };

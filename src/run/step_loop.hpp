@@ -59,6 +59,8 @@ class StepLoop final : public Stepper {
         schedule_.post(decision.rebuild ? 0.0 : drift.largestSinceRebuild2, drift.largestStep2, w.trouble.has_value());
       const auto t3 = Clock::now();
       forces(w, w.dt, !decision.rebuild, true);
+      w.work.pairEvaluations += static_cast<std::int64_t>(w.pairs.size());
+      w.work.ghostSteps += static_cast<std::int64_t>(w.store.size() - w.store.owned);
       if (w.motions.steers()) w.motions.steer(w.time(), w.dt, w.globalWallForces(w.motions.servoWalls()));
       const auto t4 = Clock::now();
       integrate::kick<Law::needsRotation>(w.store, w.gravity, w.dt);

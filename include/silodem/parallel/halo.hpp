@@ -24,6 +24,10 @@ class Halo {
   // start() sends this rank's boundary particles and posts the receives, finish() waits and unpacks.
   void start(const particles::ParticleStore& store);
   void finish(particles::ParticleStore& store);
+  // The ranks the ghosts come from and go to (the domains' neighbours), and the ghost refreshes sent
+  // so far (one message per neighbour each): what the scaling check counts.
+  std::size_t neighbourCount() const;
+  std::int64_t messagesSent() const;
 
  private:
   struct Plan;

@@ -31,6 +31,12 @@ struct PhaseTimes {
   double force = 0.0, integrate = 0.0, neighbour = 0.0, communication = 0.0;  // s
 };
 
+// This rank's work so far, in counts that do not depend on the machine's speed (the scaling check).
+struct WorkCounts {
+  std::int64_t pairEvaluations = 0;  // pairs in the list, summed over steps
+  std::int64_t ghostSteps = 0;       // ghosts held, summed over steps
+};
+
 struct World {
   double dt = 0.0;
   Vec3 gravity = Vec3::Zero();
@@ -78,6 +84,7 @@ struct World {
   bool forcesStale = true;             // forces do not match the current state
   std::optional<std::string> trouble;  // numerical trouble seen on this rank, not yet reported
   PhaseTimes times;
+  WorkCounts work;
 
   double time() const { return static_cast<double>(step) * dt; }
   // Sets up the global cell grid and the domains once the radii are known.
