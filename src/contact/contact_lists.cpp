@@ -175,7 +175,7 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
 
   pairs.touching.assign(pairs.size(), 1);  // restored springs of pairs apart are cleared at the first pass
   if (s.rotates)
-    pairs.action.assign(pairs.size(), {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+    pairs.action.assign(pairs.size(), {Vec3::Zero(), Vec3::Zero(), 0.0});
   else
     pairs.force.assign(pairs.size(), Vec3::Zero());
 }
@@ -271,6 +271,7 @@ void restoreSprings(const particles::ParticleStore& s, const SavedSprings& saved
   walls.spring.assign(walls.wall.size(), Vec3::Zero());
   if (rolling) {
     pairs.rollingSpring.assign(pairs.size(), Vec3::Zero());
+    pairs.rollingTorque.assign(pairs.size(), Vec3::Zero());
     walls.rollingSpring.assign(walls.wall.size(), Vec3::Zero());
   }
   if (!saved.pairs.empty())

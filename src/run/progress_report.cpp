@@ -84,6 +84,9 @@ void ProgressReport::StageTimer::print(const World& world, const parallel::Conte
     return sum > 0 ? context.max(static_cast<double>(here)) * context.size() / static_cast<double>(sum) : 1.0;
   };
   const double pairBalance = overMean(pairsHere), ownedBalance = overMean(ownedHere);
+  const std::int64_t allOwned = context.sum(ownedHere);
+  const double pairsPerParticle =
+      allOwned > 0 ? static_cast<double>(context.sum(pairsHere)) / static_cast<double>(allOwned) : 0.0;
   const double ghostsPerOwned = context.max(
       ownedHere > 0 ? static_cast<double>(world.work.ghostSteps - workBefore_.ghostSteps) / static_cast<double>(ownedHere)
                     : 0.0);
@@ -95,14 +98,14 @@ void ProgressReport::StageTimer::print(const World& world, const parallel::Conte
         "timing stage=%zu steps=%lld particles=%lld seconds=%.4f us_per_particle_step=%.5f contacts_per_particle=%.3f "
         "force_us=%.5f integrate_us=%.5f neighbour_us=%.5f other_us=%.5f comm_us=%.5f rebuilds=%lld ranks=%d "
         "imbalance=%.3f peak_imbalance=%.3f rebalances=%lld migrations=%lld pair_balance=%.4f owned_balance=%.4f "
-        "ghosts_per_owned=%.4f halo_messages_per_step=%.3f neighbour_ranks=%.0f\n",
+        "ghosts_per_owned=%.4f halo_messages_per_step=%.3f neighbour_ranks=%.0f pairs_per_particle=%.3f\n",
         stageIndex, static_cast<long long>(world.step - firstStep_), static_cast<long long>(particles), total,
         total * perStep, particles > 0 ? static_cast<double>(contacts) / particles : 0.0, force * perStep,
         integrate * perStep, neighbour * perStep,
         std::max(0.0, wall - force - integrate - neighbour - communication) * perStep, communication * perStep,
         static_cast<long long>(world.rebuildCount - rebuildsBefore_), context.size(), world.imbalance,
         world.peakImbalance, static_cast<long long>(world.rebalanceCount), static_cast<long long>(migrations),
-        pairBalance, ownedBalance, ghostsPerOwned, messagesPerStep, neighbours);
+        pairBalance, ownedBalance, ghostsPerOwned, messagesPerStep, neighbours, pairsPerParticle);
 }
 
 }  // namespace silodem::run

@@ -25,12 +25,15 @@ struct PairList {
   std::vector<Vec3> spring;         // tangential history, only for laws with history
   std::vector<Vec3> rollingSpring;  // N m, rolling history, only for laws with rolling between bodies
   std::vector<Vec3> force;   // on a, this step (b gets the opposite); laws without torque
-  // Laws with torque keep force and both torques side by side: the per-particle sum reads them
-  // together, so one cache line instead of three.
+  // Laws with torque keep the force on a, n x f_t and half the overlap side by side: the per-particle
+  // sum reads them together and makes each side's torque there, (own radius - overlap/2) (n x f_t), so
+  // 56 bytes a pair instead of two torques' 72.
   struct Action {
-    Vec3 force, torqueA, torqueB;
+    Vec3 force, turning;
+    double halfOverlap;
   };
   std::vector<Action> action;
+  std::vector<Vec3> rollingTorque;  // N m on a (b gets the opposite); laws with rolling history only
   std::vector<double> rollingLimit;  // μr R* Fn of the pair this step; laws with rolling resistance only
   // Per particle, its pairs in partner-id order (the canonical summation order, summation_order.hpp).
   std::vector<std::uint32_t> start;
