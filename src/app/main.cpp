@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <optional>
 #include <exception>
 #include <string>
@@ -12,6 +13,11 @@
 
 #include "silodem/core/format.hpp"
 #include "silodem/core/error.hpp"
+#include "silodem/contact/contact_lists.hpp"
+#include "silodem/geometry/cell_grid.hpp"
+#include "silodem/particles/store.hpp"
+#include "silodem/run/world.hpp"
+#include "silodem/scene/composition.hpp"
 #include "silodem/io/render_snapshot.hpp"
 #include "silodem/render/render.hpp"
 #include "silodem/parallel/context.hpp"
@@ -53,6 +59,49 @@ void usage() {
                "             contact[0].normal=linear, stage[3].run=0.2 (a TOML value; [[tables]] by index or name)\n"
                "exit status: 0 done, 2 bad input, 3 numerical trouble, 4 stopped by SIGTERM/SIGUSR1 after\n"
                "writing a checkpoint, 1 other errors\n");
+}
+
+// Peak memory of one rank holding every particle in a dense bed, from the sizes of the structures the
+// run allocates: the particle store, the pair lists at a dense bed's candidate pairs per particle, the
+// cell grid, and what the program itself takes. Not counted: the springs saved by id during a rebuild
+// and the lists' capacity kept from their fullest moment, which a long run at small N shows
+// (docs/benchmarks.md).
+struct MemoryEstimate {
+  double state = 0, pairs = 0, cells = 0, program = 0;  // bytes
+  double total() const { return state + pairs + cells + program; }
+  double perParticle(std::int64_t n) const { return n > 0 ? total() / static_cast<double>(n) : 0.0; }
+};
+
+MemoryEstimate estimateMemory(const silodem::scene::Scene& scene, std::int64_t particles) {
+  using namespace silodem;
+  // Candidate pairs (within the default skin, 0.1 d) per particle in box-settle's dense bed, measured
+  // (pairs_per_particle in the --timings line: 3.63); a touching lattice has 3.
+  constexpr double denseBedPairsPerParticle = 3.6;
+  // Open MPI, HDF5 and the program itself on one rank: the peak RSS less the particles' share, measured
+  // with /usr/bin/time -v on 250,000 and 1,000,000 beads (docs/benchmarks.md, tools/memory).
+  constexpr double programBytes = 21e6;
+  const scene::Composition law = scene::compositionOf(scene.contacts);
+  const bool rollingHistory = law.rolling && law.rollingModel == scene::RollingModel::Epsd;
+  const bool rollingLimit = law.rolling && law.rollingModel == scene::RollingModel::Spin;
+  const double n = static_cast<double>(particles);
+  MemoryEstimate m;
+  // The store, and per particle the starts of its pair and wall lists.
+  m.state = n * static_cast<double>(particles::bytesPerParticle(law.friction) + 2 * sizeof(std::uint32_t));
+  m.pairs = n * denseBedPairsPerParticle *
+            static_cast<double>(contact::PairList::bytesPerPair(law.friction, law.friction, rollingHistory, rollingLimit));
+  double smallest = std::numeric_limits<double>::infinity(), largest = 0.0;
+  scene::forEachParticleKind(scene, [&](const scene::ParticleKind& kind) {
+    smallest = std::min(smallest, kind.radiusMin);
+    largest = std::max(largest, kind.radiusMax);
+  });
+  if (largest > 0.0) {
+    const double edge = 2.0 * largest + run::World::skinFor(scene.simulation.skin, smallest, largest);
+    const geometry::CellGrid grid(scene.simulation.domain.min, scene.simulation.domain.max, edge);
+    m.cells = n * geometry::CellGrid::bytesPerParticle +
+              static_cast<double>(grid.cellCount()) * geometry::CellGrid::bytesPerCell;
+  }
+  m.program = programBytes;
+  return m;
 }
 
 int check(const silodem::scene::Scene& scene) {
@@ -110,16 +159,12 @@ int check(const silodem::scene::Scene& scene) {
         "restitution      expected error about %.2g %% at dt = t_c/%.3g (hkk impact study: %.3g (dt/t_c)^%.2f)\n",
         100 * scene::RestitutionErrorFit::at(dt / estimate.contactTime), estimate.contactTime / dt,
         scene::RestitutionErrorFit::coefficient, scene::RestitutionErrorFit::exponent);
-  // Per particle: state (~170 B with rotation), ~8 candidate pairs of ~60 B (pair, force, torques, spring,
-  // two CSR entries), cell grid share. An estimate, stated as such.
-  const bool friction = [&] {
-    for (const auto& c : scene.contacts)
-      if (c.tangential == scene::TangentialLaw::Cundall) return true;
-    return false;
-  }();
-  const double perParticle = friction ? 170.0 + 8 * 104.0 : 110.0 + 8 * 40.0;
-  std::printf("memory           about %.1f MiB (%.0f B per particle)\n", particles * perParticle / (1 << 20),
-              perParticle);
+  const MemoryEstimate memory = estimateMemory(scene, particles);
+  std::printf("memory           about %.1f MiB on one rank in a dense bed (%.0f B per particle: %.0f state, %.0f "
+              "pairs, %.0f cells; %.0f MiB the program)\n",
+              memory.total() / (1 << 20), memory.perParticle(particles), memory.state / std::max<double>(1, particles),
+              memory.pairs / std::max<double>(1, particles), memory.cells / std::max<double>(1, particles),
+              memory.program / (1 << 20));
   return 0;
 }
 

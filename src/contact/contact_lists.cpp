@@ -175,7 +175,7 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
 
   pairs.touching.assign(pairs.size(), 1);  // restored springs of pairs apart are cleared at the first pass
   if (s.rotates)
-    pairs.action.assign(pairs.size(), {Vec3::Zero(), Vec3::Zero(), 0.0});
+    pairs.action.assign(pairs.size(), {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
   else
     pairs.force.assign(pairs.size(), Vec3::Zero());
 }
@@ -241,10 +241,17 @@ SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pair
   auto rollingOf = [](const std::vector<Vec3>& springs, std::size_t k) {
     return k < springs.size() ? springs[k] : Vec3(Vec3::Zero());
   };
+  auto keeps = [&](std::size_t p, const Vec3& roll) {
+    return (!pairs.spring[p].isZero(0.0) || !roll.isZero(0.0)) && (!ownedOnly || pairs.a[p] < s.owned);
+  };
+  // Counted first: the saved springs live beside the lists through a rebuild, so no growth slack.
+  std::size_t kept = 0;
+  for (std::size_t p = 0; p < pairs.spring.size(); ++p)
+    kept += keeps(p, rolling ? rollingOf(pairs.rollingSpring, p) : Vec3(Vec3::Zero()));
+  saved.pairs.reserve(kept);
   for (std::size_t p = 0; p < pairs.spring.size(); ++p) {
     const Vec3 roll = rolling ? rollingOf(pairs.rollingSpring, p) : Vec3(Vec3::Zero());
-    if ((!pairs.spring[p].isZero(0.0) || !roll.isZero(0.0)) && (!ownedOnly || pairs.a[p] < s.owned))
-      saved.pairs.push_back({s.id[pairs.a[p]], s.id[pairs.b[p]], pairs.spring[p], roll});
+    if (keeps(p, roll)) saved.pairs.push_back({s.id[pairs.a[p]], s.id[pairs.b[p]], pairs.spring[p], roll});
   }
   const std::size_t particles = ownedOnly ? std::min(s.owned + 1, walls.start.size()) : walls.start.size();
   for (std::size_t i = 0; i + 1 < particles; ++i)
@@ -271,7 +278,6 @@ void restoreSprings(const particles::ParticleStore& s, const SavedSprings& saved
   walls.spring.assign(walls.wall.size(), Vec3::Zero());
   if (rolling) {
     pairs.rollingSpring.assign(pairs.size(), Vec3::Zero());
-    pairs.rollingTorque.assign(pairs.size(), Vec3::Zero());
     walls.rollingSpring.assign(walls.wall.size(), Vec3::Zero());
   }
   if (!saved.pairs.empty())

@@ -56,9 +56,7 @@ void World::setUp(const scene::Scene& scene, const scene::Composition& compositi
   wallForceSums.resize(walls.size());
   motions.setUp(scene);
   sensors.setUp(scene);
-  // The skin is set once from the radii the scene creates, so the cell grid keeps its shape: a tenth of
-  // the largest diameter, but at most the smallest diameter, so that wide size ratios do not give the
-  // small spheres huge candidate lists.
+  // The skin is set once from the radii the scene creates, so the cell grid keeps its shape.
   double largest = 0.0, smallest = std::numeric_limits<double>::infinity(), fastest = 0.0;
   scene::forEachParticleKind(scene, [&](const scene::ParticleKind& kind) {
     smallest = std::min(smallest, kind.radiusMin);
@@ -67,7 +65,7 @@ void World::setUp(const scene::Scene& scene, const scene::Composition& compositi
   });
   for (const auto& m : scene.motions) fastest = std::max(fastest, m.fastestPoint);
   setUpExits(scene, fastest);
-  skin = sim.skin >= 0.0 ? sim.skin : std::min(0.2 * largest, 2.0 * smallest);
+  skin = skinFor(sim.skin, smallest, largest);
   noteRadius(largest);
   rebalanceThreshold = sim.rebalanceThreshold;
   setUpGrid();

@@ -25,15 +25,12 @@ struct PairList {
   std::vector<Vec3> spring;         // tangential history, only for laws with history
   std::vector<Vec3> rollingSpring;  // N m, rolling history, only for laws with rolling between bodies
   std::vector<Vec3> force;   // on a, this step (b gets the opposite); laws without torque
-  // Laws with torque keep the force on a, n x f_t and half the overlap side by side: the per-particle
-  // sum reads them together and makes each side's torque there, (own radius - overlap/2) (n x f_t), so
-  // 56 bytes a pair instead of two torques' 72.
+  // Laws with torque keep force and both torques side by side: the per-particle sum reads them
+  // together, so one cache line instead of three.
   struct Action {
-    Vec3 force, turning;
-    double halfOverlap;
+    Vec3 force, torqueA, torqueB;
   };
   std::vector<Action> action;
-  std::vector<Vec3> rollingTorque;  // N m on a (b gets the opposite); laws with rolling history only
   std::vector<double> rollingLimit;  // μr R* Fn of the pair this step; laws with rolling resistance only
   // Per particle, its pairs in partner-id order (the canonical summation order, summation_order.hpp).
   std::vector<std::uint32_t> start;
@@ -44,6 +41,16 @@ struct PairList {
   std::size_t interior = 0;
   // Distance tests the last build made: its cost, deterministic (what the mixture tests bound).
   std::uint64_t distanceTests = 0;
+
+  // What one pair takes in these lists for a law with these effects (silodem check's memory estimate).
+  static std::size_t bytesPerPair(bool torque, bool history, bool rollingHistory, bool rollingLimit) {
+    std::size_t bytes = 2 * sizeof(std::uint32_t) + sizeof(double) + sizeof(std::uint8_t) + 2 * sizeof(PairSide);
+    bytes += torque ? sizeof(Action) : sizeof(Vec3);
+    if (history) bytes += sizeof(Vec3);
+    if (rollingHistory) bytes += 2 * sizeof(Vec3);  // spring and torque
+    if (rollingLimit) bytes += sizeof(double);
+    return bytes;
+  }
 };
 
 struct WallList {

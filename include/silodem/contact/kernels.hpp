@@ -120,15 +120,12 @@ void computePairForces(const particles::ParticleStore& s, PairList& pairs, const
     if (dist2 >= sumR * sumR) {
       if (pairs.touching[p]) {
         if constexpr (Law::needsRotation) {
-          pairs.action[p] = {Vec3::Zero(), Vec3::Zero(), 0.0};
+          pairs.action[p] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
         } else {
           pairs.force[p].setZero();
         }
         if constexpr (Law::hasHistory) pairs.spring[p].setZero();  // the contact ended: drop its spring
-        if constexpr (Law::hasRollingHistory) {
-          pairs.rollingSpring[p].setZero();
-          pairs.rollingTorque[p].setZero();
-        }
+        if constexpr (Law::hasRollingHistory) pairs.rollingSpring[p].setZero();
         if constexpr (Law::Rolling::onOwnSpin) pairs.rollingLimit[p] = 0.0;
         pairs.touching[p] = 0;
       }
@@ -145,10 +142,9 @@ void computePairForces(const particles::ParticleStore& s, PairList& pairs, const
       const Vec3 rolling = Law::Rolling::torque(params, c.normal, s.angularVelocity[i] - s.angularVelocity[j],
                                                 Law::Normal::tangentStiffness(pairs.stiffness[p], c.overlap),
                                                 ri * rj / sumR, f.normal, inertia, slipDuration, pairs.rollingSpring[p]);
-      pairs.action[p] = {f.onA, f.turning, 0.5 * c.overlap};  // the arms: r - overlap/2, as c.armA, c.armB
-      pairs.rollingTorque[p] = rolling;
+      pairs.action[p] = {f.onA, c.armA * f.turning + rolling, c.armB * f.turning - rolling};
     } else if constexpr (Law::needsRotation) {
-      pairs.action[p] = {f.onA, f.turning, 0.5 * c.overlap};
+      pairs.action[p] = {f.onA, c.armA * f.turning, c.armB * f.turning};
       if constexpr (Law::Rolling::onOwnSpin)
         pairs.rollingLimit[p] = Law::Rolling::capacity(params, ri * rj / sumR, f.normal);
     } else {
@@ -262,27 +258,18 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
     Vec3 f = Vec3::Zero();
     Vec3 torque = Vec3::Zero();
     double rollingCapacity = 0.0;
-    const double ownRadius = s.radius[i];
     for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1]; ++k) {
       const PairSide side = pairs.entries[k];
       const std::uint32_t p = side.pair();
       if constexpr (Law::Rolling::onOwnSpin) rollingCapacity += pairs.rollingLimit[p];
       if constexpr (Law::needsRotation) {
         const auto& action = pairs.action[p];
-        // Both sides turn the same way: n x f_t with f_t on a, and -n x -f_t on b.
-        const Vec3 turning = (ownRadius - action.halfOverlap) * action.turning;
         if (side.isSecond()) {
           f -= action.force;
-          if constexpr (Law::hasRollingHistory)
-            torque += turning - pairs.rollingTorque[p];
-          else
-            torque += turning;
+          torque += action.torqueB;
         } else {
           f += action.force;
-          if constexpr (Law::hasRollingHistory)
-            torque += turning + pairs.rollingTorque[p];
-          else
-            torque += turning;
+          torque += action.torqueA;
         }
       } else {
         if (side.isSecond())

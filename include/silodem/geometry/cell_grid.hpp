@@ -45,6 +45,10 @@ class CellGrid {
     std::uint32_t cell, begin, end;
   };
   const std::vector<Occupied>& occupied() const { return occupied_; }
+  // What binning takes: per particle its key, its slot in order() and at most one occupied cell; per
+  // cell its slot (silodem check's memory estimate).
+  static constexpr std::size_t bytesPerParticle = sizeof(std::uint64_t) + sizeof(std::uint32_t) + sizeof(Occupied);
+  static constexpr std::size_t bytesPerCell = sizeof(std::uint32_t);
   struct Range {
     std::uint32_t begin = 0, end = 0;
   };

@@ -108,6 +108,17 @@ inline const auto particleFields = std::make_tuple(
   Field<Vec3>        {.name = "torque",              .column = &ParticleStore::torque,                                            .rotational = true});
 // clang-format on
 
+// Bytes per particle of the store's columns (the rotational ones only in a store that rotates).
+template <class T>
+constexpr std::size_t bytesOf(const Field<T>&) {
+  return sizeof(T);
+}
+inline std::size_t bytesPerParticle(bool rotates) {
+  return std::apply(
+      [&](const auto&... field) { return ((!field.rotational || rotates ? bytesOf(field) : 0) + ... + std::size_t{0}); },
+      particleFields);
+}
+
 namespace detail {
 // A field's value as bytes (Eigen vectors by their coefficients) and a zero of its type.
 template <class T>

@@ -87,6 +87,11 @@ struct World {
   WorkCounts work;
 
   double time() const { return static_cast<double>(step) * dt; }
+  // The neighbour skin: the scene's (>= 0), or a tenth of the largest diameter, but at most the smallest
+  // diameter, so that wide size ratios do not give the small spheres huge candidate lists.
+  static double skinFor(double sceneSkin, double smallestRadius, double largestRadius) {
+    return sceneSkin >= 0.0 ? sceneSkin : std::min(0.2 * largestRadius, 2.0 * smallestRadius);
+  }
   // Sets up the global cell grid and the domains once the radii are known.
   void setUpGrid();
   // Everything from the scene but the particles (world_setup.cpp).
