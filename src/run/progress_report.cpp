@@ -69,7 +69,7 @@ void ProgressReport::StageTimer::print(const World& world, const parallel::Conte
   const PhaseTimes& after = world.times;
   const double force = after.force - before_.force, integrate = after.integrate - before_.integrate,
                neighbour = after.neighbour - before_.neighbour,
-               communication = after.communication - before_.communication;
+               communication = after.communication - before_.communication, pour = after.pour - before_.pour;
   const std::int64_t particles = world.globalParticleCount();
   const std::int64_t migrations = context.sum(world.migratedCount);
   // Contacts per particle as a coordination number: a pair contact counts for both its particles.
@@ -93,19 +93,22 @@ void ProgressReport::StageTimer::print(const World& world, const parallel::Conte
   const double messagesPerStep = context.max(
       steps > 0 ? static_cast<double>(world.halo.messagesSent() - messagesBefore_) / static_cast<double>(steps) : 0.0);
   const double neighbours = context.max(static_cast<double>(world.halo.neighbourCount()));
+  const double slowestPour = context.max(pour);
   if (context.isRoot())
     std::printf(
         "timing stage=%zu steps=%lld particles=%lld seconds=%.4f us_per_particle_step=%.5f contacts_per_particle=%.3f "
         "force_us=%.5f integrate_us=%.5f neighbour_us=%.5f other_us=%.5f comm_us=%.5f rebuilds=%lld ranks=%d "
         "imbalance=%.3f peak_imbalance=%.3f rebalances=%lld migrations=%lld pair_balance=%.4f owned_balance=%.4f "
-        "ghosts_per_owned=%.4f halo_messages_per_step=%.3f neighbour_ranks=%.0f pairs_per_particle=%.3f\n",
+        "ghosts_per_owned=%.4f halo_messages_per_step=%.3f neighbour_ranks=%.0f pairs_per_particle=%.3f "
+        "pour_us=%.5f\n",
         stageIndex, static_cast<long long>(world.step - firstStep_), static_cast<long long>(particles), total,
         total * perStep, particles > 0 ? static_cast<double>(contacts) / particles : 0.0, force * perStep,
         integrate * perStep, neighbour * perStep,
-        std::max(0.0, wall - force - integrate - neighbour - communication) * perStep, communication * perStep,
+        std::max(0.0, wall - force - integrate - neighbour - communication - pour) * perStep, communication * perStep,
         static_cast<long long>(world.rebuildCount - rebuildsBefore_), context.size(), world.imbalance,
         world.peakImbalance, static_cast<long long>(world.rebalanceCount), static_cast<long long>(migrations),
-        pairBalance, ownedBalance, ghostsPerOwned, messagesPerStep, neighbours, pairsPerParticle);
+        pairBalance, ownedBalance, ghostsPerOwned, messagesPerStep, neighbours, pairsPerParticle,
+        slowestPour * perStep);
 }
 
 }  // namespace silodem::run

@@ -1,5 +1,6 @@
 // The timeline: the stages in order, run stages advanced in chunks between the samples, pours and
 // checkpoints.
+#include <chrono>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -67,7 +68,9 @@ void Simulation::runFor(const scene::RunAction& run, std::size_t stageIndex) {
       settledEarly = true;
       break;
     }
+    const auto pourBegin = std::chrono::steady_clock::now();
     sources_->pourDue();
+    world_.times.pour += std::chrono::duration<double>(std::chrono::steady_clock::now() - pourBegin).count();
     // Chunks end at multiples of chunkSteps and at the sampling, pouring and checkpoint steps: the
     // same boundaries in an uninterrupted run and in one restarted from a checkpoint.
     const std::int64_t step = world_.step;

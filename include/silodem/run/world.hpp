@@ -29,6 +29,7 @@ namespace silodem::run {
 
 struct PhaseTimes {
   double force = 0.0, integrate = 0.0, neighbour = 0.0, communication = 0.0;  // s
+  double pour = 0.0;  // s placing the particles sources pour (the rebuilds they cause count as neighbour)
 };
 
 // This rank's work so far, in counts that do not depend on the machine's speed (the scaling check).
