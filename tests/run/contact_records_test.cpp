@@ -9,6 +9,7 @@
 
 #include "silodem/run/simulation.hpp"
 #include "support/read_output.hpp"
+#include "support/run_to_file.hpp"
 #include "support/scenes.hpp"
 
 namespace silodem {
@@ -37,17 +38,8 @@ scene::Scene stackedSpheres(double seconds) {
 TEST(SnapshotContacts, StackedSpheresCarryTheirWeight) {
   const double R = 0.002, g = 9.81;
   const double mass = 2500 * 4.0 / 3.0 * std::numbers::pi * R * R * R;
-  auto s = stackedSpheres(0.3);
-  const fs::path dir = fs::path(::testing::TempDir()) / "silodem_snapshot_contacts";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  s.output.file = (dir / "out.h5").string();
-  {
-    parallel::Context context;
-    run::Simulation sim(s, context, {.quiet = true});
-    sim.run();
-  }
-  const hid_t file = H5Fopen(s.output.file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const std::string path = testing::runToFile(stackedSpheres(0.3), "silodem_snapshot_contacts");
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(file, 0);
   const std::string last = "/snapshots/000001/";
   const auto id = testing::readDoubles(file, last + "id").values;
@@ -60,7 +52,7 @@ TEST(SnapshotContacts, StackedSpheresCarryTheirWeight) {
   const auto wallPoint = testing::readDoubles(file, last + "contacts/wall_point").values;
   const auto wall = testing::readDoubles(file, last + "contacts/wall").values;
   H5Fclose(file);
-  fs::remove_all(dir);
+  fs::remove_all(fs::path(path).parent_path());
 
   ASSERT_EQ(pairForce.size(), 1u);
   EXPECT_EQ(pairId.dims, (std::vector<hsize_t>{1, 2}));
@@ -87,16 +79,8 @@ TEST(SnapshotContacts, ContactsEveryKeepsThemInItsSnapshotsOnly) {
   auto s = stackedSpheres(0.35);
   s.output.snapshotEvery = 0.05;
   s.output.contactsEvery = 0.1;
-  const fs::path dir = fs::path(::testing::TempDir()) / "silodem_contacts_every";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  s.output.file = (dir / "out.h5").string();
-  {
-    parallel::Context context;
-    run::Simulation sim(s, context, {.quiet = true});
-    sim.run();
-  }
-  const hid_t file = H5Fopen(s.output.file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const std::string path = testing::runToFile(std::move(s), "silodem_contacts_every");
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(file, 0);
   std::vector<int> withContacts;
   for (int k = 0; k < 8; ++k) {
@@ -110,7 +94,7 @@ TEST(SnapshotContacts, ContactsEveryKeepsThemInItsSnapshotsOnly) {
   }
   EXPECT_EQ(H5Lexists(file, "/snapshots/000008", H5P_DEFAULT), 0);
   H5Fclose(file);
-  fs::remove_all(dir);
+  fs::remove_all(fs::path(path).parent_path());
   // Snapshots at 0, 0.05, ..., 0.35 s: contacts at 0, 0.1, 0.2, 0.3 and the last, 0.35.
   EXPECT_EQ(withContacts, (std::vector<int>{0, 2, 4, 6, 7}));
 }
