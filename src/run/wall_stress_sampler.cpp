@@ -51,17 +51,14 @@ void WallStressSampler::row(const parallel::Context& context, io::SeriesRow& row
   constexpr int C = contact::WallStressSums::components;
   std::int64_t steps = 0;
   const std::vector<double> window = windowSums(steps);
-  auto stress = [&](double normal, const Vec3& inPlane, double area, double& pressure, double& shear) {
-    meanStress(normal, inPlane, area, steps, pressure, shear);
-  };
   wallMeans(window, steps, row.wallMeanPressure, row.wallMeanShear);
   row.wallPressure.resize(walls * bins);
   row.wallShear.resize(walls * bins);
   for (std::size_t w = 0; w < walls; ++w)
     for (int b = 0; b < bins; ++b) {
       const double* v = &window[(w * bins + b) * C];
-      stress(v[0], Vec3(v[1], v[2], v[3]), area_[w * bins + b], row.wallPressure[w * bins + b],
-             row.wallShear[w * bins + b]);
+      meanStress(v[0], Vec3(v[1], v[2], v[3]), area_[w * bins + b], steps, row.wallPressure[w * bins + b],
+                 row.wallShear[w * bins + b]);
     }
   mapRow(window, steps, row);
   row.siloPressure.resize(bins);
@@ -75,7 +72,7 @@ void WallStressSampler::row(const parallel::Context& context, io::SeriesRow& row
       inPlane += Vec3(v[1], v[2], v[3]);
       area += area_[static_cast<std::size_t>(w) * bins + b];
     }
-    stress(normal, inPlane, area, row.siloPressure[b], row.siloShear[b]);
+    meanStress(normal, inPlane, area, steps, row.siloPressure[b], row.siloShear[b]);
   }
 }
 
