@@ -69,6 +69,7 @@ endfunction()
 
 silodem_module(core DEPS Eigen3::Eigen)
 silodem_module(scene DEPS silodem_core silodem_geometry tomlplusplus::tomlplusplus)  # geometry: STL meshes
+target_compile_definitions(silodem_scene PRIVATE SILODEM_SHARE_DIR="${CMAKE_SOURCE_DIR}/share")  # the shipped cost model
 silodem_module(geometry DEPS silodem_core)
 silodem_module(contact DEPS silodem_core silodem_scene silodem_geometry)
 silodem_module(parallel DEPS silodem_core silodem_contact MPI::MPI_C)

@@ -24,6 +24,8 @@
 #include "silodem/run/simulation.hpp"
 #include "silodem/scene/particle_kinds.hpp"
 #include "silodem/scene/parse.hpp"
+#include "silodem/scene/run_cost.hpp"
+#include "silodem/scene/study_findings.hpp"
 #include "silodem/scene/timestep.hpp"
 #include "silodem/scene/view_options.hpp"
 
@@ -36,10 +38,11 @@ constexpr int exitInterrupted = 4;  // a signal stopped the run after a checkpoi
 void usage() {
   std::fprintf(stderr,
                "usage: silodem run SCENE.toml [--set KEY=VALUE ...] [--quiet] [--timings] [--restart CHECKPOINT]\n"
-               "       silodem check SCENE.toml [--set KEY=VALUE ...]\n"
+               "       silodem check SCENE.toml [--set KEY=VALUE ...] [--ranks P]\n"
                "       silodem render OUT.h5 [--snapshot K | --time T] [view options] -o PICTURE.png [--timings]\n"
                "  run     runs the scene's timeline and writes its output file\n"
-               "  check   validates the scene and prints particle count, time-step estimates and memory\n"
+               "  check   validates the scene and prints particle count, time-step estimates, memory and the\n"
+               "          expected wall time (on 1 rank and on P ranks, from the cost model tools/calibrate measures)\n"
                "  render  draws a snapshot of an output file (default the last) into a PNG, on any rank count;\n"
                "          view options (as in a scene's render stage, '-' for '_'):\n");
   for (const auto& option : silodem::scene::viewOptions()) {
@@ -68,6 +71,7 @@ void usage() {
 // (docs/benchmarks.md).
 struct MemoryEstimate {
   double state = 0, pairs = 0, cells = 0, program = 0;  // bytes
+  double skin = 0;                                      // m, the run's neighbour skin
   double total() const { return state + pairs + cells + program; }
   double perParticle(std::int64_t n) const { return n > 0 ? total() / static_cast<double>(n) : 0.0; }
 };
@@ -95,7 +99,8 @@ MemoryEstimate estimateMemory(const silodem::scene::Scene& scene, std::int64_t p
     largest = std::max(largest, kind.radiusMax);
   });
   if (largest > 0.0) {
-    const double edge = 2.0 * largest + run::World::skinFor(scene.simulation.skin, smallest, largest);
+    m.skin = run::World::skinFor(scene.simulation.skin, smallest, largest);
+    const double edge = 2.0 * largest + m.skin;
     const geometry::CellGrid grid(scene.simulation.domain.min, scene.simulation.domain.max, edge);
     m.cells = n * geometry::CellGrid::bytesPerParticle +
               static_cast<double>(grid.cellCount()) * geometry::CellGrid::bytesPerCell;
@@ -104,7 +109,84 @@ MemoryEstimate estimateMemory(const silodem::scene::Scene& scene, std::int64_t p
   return m;
 }
 
-int check(const silodem::scene::Scene& scene) {
+std::string formatDuration(double seconds) {
+  char text[64];
+  if (seconds < 120)
+    std::snprintf(text, sizeof text, "%.3g s", seconds);
+  else if (seconds < 7200)
+    std::snprintf(text, sizeof text, "%.3g min", seconds / 60);
+  else
+    std::snprintf(text, sizeof text, "%.3g h", seconds / 3600);
+  return text;
+}
+
+// The expected wall time from the cost model, on one rank and on `ranks`.
+void printTimePrediction(const silodem::scene::Scene& scene, int ranks, double skin) {
+  using namespace silodem;
+  const std::string path = scene::findCostModel();
+  if (path.empty()) {
+    std::printf("time             no cost model: tools/calibrate measures one on this machine\n");
+    return;
+  }
+  const scene::CostModel model = scene::readCostModel(path);
+  const auto one = scene::predictRun(scene, model, 1, skin);
+  const char* bound = one.upperBound ? "up to " : "";
+  auto line = [&](const scene::RunPrediction& p, int on) {
+    std::printf("time             %sabout %s on %d rank%s (stepping %s, pouring's %.3g rebuilds included; creating %s, "
+                "output %s, pictures %s, start %s)\n",
+                bound, formatDuration(p.total()).c_str(), on, on == 1 ? "" : "s", formatDuration(p.stepping).c_str(),
+                p.pourRebuilds, formatDuration(p.creation).c_str(), formatDuration(p.output).c_str(),
+                formatDuration(p.pictures).c_str(), formatDuration(p.startup).c_str());
+  };
+  std::printf("work             %lld steps, %.4g particle-steps at %.2f contacts per particle (the dense bed's; "
+              "particles leaving not subtracted%s)\n",
+              static_cast<long long>(one.steps), one.particleSteps, one.contacts,
+              one.upperBound ? "; until_settled stages at their max_time" : "");
+  line(one, 1);
+  if (ranks > 1) line(scene::predictRun(scene, model, ranks, skin), ranks);
+  std::printf("cost model       %s (%s)\n", path.c_str(), model.measured.c_str());
+}
+
+// The silo-bed studies' errors at the scene's dt / t_c (the nearest setting studied) and for softening.
+void printStudyFindings(double dtOverContactTime) {
+  using namespace silodem;
+  const std::string path = scene::findStudyFindings();
+  if (path.empty() || !std::isfinite(dtOverContactTime)) return;
+  const scene::StudyFindings findings = scene::readStudyFindings(path);
+  auto spaced = [](std::string name) {
+    for (char& c : name)
+      if (c == '_') c = ' ';
+    return name;
+  };
+  if (const auto& study = findings.timestep) {
+    const scene::StudySetting* nearest = study->nearest(dtOverContactTime);
+    if (!nearest) {
+      std::printf("bed errors       dt = t_c/%.3g is outside the time-step study's range: no estimate\n",
+                  1.0 / dtOverContactTime);
+    } else if (nearest->reference) {
+      std::printf("bed errors       dt = t_c/%.3g is at the time-step study's reference (%s): its errors are measured "
+                  "against it\n",
+                  1.0 / dtOverContactTime, nearest->label.c_str());
+    } else {
+      for (const auto& [metric, e] : nearest->errors)
+        std::printf("%-16s %s at dt = t_c/%.3g (time-step study of a silo bed, its %s, %d packings)\n",
+                    spaced(metric).c_str(), scene::describe(e).c_str(), 1.0 / dtOverContactTime,
+                    nearest->label.c_str(), study->seeds);
+    }
+  }
+  if (const auto& study = findings.softening)
+    for (const auto& setting : study->settings) {
+      if (setting.reference) continue;
+      std::string line;
+      for (const auto& [metric, e] : setting.errors)
+        line += (line.empty() ? "" : ", ") + spaced(metric) + " " + scene::describe(e);
+      std::printf("softening        E/%g changes (softening study, %d packings): %s\n", setting.value, study->seeds,
+                  line.c_str());
+    }
+  std::printf("studies          %s (docs/accuracy.md)\n", path.c_str());
+}
+
+int check(const silodem::scene::Scene& scene, int ranks) {
   using namespace silodem;
   const auto estimate = scene::estimateTimeStep(scene);
   const std::int64_t particles = scene::plannedParticleCount(scene);
@@ -159,12 +241,14 @@ int check(const silodem::scene::Scene& scene) {
         "restitution      expected error about %.2g %% at dt = t_c/%.3g (hkk impact study: %.3g (dt/t_c)^%.2f)\n",
         100 * scene::RestitutionErrorFit::at(dt / estimate.contactTime), estimate.contactTime / dt,
         scene::RestitutionErrorFit::coefficient, scene::RestitutionErrorFit::exponent);
+  printStudyFindings(dt / estimate.contactTime);
   const MemoryEstimate memory = estimateMemory(scene, particles);
   std::printf("memory           about %.1f MiB on one rank in a dense bed (%.0f B per particle: %.0f state, %.0f "
               "pairs, %.0f cells; %.0f MiB the program)\n",
               memory.total() / (1 << 20), memory.perParticle(particles), memory.state / std::max<double>(1, particles),
               memory.pairs / std::max<double>(1, particles), memory.cells / std::max<double>(1, particles),
               memory.program / (1 << 20));
+  printTimePrediction(scene, ranks, memory.skin);
   return 0;
 }
 
@@ -274,6 +358,7 @@ int main(int argc, char** argv) {
     }
   run::RunOptions options;
   std::string restartFrom;
+  int checkRanks = 1;
   std::vector<std::string> overrides;
   for (std::size_t k = 2; k < args.size(); ++k) {
     if (args[k] == "--set" && k + 1 < args.size())
@@ -284,6 +369,18 @@ int main(int argc, char** argv) {
       options.timings = true;
     else if (args[k] == "--restart" && args[0] == "run" && k + 1 < args.size())
       restartFrom = args[++k];
+    else if (args[k] == "--ranks" && args[0] == "check") {
+      const char* given = k + 1 < args.size() ? args[k + 1].c_str() : "";
+      char* end = nullptr;
+      const long parsed = std::strtol(given, &end, 10);
+      if (end == given || *end != '\0' || parsed < 1 || parsed > 1000000) {
+        if (context.isRoot())
+          std::fprintf(stderr, "silodem check: --ranks takes a whole number of ranks >= 1, not '%s'\n", given);
+        return exitInputError;
+      }
+      checkRanks = static_cast<int>(parsed);
+      ++k;
+    }
     else {
       if (context.isRoot()) {
         std::fprintf(stderr, "silodem: unknown option '%s'\n", args[k].c_str());
@@ -296,7 +393,7 @@ int main(int argc, char** argv) {
     const scene::Scene scene = scene::parseSceneFile(args[1], overrides);
     if (context.isRoot())
       for (const auto& warning : scene.warnings) std::fprintf(stderr, "%s\n", warning.c_str());
-    if (args[0] == "check") return context.isRoot() ? check(scene) : 0;
+    if (args[0] == "check") return context.isRoot() ? check(scene, checkRanks) : 0;
     run::Simulation simulation(scene, context, options);
     if (!restartFrom.empty()) simulation.restore(restartFrom);
     if (context.isRoot() && !options.quiet)

@@ -27,10 +27,11 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-Result silodem(const std::string& args, const fs::path& dir) {
+// `environment`: VAR=VALUE words put before the command.
+Result silodem(const std::string& args, const fs::path& dir, const std::string& environment = "") {
   const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string command = "cd '" + dir.string() + "' && '" SILODEM_BINARY "' " + args + " > '" + out.string() +
-                              "' 2> '" + err.string() + "'";
+  const std::string command = "cd '" + dir.string() + "' && " + environment + " '" SILODEM_BINARY "' " + args +
+                              " > '" + out.string() + "' 2> '" + err.string() + "'";
   const int status = std::system(command.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
 }
@@ -98,6 +99,39 @@ TEST_F(Cli, GoodSceneRunsWritesItsFileAndChecks) {
   EXPECT_NE(check.out.find("contact time"), std::string::npos);
   EXPECT_NE(check.out.find("Rayleigh step"), std::string::npos);
   EXPECT_NE(check.out.find("memory"), std::string::npos);
+}
+
+// check's time prediction comes from the cost model it finds (here SILODEM_COST_MODEL): on 1 rank
+// and on --ranks P; a bad model or rank count is bad input.
+TEST_F(Cli, CheckPredictsTheTimeFromTheCostModel) {
+  write("scene.toml", header + goodStages);
+  const std::string stepping = "base_us = 1.0\nper_contact_us = 0.5\ndense_contacts = 4.0\nrebuild_us = 1.0\n";
+  std::string model = "measured = \"for the test\"\n";
+  for (const char* kind : {"frictionless", "friction", "friction_rolling", "friction_epsd"})
+    model += std::string("[stepping.") + kind + "]\n" + stepping;
+  model += "[ranks]\ntwo_rank_speedup = 2.0\n[fixed]\n";
+  write("model.toml", model);
+  const auto check = silodem("check scene.toml --ranks 4", dir_);  // the shipped or the user's model
+  EXPECT_EQ(check.exitCode, 0) << check.err;
+  const auto mine = silodem("check scene.toml --ranks 4", dir_, "SILODEM_COST_MODEL=model.toml");
+  ASSERT_EQ(mine.exitCode, 0) << mine.err;
+  // 2 particles x 100 steps at (1 + 0.5 x 4) µs = 600 µs on one rank, 150 µs on 4 (2 x 2 / 2 a rank).
+  EXPECT_NE(mine.out.find("work             100 steps, 200 particle-steps at 4.00 contacts"), std::string::npos)
+      << mine.out;
+  EXPECT_NE(mine.out.find("about 0.0006 s on 1 rank (stepping 0.0006 s"), std::string::npos) << mine.out;
+  EXPECT_NE(mine.out.find("about 0.00015 s on 4 ranks (stepping 0.00015 s"), std::string::npos) << mine.out;
+  EXPECT_NE(mine.out.find("cost model       model.toml (for the test)"), std::string::npos) << mine.out;
+
+  write("model.toml", replacedFirst(model, "two_rank_speedup = 2.0", "two_rank_speedup = \"fast\""));
+  const auto bad = silodem("check scene.toml", dir_, "SILODEM_COST_MODEL=model.toml");
+  EXPECT_EQ(bad.exitCode, 2);
+  EXPECT_NE(bad.err.find("model.toml:23:"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("ranks.two_rank_speedup"), std::string::npos) << bad.err;
+  for (const char* ranks : {"0", "two", ""}) {
+    const auto wrong = silodem(std::string("check scene.toml --ranks ") + ranks, dir_);
+    EXPECT_EQ(wrong.exitCode, 2) << ranks;
+    EXPECT_NE(wrong.err.find("--ranks takes a whole number of ranks >= 1"), std::string::npos) << wrong.err;
+  }
 }
 
 // Bad input: FILE:LINE:COL: message on stderr, exit code 2, and the output file is neither created nor

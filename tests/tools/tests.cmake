@@ -14,3 +14,6 @@ set_tests_properties(tools_plot_design_code PROPERTIES LABELS unit TIMEOUT 60)
 # tools/hopper-study's measurements on a synthetic file of known rate, pressures and flow pattern.
 add_test(NAME tools_hopper_study COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/hopper_study_test.py)
 set_tests_properties(tools_hopper_study PROPERTIES LABELS unit TIMEOUT 60)
+# tools/study's noise half-widths, "within noise" and the order fitted only over resolved settings.
+add_test(NAME tools_study COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/study_test.py)
+set_tests_properties(tools_study PROPERTIES LABELS unit TIMEOUT 60)
