@@ -4,8 +4,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "silodem/core/sphere.hpp"
 #include "silodem/scene/lattice.hpp"
@@ -25,17 +23,7 @@ double CostModel::speedup(int ranks) const {
 }
 
 CostModel readCostModel(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(SourceLocation{path, 0, 0}, "cannot open the cost model");
-  std::ostringstream text;
-  text << in.rdbuf();
-  toml::table root;
-  try {
-    root = toml::parse(text.str(), std::string_view(path));
-  } catch (const toml::parse_error& e) {
-    SourceLocation where{path, static_cast<int>(e.source().begin.line), static_cast<int>(e.source().begin.column)};
-    throw InputError(where, "TOML syntax error: " + std::string(e.description()));
-  }
+  const toml::table root = detail::parseTomlFile(path, "the cost model");
   const detail::Source src(path);
   const detail::TableReader top(src, root, "the cost model");
   top.allowOnly({"measured", "stepping", "ranks", "fixed"});

@@ -3,8 +3,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "toml_reader.hpp"
 
@@ -66,17 +64,7 @@ Study readStudy(const detail::TableReader& table, const std::string& name, const
 }  // namespace
 
 StudyFindings readStudyFindings(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(SourceLocation{path, 0, 0}, "cannot open the study findings");
-  std::ostringstream text;
-  text << in.rdbuf();
-  toml::table root;
-  try {
-    root = toml::parse(text.str(), std::string_view(path));
-  } catch (const toml::parse_error& e) {
-    SourceLocation where{path, static_cast<int>(e.source().begin.line), static_cast<int>(e.source().begin.column)};
-    throw InputError(where, "TOML syntax error: " + std::string(e.description()));
-  }
+  const toml::table root = detail::parseTomlFile(path, "the study findings");
   const detail::Source src(path);
   const detail::TableReader top(src, root, "the study findings");
   top.allowOnly({"timestep_bed", "softening"});

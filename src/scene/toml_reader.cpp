@@ -4,7 +4,9 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <limits>
+#include <sstream>
 
 namespace silodem::scene::detail {
 
@@ -241,6 +243,19 @@ const toml::array& TableReader::array(std::string_view key, std::string_view wha
   const auto* a = n.as_array();
   if (!a) src_->fail(src_->at(n), label(key) + " must be " + std::string(what) + ", got " + typeName(n));
   return *a;
+}
+
+toml::table parseTomlFile(const std::string& path, std::string_view what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(SourceLocation{path, 0, 0}, "cannot open " + std::string(what));
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    return toml::parse(text.str(), std::string_view(path));
+  } catch (const toml::parse_error& e) {
+    SourceLocation where{path, static_cast<int>(e.source().begin.line), static_cast<int>(e.source().begin.column)};
+    throw InputError(where, "TOML syntax error: " + std::string(e.description()));
+  }
 }
 
 }  // namespace silodem::scene::detail

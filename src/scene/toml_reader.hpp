@@ -36,6 +36,10 @@ class Source {
   std::string file_;
 };
 
+// A whole TOML file other than a scene (the cost model, the study findings): InputError if it cannot be
+// opened ("cannot open `what`") or at the syntax error.
+toml::table parseTomlFile(const std::string& path, std::string_view what);
+
 // "line 12" for messages that refer to another place in the same file.
 std::string lineOf(const SourceLocation& where);
 
