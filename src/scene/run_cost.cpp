@@ -7,6 +7,7 @@
 
 #include "silodem/core/sphere.hpp"
 #include "silodem/scene/lattice.hpp"
+#include "silodem/scene/particle_kinds.hpp"
 #include "toml_reader.hpp"
 
 namespace silodem::scene {
@@ -89,13 +90,6 @@ double sourceRate(const Scene& scene, const SourceAction& source) {
   return source.rate / sphereMass(scene.materials[source.material].density, r);
 }
 
-double sourceCount(const Scene& scene, const SourceAction& source) {
-  const double r = 0.5 * (source.radius.min + source.radius.max);
-  const double byMass = source.mass > 0 ? source.mass / sphereMass(scene.materials[source.material].density, r) : 0.0;
-  if (source.count > 0) return byMass > 0 ? std::min<double>(source.count, byMass) : source.count;
-  return byMass > 0 ? byMass : std::numeric_limits<double>::infinity();
-}
-
 }  // namespace
 
 RunPrediction predictRun(const Scene& scene, const CostModel& model, int ranks, double skin) {
@@ -137,8 +131,13 @@ RunPrediction predictRun(const Scene& scene, const CostModel& model, int ranks, 
     time += span;
   };
 
+  // How many each source makes: the one count the memory estimate and the time-step estimate use too.
+  std::vector<double> made(scene.stages.size(), 0.0);
+  forEachParticleKind(scene, [&](const ParticleKind& kind) { made[kind.stage] += static_cast<double>(kind.count); });
+
   double pictures = 0.0;  // particles drawn
-  for (const auto& stage : scene.stages) {
+  for (std::size_t k = 0; k < scene.stages.size(); ++k) {
+    const auto& stage = scene.stages[k];
     const auto& action = stage.action;
     if (const auto* create = std::get_if<CreateAction>(&action)) {
       double made = 0.0, price = model.createMicroseconds;
@@ -155,7 +154,7 @@ RunPrediction predictRun(const Scene& scene, const CostModel& model, int ranks, 
       out.creation += made * price * 1e-6;
     } else if (const auto* source = std::get_if<SourceAction>(&action)) {
       const double height = source->region.max.z() - source->region.min.z();
-      pours.push_back({sourceRate(scene, *source), sourceCount(scene, *source),
+      pours.push_back({sourceRate(scene, *source), made[k],
                        source->velocity.norm() + std::sqrt(2.0 * g * std::max(0.0, height))});
     } else if (const auto* run = std::get_if<RunAction>(&action)) {
       out.upperBound |= run->settledEnergy > 0.0;
