@@ -69,7 +69,6 @@ endfunction()
 
 silodem_module(core DEPS Eigen3::Eigen)
 silodem_module(scene DEPS silodem_core silodem_geometry tomlplusplus::tomlplusplus)  # geometry: STL meshes
-target_compile_definitions(silodem_scene PRIVATE SILODEM_SHARE_DIR="${CMAKE_SOURCE_DIR}/share")  # the shipped cost model
 silodem_module(geometry DEPS silodem_core)
 silodem_module(contact DEPS silodem_core silodem_scene silodem_geometry)
 silodem_module(parallel DEPS silodem_core silodem_contact MPI::MPI_C)
@@ -87,6 +86,7 @@ silodem_module(run DEPS silodem_contact silodem_io silodem_parallel silodem_rend
 add_executable(silodem src/app/main.cpp)
 target_compile_options(silodem PRIVATE ${SILODEM_WARNINGS} ${SILODEM_ARCH})
 target_link_libraries(silodem PRIVATE silodem_run)
+target_compile_definitions(silodem PRIVATE SILODEM_SHARE_DIR="${CMAKE_SOURCE_DIR}/share")  # the shipped cost model and study findings
 set_target_properties(silodem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 enable_testing()

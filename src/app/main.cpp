@@ -123,7 +123,7 @@ std::string formatDuration(double seconds) {
 // The expected wall time from the cost model, on one rank and on `ranks`.
 void printTimePrediction(const silodem::scene::Scene& scene, int ranks, double skin) {
   using namespace silodem;
-  const std::string path = scene::findCostModel();
+  const std::string path = scene::findCostModel(SILODEM_SHARE_DIR "/cost-model.toml");
   if (path.empty()) {
     std::printf("time             no cost model: tools/calibrate measures one on this machine\n");
     return;
@@ -150,7 +150,7 @@ void printTimePrediction(const silodem::scene::Scene& scene, int ranks, double s
 // The silo-bed studies' errors at the scene's dt / t_c (the nearest setting studied) and for softening.
 void printStudyFindings(double dtOverContactTime) {
   using namespace silodem;
-  const std::string path = scene::findStudyFindings();
+  const std::string path = scene::findStudyFindings(SILODEM_SHARE_DIR "/accuracy.toml");
   if (path.empty() || !std::isfinite(dtOverContactTime)) return;
   const scene::StudyFindings findings = scene::readStudyFindings(path);
   auto spaced = [](std::string name) {

@@ -65,12 +65,11 @@ std::string userCostModelPath() {
   return "";
 }
 
-std::string findCostModel() {
+std::string findCostModel(const std::string& shipped) {
   if (const char* chosen = std::getenv("SILODEM_COST_MODEL"); chosen && *chosen) return chosen;
   std::error_code ignored;
   if (const std::string user = userCostModelPath(); !user.empty() && std::filesystem::exists(user, ignored))
     return user;
-  const std::string shipped = std::string(SILODEM_SHARE_DIR) + "/cost-model.toml";
   return std::filesystem::exists(shipped, ignored) ? shipped : "";
 }
 

@@ -78,8 +78,7 @@ StudyFindings readStudyFindings(const std::string& path) {
   return findings;
 }
 
-std::string findStudyFindings() {
-  const std::string shipped = std::string(SILODEM_SHARE_DIR) + "/accuracy.toml";
+std::string findStudyFindings(const std::string& shipped) {
   std::error_code ignored;
   return std::filesystem::exists(shipped, ignored) ? shipped : "";
 }

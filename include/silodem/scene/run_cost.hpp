@@ -49,9 +49,9 @@ struct CostModel {
 CostModel readCostModel(const std::string& path);
 
 // Where check looks, first found: $SILODEM_COST_MODEL, $XDG_CONFIG_HOME/silodem/cost-model.toml (or
-// ~/.config/...), the model shipped with the sources (measured on the developers' machine). Empty if
-// none exists.
-std::string findCostModel();
+// ~/.config/...), the model shipped in `shipped` (the sources' share/: measured on the developers'
+// machine). Empty if none exists.
+std::string findCostModel(const std::string& shipped);
 std::string userCostModelPath();
 
 struct RunPrediction {

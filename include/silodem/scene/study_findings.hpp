@@ -37,8 +37,8 @@ struct StudyFindings {
 
 // share/accuracy.toml, or an InputError naming the file, line and key.
 StudyFindings readStudyFindings(const std::string& path);
-// The shipped file, or empty when there is none.
-std::string findStudyFindings();
+// `shipped` if it exists (the sources' share/accuracy.toml), else empty.
+std::string findStudyFindings(const std::string& shipped);
 
 // "within the packing noise (±10 %)" or "6.7 % ± 3 %".
 std::string describe(const StudyError& e);
