@@ -187,24 +187,34 @@ def main(silodem):
     with tempfile.TemporaryDirectory() as work:
         subprocess.run([os.path.abspath(silodem), "run", os.path.join(here, "..", "mpi", "moving.toml"), "--quiet"],
                        cwd=work, check=True)
-        # Our own X server on a free display, which it names once it accepts connections (xvfb-run -a
-        # raced for :99 under a loaded suite). A 24-bit screen and Mesa's software renderer: ParaView
-        # needs OpenGL 3.2, which Xvfb's default 8-bit screen does not give.
-        server = subprocess.Popen([xvfb, "-displayfd", "1", "-screen", "0", "1024x768x24", "-nolisten", "tcp"],
-                                  stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
-        try:
-            display = server.stdout.readline().decode().strip()
-            if not display.isdigit():
-                print(f"FAIL: Xvfb did not start (it said {display!r})")
-                return 1
-            environment = dict(os.environ, DISPLAY=":" + display, LIBGL_ALWAYS_SOFTWARE="1")
-            done = subprocess.run([pvpython, os.path.abspath(__file__), "--inside", os.path.join(work, "out.xdmf")],
-                                  cwd=work, env=environment)
-            return done.returncode
-        finally:
-            server.terminate()
-            server.wait()
+        # ParaView on our own X server; a second time on a new server only if the first could not be
+        # reached (seen twice in a loaded full suite: "bad X server connection"), never after a failed check.
+        for attempt in (1, 2):
+            code, output = render_inside(pvpython, xvfb, work)
+            sys.stdout.write(output)
+            if code == 0 or "bad X server connection" not in output or attempt == 2:
+                return code
+            print("paraview_test: the X server could not be reached; once more on a new one")
 
+
+def render_inside(pvpython, xvfb, work):
+    """(exit code, output) of pvpython on this file with --inside, under a new Xvfb."""
+    # Our own X server on a free display, which it names once it accepts connections (xvfb-run -a
+    # raced for :99 under a loaded suite). A 24-bit screen and Mesa's software renderer: ParaView
+    # needs OpenGL 3.2, which Xvfb's default 8-bit screen does not give.
+    server = subprocess.Popen([xvfb, "-displayfd", "1", "-screen", "0", "1024x768x24", "-nolisten", "tcp"],
+                              stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+    try:
+        display = server.stdout.readline().decode().strip()
+        if not display.isdigit():
+            return 1, f"FAIL: Xvfb did not start (it said {display!r})\n"
+        environment = dict(os.environ, DISPLAY=":" + display, LIBGL_ALWAYS_SOFTWARE="1")
+        done = subprocess.run([pvpython, os.path.abspath(__file__), "--inside", os.path.join(work, "out.xdmf")],
+                              cwd=work, env=environment, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        return done.returncode, done.stdout
+    finally:
+        server.terminate()
+        server.wait()
 
 if __name__ == "__main__":
     if len(sys.argv) == 3 and sys.argv[1] == "--inside":
