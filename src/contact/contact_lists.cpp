@@ -174,10 +174,6 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
               [&](PairSide l, PairSide r) { return partner(l) < partner(r); });
 
   pairs.touching.assign(pairs.size(), 1);  // restored springs of pairs apart are cleared at the first pass
-  if (s.rotates)
-    pairs.action.assign(pairs.size(), {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
-  else
-    pairs.force.assign(pairs.size(), Vec3::Zero());
 }
 
 void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& grid,

@@ -110,6 +110,7 @@ TEST(OnlyWhatTheSceneCallsFor, FrictionlessSceneAllocatesNoHistoryOrRotation) {
   EXPECT_EQ(w.pairs.spring.capacity(), 0u);
   EXPECT_EQ(w.wallContacts.spring.capacity(), 0u);
   EXPECT_EQ(w.pairs.action.capacity(), 0u);
+  EXPECT_EQ(w.pairs.lever.capacity(), 0u);
   EXPECT_EQ(w.store.angularVelocity.capacity(), 0u);
   EXPECT_EQ(w.store.torque.capacity(), 0u);
   EXPECT_STREQ(sim.lawName(), "hkk+none");

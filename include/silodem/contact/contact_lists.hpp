@@ -25,8 +25,16 @@ struct PairList {
   std::vector<Vec3> spring;         // tangential history, only for laws with history
   std::vector<Vec3> rollingSpring;  // N m, rolling history, only for laws with rolling between bodies
   std::vector<Vec3> force;   // on a, this step (b gets the opposite); laws without torque
-  // Laws with torque keep force and both torques side by side: the per-particle sum reads them
-  // together, so one cache line instead of three.
+  // Laws with torque keep what the per-particle sum reads side by side (one read instead of three).
+  // Friction alone: the force, n × ft and half the overlap; each side's torque is its own lever arm
+  // (its radius less half the overlap, so the arms add up to the distance) times n × ft, formed in the
+  // sum: 56 bytes, not the 72 of both torques.
+  struct Lever {
+    Vec3 force, turning;
+    double halfOverlap;
+  };
+  std::vector<Lever> lever;
+  // Rolling between bodies adds a torque of its own to each side: both torques are kept.
   struct Action {
     Vec3 force, torqueA, torqueB;
   };
@@ -45,7 +53,7 @@ struct PairList {
   // What one pair takes in these lists for a law with these effects (silodem check's memory estimate).
   static std::size_t bytesPerPair(bool torque, bool history, bool rollingHistory, bool rollingLimit) {
     std::size_t bytes = 2 * sizeof(std::uint32_t) + sizeof(double) + sizeof(std::uint8_t) + 2 * sizeof(PairSide);
-    bytes += torque ? sizeof(Action) : sizeof(Vec3);
+    bytes += !torque ? sizeof(Vec3) : rollingHistory ? sizeof(Action) : sizeof(Lever);
     if (history) bytes += sizeof(Vec3);
     if (rollingHistory) bytes += 2 * sizeof(Vec3);  // spring and torque
     if (rollingLimit) bytes += sizeof(double);

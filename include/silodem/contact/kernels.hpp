@@ -91,9 +91,30 @@ inline Vec3 wallRelativeVelocity(const particles::ParticleStore& s, std::uint32_
   return relative;
 }
 
-// kn of every candidate pair, when the list is built.
+// arm × turning rounded before it is summed: not fused into the sum (FMA contraction), so the torque
+// is the same bits as when each side's torque was stored with the pair.
+inline Vec3 roundedProduct(double arm, const Vec3& turning) {
+  double x = arm * turning.x(), y = arm * turning.y(), z = arm * turning.z();
+  asm("" : "+x"(x), "+x"(y), "+x"(z));
+  return {x, y, z};
+}
+
+// How a pair's action is kept for the per-particle sum (see PairList): force only, force and lever, or
+// force and both torques.
+template <class Law>
+inline constexpr bool keepsBothTorques = Law::hasRollingHistory;
+template <class Law>
+inline constexpr bool keepsLever = Law::needsRotation && !Law::hasRollingHistory;
+
+// kn of every candidate pair, and its action zeroed, when the list is built.
 template <class Law>
 void computePairStiffness(const particles::ParticleStore& s, PairList& pairs, const ParamTable& table) {
+  if constexpr (keepsBothTorques<Law>)
+    pairs.action.assign(pairs.size(), {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+  else if constexpr (keepsLever<Law>)
+    pairs.lever.assign(pairs.size(), {Vec3::Zero(), Vec3::Zero(), 0.0});
+  else
+    pairs.force.assign(pairs.size(), Vec3::Zero());
   pairs.stiffness.resize(pairs.size());
   if constexpr (Law::Rolling::onOwnSpin) pairs.rollingLimit.assign(pairs.size(), 0.0);
   for (std::size_t p = 0; p < pairs.size(); ++p) {
@@ -119,11 +140,12 @@ void computePairForces(const particles::ParticleStore& s, PairList& pairs, const
     const double dist2 = d.squaredNorm();
     if (dist2 >= sumR * sumR) {
       if (pairs.touching[p]) {
-        if constexpr (Law::needsRotation) {
+        if constexpr (keepsBothTorques<Law>)
           pairs.action[p] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-        } else {
+        else if constexpr (keepsLever<Law>)
+          pairs.lever[p] = {Vec3::Zero(), Vec3::Zero(), 0.0};
+        else
           pairs.force[p].setZero();
-        }
         if constexpr (Law::hasHistory) pairs.spring[p].setZero();  // the contact ended: drop its spring
         if constexpr (Law::hasRollingHistory) pairs.rollingSpring[p].setZero();
         if constexpr (Law::Rolling::onOwnSpin) pairs.rollingLimit[p] = 0.0;
@@ -143,8 +165,8 @@ void computePairForces(const particles::ParticleStore& s, PairList& pairs, const
                                                 Law::Normal::tangentStiffness(pairs.stiffness[p], c.overlap),
                                                 ri * rj / sumR, f.normal, inertia, slipDuration, pairs.rollingSpring[p]);
       pairs.action[p] = {f.onA, c.armA * f.turning + rolling, c.armB * f.turning - rolling};
-    } else if constexpr (Law::needsRotation) {
-      pairs.action[p] = {f.onA, c.armA * f.turning, c.armB * f.turning};
+    } else if constexpr (keepsLever<Law>) {
+      pairs.lever[p] = {f.onA, f.turning, 0.5 * c.overlap};
       if constexpr (Law::Rolling::onOwnSpin)
         pairs.rollingLimit[p] = Law::Rolling::capacity(params, ri * rj / sumR, f.normal);
     } else {
@@ -258,11 +280,19 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
     Vec3 f = Vec3::Zero();
     Vec3 torque = Vec3::Zero();
     double rollingCapacity = 0.0;
+    const double r = s.radius[i];
     for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1]; ++k) {
       const PairSide side = pairs.entries[k];
       const std::uint32_t p = side.pair();
       if constexpr (Law::Rolling::onOwnSpin) rollingCapacity += pairs.rollingLimit[p];
-      if constexpr (Law::needsRotation) {
+      if constexpr (keepsLever<Law>) {
+        const auto& lever = pairs.lever[p];
+        if (side.isSecond())
+          f -= lever.force;
+        else
+          f += lever.force;
+        torque += roundedProduct(r - lever.halfOverlap, lever.turning);
+      } else if constexpr (keepsBothTorques<Law>) {
         const auto& action = pairs.action[p];
         if (side.isSecond()) {
           f -= action.force;
@@ -280,7 +310,6 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
     }
     if (walls.start[i] != walls.start[i + 1]) {
       const Vec3& x = s.position[i];
-      const double r = s.radius[i];
       const int touching =
           findWallTouches(
               x, r, walls, walls.start[i], walls.start[i + 1], geometry, touches,
