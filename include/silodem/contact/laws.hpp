@@ -147,6 +147,7 @@ struct SpinFrictionRolling {
   }
   // `spin` ω at the half step, `torque` the other torques, `spinPerTorque` dt / I.
   static Vec3 torque(const Vec3& spin, const Vec3& torque, double capacity, double spinPerTorque) {
+    if (capacity == 0.0) return Vec3::Zero();  // no contact: what the rest gives (a zero), without its divisions
     const Vec3 stopping = -(spin / spinPerTorque + torque);
     const double needed2 = stopping.squaredNorm();
     if (needed2 <= capacity * capacity) return stopping;
