@@ -23,11 +23,11 @@ Decomposition::Decomposition(const Context& context, const geometry::CellGrid& g
   partition(std::vector<std::int64_t>(blocks, 1));
 }
 
-void Decomposition::partition(std::span<const std::int64_t> blockWork) {
+std::vector<int> Decomposition::balancedMap(std::span<const std::int64_t> blockWork) const {
   const std::size_t blocks = blockWork.size();
-  rankOfBlock_.assign(blocks, 0);
+  std::vector<int> rankOfBlock(blocks, 0);
   if (ranks_ > 1 && static_cast<std::size_t>(ranks_) >= blocks) {
-    for (std::size_t b = 0; b < blocks; ++b) rankOfBlock_[b] = static_cast<int>(b);  // more ranks than blocks
+    for (std::size_t b = 0; b < blocks; ++b) rankOfBlock[b] = static_cast<int>(b);  // more ranks than blocks
   } else if (ranks_ > 1) {
     // Rank 0 partitions and broadcasts, so every rank holds the same map.
     if (rank_ == 0) {
@@ -61,11 +61,11 @@ void Decomposition::partition(std::span<const std::int64_t> blockWork) {
                                             nullptr, &parts, nullptr, nullptr, options, &cut, part.data());
       if (status != METIS_OK)
         throw std::runtime_error("METIS failed to partition " + std::to_string(blocks) + " blocks");
-      for (std::size_t b = 0; b < blocks; ++b) rankOfBlock_[b] = static_cast<int>(part[b]);
+      for (std::size_t b = 0; b < blocks; ++b) rankOfBlock[b] = static_cast<int>(part[b]);
     }
-    MPI_Bcast(rankOfBlock_.data(), static_cast<int>(blocks), MPI_INT, 0, communicator(*context_));
+    MPI_Bcast(rankOfBlock.data(), static_cast<int>(blocks), MPI_INT, 0, communicator(*context_));
   }
-  deriveCellTables();
+  return rankOfBlock;
 }
 
 void Decomposition::assign(const std::vector<int>& rankOfBlock) {
@@ -78,12 +78,30 @@ void Decomposition::deriveCellTables() {
   haloStart_.assign(grid_.cellCount() + 1, 0);
   haloRanks_.clear();
   std::vector<char> isNeighbour(ranks_, 0);
+  // A block whose 26 neighbour blocks are all its rank's has no cell next to another rank: its cells
+  // skip the search below (most of the grid, as only blocks along a cut are mixed).
+  std::vector<char> mixed(rankOfBlock_.size(), 0);
+  if (ranks_ > 1)
+    for (int bz = 0; bz < blockDims_[2]; ++bz)
+      for (int by = 0; by < blockDims_[1]; ++by)
+        for (int bx = 0; bx < blockDims_[0]; ++bx) {
+          const std::size_t b = (static_cast<std::size_t>(bz) * blockDims_[1] + by) * blockDims_[0] + bx;
+          for (int dz = -1; dz <= 1 && !mixed[b]; ++dz)
+            for (int dy = -1; dy <= 1 && !mixed[b]; ++dy)
+              for (int dx = -1; dx <= 1 && !mixed[b]; ++dx) {
+                const int nx = bx + dx, ny = by + dy, nz = bz + dz;
+                if (nx < 0 || ny < 0 || nz < 0 || nx >= blockDims_[0] || ny >= blockDims_[1] || nz >= blockDims_[2])
+                  continue;
+                mixed[b] = rankOfBlock_[(static_cast<std::size_t>(nz) * blockDims_[1] + ny) * blockDims_[0] + nx] !=
+                           rankOfBlock_[b];
+              }
+        }
   for (int z = 0; z < dims[2]; ++z)
     for (int y = 0; y < dims[1]; ++y)
       for (int x = 0; x < dims[0]; ++x) {
         const std::uint32_t c = grid_.cellIndex({x, y, z});
         const std::size_t first = haloRanks_.size();
-        if (ranks_ > 1)
+        if (mixed[blockOfCell_[c]])
           for (int dz = -1; dz <= 1; ++dz)
             for (int dy = -1; dy <= 1; ++dy)
               for (int dx = -1; dx <= 1; ++dx) {

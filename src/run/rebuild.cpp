@@ -38,9 +38,9 @@ void World::rebalanceIfNeeded() {
     work[domains->blockOfCell(grid.cellOf(store.position[i]))] += 1 + pairsOfParticle;
   }
   context->sumInPlace(work);
-  auto measure = [&] {
+  auto measure = [&](const std::vector<int>& rankOfBlock) {
     std::vector<std::int64_t> perRank(domains->ranks(), 0);
-    for (std::size_t b = 0; b < work.size(); ++b) perRank[domains->rankOfBlock()[b]] += work[b];
+    for (std::size_t b = 0; b < work.size(); ++b) perRank[rankOfBlock[b]] += work[b];
     std::int64_t total = 0, most = 0;
     for (auto w : perRank) {
       total += w;
@@ -48,19 +48,25 @@ void World::rebalanceIfNeeded() {
     }
     return total > 0 ? static_cast<double>(most) * domains->ranks() / static_cast<double>(total) : 1.0;
   };
-  imbalance = measure();
+  imbalance = measure(domains->rankOfBlock());
   peakImbalance = std::max(peakImbalance, imbalance);
-  if (imbalance > rebalanceThreshold) {
+  if (imbalance > rebalanceThreshold && rebalanceWait_ > 0) {
+    --rebalanceWait_;
+  } else if (imbalance > rebalanceThreshold) {
     // Blocks are coarse: when a new partition would not do clearly better, keep the old one rather
-    // than migrate for nothing at every rebuild.
-    const std::vector<int> previous = domains->rankOfBlock();
-    domains->partition(work);
-    const double balanced = measure();
+    // than migrate for nothing, and try again only after twice as many rebuilds as last time (up to
+    // 64): under a pouring source the lists are rebuilt every few steps, and the work may stay
+    // where no partition of blocks can spread it.
+    const std::vector<int> balancedMap = domains->balancedMap(work);
+    const double balanced = measure(balancedMap);
     if (balanced < 0.98 * imbalance) {
+      domains->assign(balancedMap);
       imbalance = balanced;
       ++rebalanceCount;
+      rebalanceBackoff_ = 0;
     } else {
-      domains->assign(previous);
+      rebalanceBackoff_ = std::min(2 * rebalanceBackoff_ + 1, 64);
+      rebalanceWait_ = rebalanceBackoff_;
     }
   }
 }

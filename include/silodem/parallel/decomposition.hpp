@@ -46,8 +46,10 @@ class Decomposition {
   }
 
   // Repartitions by the work in each block (summed over ranks by the caller; the same on every rank).
-  void partition(std::span<const std::int64_t> blockWork);
-  // Restores a block-to-rank map (the same on every rank).
+  void partition(std::span<const std::int64_t> blockWork) { assign(balancedMap(blockWork)); }
+  // The block-to-rank map that balances that work (METIS), without taking it: the same on every rank.
+  std::vector<int> balancedMap(std::span<const std::int64_t> blockWork) const;
+  // Takes a block-to-rank map (the same on every rank).
   void assign(const std::vector<int>& rankOfBlock);
 
  private:

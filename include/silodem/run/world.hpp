@@ -160,6 +160,9 @@ struct World {
   // Saved before the timeline changed particles or walls (or read from a checkpoint), by particle id;
   // none: the next rebuild takes the springs from the current lists.
   std::optional<contact::SavedSprings> springsForRebuild_;
+  // Rebuilds to wait before the next attempt to rebalance, after attempts that found nothing better
+  // (the same on every rank; not checkpointed: the partition changes no result).
+  int rebalanceWait_ = 0, rebalanceBackoff_ = 0;
   mutable std::vector<ExactSum> wallSumBuffer_;
   mutable std::vector<Vec3> wallForceBuffer_;
 };
