@@ -219,8 +219,9 @@ void lawBenchmark(benchmark::State& state, Variant v) {
   const double history = capacityBytes(pairs.spring) + capacityBytes(walls.spring);
   const double lists = history + capacityBytes(pairs.a) + capacityBytes(pairs.b) + capacityBytes(pairs.stiffness) +
                        capacityBytes(pairs.force) + capacityBytes(pairs.lever) + capacityBytes(pairs.action) +
-                       capacityBytes(pairs.rollingLimit) + capacityBytes(pairs.rollingSpring) + capacityBytes(pairs.touching) + capacityBytes(pairs.start) +
-                       capacityBytes(pairs.entries) + capacityBytes(walls.start) + capacityBytes(walls.wall);
+                       capacityBytes(pairs.rollingLimit) + capacityBytes(pairs.rollingSpring) +
+                       capacityBytes(pairs.touching) + capacityBytes(pairs.start) + capacityBytes(pairs.entries) +
+                       capacityBytes(walls.start) + capacityBytes(walls.wall);
   const auto& p = w.store;
   const double store = capacityBytes(p.id) + capacityBytes(p.position) + capacityBytes(p.velocity) +
                        capacityBytes(p.radius) + capacityBytes(p.inverseMass) + capacityBytes(p.material) +

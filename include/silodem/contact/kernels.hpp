@@ -92,10 +92,16 @@ inline Vec3 wallRelativeVelocity(const particles::ParticleStore& s, std::uint32_
 }
 
 // arm × turning rounded before it is summed: not fused into the sum (FMA contraction), so the torque
-// is the same bits as when each side's torque was stored with the pair.
+// is the same bits as when each side's torque was stored with the pair. The empty asm hides the product
+// from the optimiser (x: an x86 vector register, w: an ARM one); elsewhere the compiler may fuse it,
+// which still gives the same bits on every rank.
 inline Vec3 roundedProduct(double arm, const Vec3& turning) {
   double x = arm * turning.x(), y = arm * turning.y(), z = arm * turning.z();
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
   asm("" : "+x"(x), "+x"(y), "+x"(z));
+#elif defined(__GNUC__) && defined(__aarch64__)
+  asm("" : "+w"(x), "+w"(y), "+w"(z));
+#endif
   return {x, y, z};
 }
 
