@@ -131,6 +131,13 @@ void ParticleFactory::create(const scene::CreateAction& action, std::size_t stag
   } else {
     requireRoom(world_, context_, action, scene_.stages[stageIndex].where, seed, nextId_);
     world_.saveSpringsAndDropGhosts();
+    if (context_.size() > 1) {
+      std::vector<std::int64_t> incoming(world_.domains->blockCount(), 0);
+      forEachCreated(action, seed, nextId_, [&](const NewParticle& p) {
+        ++incoming[world_.domains->blockOfCell(world_.grid.cellOf(p.x))];
+      });
+      world_.balanceBeforeCreating(incoming);
+    }
     forEachCreated(action, seed, nextId_, [&](const NewParticle& p) { add(p.x, p.v, p.omega, p.radius, p.material); });
   }
   world_.needsRebuild = true;

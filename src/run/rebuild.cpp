@@ -29,8 +29,13 @@ void World::saveSpringsAndDropGhosts() {
   forcesStale = true;
 }
 
-void World::rebalanceIfNeeded() {
-  // Work per block: each particle and each of its candidate pairs from the last build.
+void World::balanceBeforeCreating(std::span<const std::int64_t> incoming) {
+  if (domains->ranks() > 1) rebalanceIfNeeded(incoming);
+}
+
+void World::rebalanceIfNeeded(std::span<const std::int64_t> incoming) {
+  // Work per block: each particle and each of its candidate pairs from the last build, and each
+  // particle about to be created.
   std::vector<std::int64_t> work(domains->blockCount(), 0);
   for (std::uint32_t i = 0; i < store.owned; ++i) {
     const std::int64_t pairsOfParticle =
@@ -38,6 +43,7 @@ void World::rebalanceIfNeeded() {
     work[domains->blockOfCell(grid.cellOf(store.position[i]))] += 1 + pairsOfParticle;
   }
   context->sumInPlace(work);
+  for (std::size_t b = 0; b < incoming.size(); ++b) work[b] += incoming[b];
   auto measure = [&](const std::vector<int>& rankOfBlock) {
     std::vector<std::int64_t> perRank(domains->ranks(), 0);
     for (std::size_t b = 0; b < work.size(); ++b) perRank[rankOfBlock[b]] += work[b];

@@ -101,6 +101,10 @@ struct World {
   // Before the timeline changes particles or walls: keeps the springs by particle id for the next
   // rebuild and drops the ghosts (the lists are stale until then).
   void saveSpringsAndDropGhosts();
+  // Before particles are created at once (after saveSpringsAndDropGhosts): repartitions for the work
+  // with them, `incoming` new particles by block (the same on every rank), so that each is created on
+  // the rank that keeps it instead of migrating at the next rebuild.
+  void balanceBeforeCreating(std::span<const std::int64_t> incoming);
   // Removes out-of-domain particles, migrates particles to their owners (repartitioning when the work
   // is out of balance), sorts them by cell for locality, refreshes the ghosts, rebuilds the cell grid
   // and the law-independent contact lists, and carries the tangential springs over by particle id
@@ -154,7 +158,7 @@ struct World {
   void reportTrouble();
 
  private:
-  void rebalanceIfNeeded();
+  void rebalanceIfNeeded(std::span<const std::int64_t> incoming = {});
   void setUpExits(const scene::Scene& scene, double fastest);
   int exitFace(const Vec3& x) const;  // the domain face a particle outside it crossed
   // Saved before the timeline changed particles or walls (or read from a checkpoint), by particle id;
