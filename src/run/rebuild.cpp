@@ -30,7 +30,9 @@ void World::saveSpringsAndDropGhosts() {
 }
 
 void World::balanceBeforeCreating(std::span<const std::int64_t> incoming) {
-  if (domains->ranks() > 1) rebalanceIfNeeded(incoming);
+  if (domains->ranks() == 1) return;
+  rebalanceWait_ = 0;  // new work: what earlier attempts found says nothing about it
+  rebalanceIfNeeded(incoming);
 }
 
 void World::rebalanceIfNeeded(std::span<const std::int64_t> incoming) {
