@@ -153,7 +153,7 @@ TEST(CundallSpring, ASpringAlongTheNormalIsDroppedNotBlownUp) {
   params.tangentialStiffness = 4e3;
   params.friction = 0.5;
   Vec3 spring(0.0, 0.0, 1e-12);
-  const Vec3 f = contact::CundallTangential::force(params, Vec3(0, 0, 1), Vec3::Zero(), 1.0, 1e-5, spring);
+  const Vec3 f = contact::CundallTangential::force(params, Vec3(0, 0, 1), Vec3(Vec3::Zero()), 1.0, 1e-5, spring);
   EXPECT_TRUE(f.allFinite());
   EXPECT_TRUE(spring.allFinite());
   EXPECT_EQ(f, Vec3::Zero());

@@ -3,6 +3,7 @@
 // is evaluated by evaluateContact, the forces are summed in the order of summation_order.hpp. They take
 // the particle store and contact lists and know nothing of ranks or files.
 #include <algorithm>
+#include <bit>
 #include <array>
 #include <span>
 #include <cmath>
@@ -11,6 +12,7 @@
 
 #include "silodem/contact/contact_lists.hpp"
 #include "silodem/core/exact_sum.hpp"
+#include "silodem/core/wide.hpp"
 #include "silodem/contact/evaluate.hpp"
 #include "silodem/contact/laws.hpp"
 #include "silodem/contact/summation_order.hpp"
@@ -50,17 +52,22 @@ struct ForceReport {
 };
 
 // The geometry of a touching pair i–j with d = x_j − x_i: the normal from i to j, the overlap and the
-// lever arms to the contact point (la + lb = |d|, so angular momentum is conserved exactly).
-struct PairContact {
-  Vec3 normal;
-  double overlap, armA, armB;
+// lever arms to the contact point (la + lb = |d|, so angular momentum is conserved exactly). V, T: Vec3
+// and double for one pair, WideVec3 and Wide for eight.
+template <class V, class T>
+struct BasicPairContact {
+  V normal;
+  T overlap, armA, armB;
 };
+using PairContact = BasicPairContact<Vec3, double>;
 // Coincident centres (no direction) push apart along +z, a defined force; the overlap of two radii then
 // stops the run as trouble naming both particles.
-inline PairContact pairContact(const Vec3& d, double dist2, double ri, double rj) {
-  const double dist = std::sqrt(dist2);
-  const double overlap = ri + rj - dist;
-  return {dist > 0.0 ? Vec3(d * (1.0 / dist)) : Vec3::UnitZ(), overlap, ri - 0.5 * overlap, rj - 0.5 * overlap};
+template <class V, class T>
+inline BasicPairContact<V, T> pairContact(const V& d, T dist2, T ri, T rj) {
+  using std::sqrt;
+  const T dist = sqrt(dist2);
+  const T overlap = ri + rj - dist;
+  return {select(dist > 0.0, V(d * T(1.0 / dist)), V::UnitZ()), overlap, ri - 0.5 * overlap, rj - 0.5 * overlap};
 }
 
 // A particle's moment of inertia about a contact point at `arm` from its centre (I + m arm²), kg m².
@@ -68,13 +75,18 @@ inline double inertiaAboutContact(const particles::ParticleStore& s, std::uint32
   return 1.0 / s.inverseInertia[i] + arm * arm / s.inverseMass[i];
 }
 
+// What the two spins ωi, ωj add to the velocity of j's material point relative to i's at the contact.
+template <class V, class T>
+inline V spinAtContact(const V& spinI, const V& spinJ, const BasicPairContact<V, T>& c) {
+  return spinJ.cross(V(c.armB * c.normal)) + spinI.cross(V(c.armA * c.normal));
+}
+
 // The velocity of j's material point relative to i's at the contact point.
 template <class Law>
 inline Vec3 pairRelativeVelocity(const particles::ParticleStore& s, std::uint32_t i, std::uint32_t j,
                                  const PairContact& c) {
   Vec3 relative = s.velocity[j] - s.velocity[i];
-  if constexpr (Law::needsRotation)
-    relative -= s.angularVelocity[j].cross(c.armB * c.normal) + s.angularVelocity[i].cross(c.armA * c.normal);
+  if constexpr (Law::needsRotation) relative -= spinAtContact(s.angularVelocity[i], s.angularVelocity[j], c);
   return relative;
 }
 
@@ -130,13 +142,10 @@ void computePairStiffness(const particles::ParticleStore& s, PairList& pairs, co
   }
 }
 
-// Pass 1: each candidate pair's force on its lower-id particle (and torques); the springs advanced over
-// slipDuration (see evaluateContact); pairs [first, last) only, so that interior pairs can go while the
-// ghosts are on their way.
+// Pass 1 one pair at a time (see computePairForces).
 template <class Law>
-void computePairForces(const particles::ParticleStore& s, PairList& pairs, const ParamTable& table, double slipDuration,
-                       ForceReport& report, std::size_t first = 0, std::size_t last = static_cast<std::size_t>(-1)) {
-  const std::size_t count = std::min(last, pairs.size());
+void computePairForcesOneByOne(const particles::ParticleStore& s, PairList& pairs, const ParamTable& table,
+                               double slipDuration, ForceReport& report, std::size_t first, std::size_t count) {
   std::int64_t contacts = 0;
   for (std::size_t p = first; p < count; ++p) {
     const std::uint32_t i = pairs.a[p], j = pairs.b[p];
@@ -183,6 +192,180 @@ void computePairForces(const particles::ParticleStore& s, PairList& pairs, const
       report.noteOverlap(c.overlap / std::min(ri, rj), i, ForceReport::Partner::Particle, j);
   }
   report.pairContacts += contacts;
+}
+
+#if defined(SILODEM_WIDE)
+// Eight pairs at a time: every law but rolling between bodies (which stays one by one).
+template <class Law>
+inline constexpr bool evaluatesEightAtOnce = !Law::hasRollingHistory;
+
+namespace wide {
+static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(PairParams) == 7 * sizeof(double));
+
+// The fields of PairParams the eight-lane laws read, lane by lane.
+struct Params {
+  Wide normalDamping, tangentialStiffness, tangentialDamping, friction, rollingFriction;
+};
+
+inline Wide gather(const double* base, __m256i index, __mmask8 lanes) {
+  return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), lanes, index, base, 8);
+}
+// Vec3 of the slots `index3` (three times the slot).
+inline WideVec3 gather(const std::vector<Vec3>& field, __m256i index3, __mmask8 lanes) {
+  const double* base = field.data()->data();
+  return {gather(base, index3, lanes), gather(base + 1, index3, lanes), gather(base + 2, index3, lanes)};
+}
+
+}  // namespace wide
+
+// Pass 1 eight pairs at a time, in blocks: first the distance test of every candidate, which gathers
+// the pairs that touch into a dense list (a dense bed's candidates touch about half of the time), then
+// the contact law over that list, eight touching pairs at once. Each lane runs the same instructions as
+// every other, so a pair's force does not depend on which pairs share its lanes (there is no one-by-one
+// remainder; the last pass masks its unused lanes): the same bits on any rank count.
+template <class Law>
+void computePairForcesWide(const particles::ParticleStore& s, PairList& pairs, const ParamTable& table,
+                           double slipDuration, ForceReport& report, std::size_t first, std::size_t count) {
+  using namespace wide;
+  constexpr std::size_t block = 256;
+  // The touching pairs of a block: pair, slots, d = x_j − x_i, |d|² and radii (8 lanes of slack, as
+  // each pass stores all eight).
+  alignas(64) std::uint32_t touchingPair[block + 8], slotA[block + 8], slotB[block + 8];
+  alignas(64) double dx[block + 8], dy[block + 8], dz[block + 8], distance2[block + 8], radiusA[block + 8],
+      radiusB[block + 8];
+  const __m256i three = _mm256_set1_epi32(3), columns = _mm256_set1_epi32(table.columns),
+                paramStride = _mm256_set1_epi32(sizeof(PairParams) / sizeof(double)),
+                owned = _mm256_set1_epi32(static_cast<std::int32_t>(s.owned)),
+                laneNumber = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const PairParams* params0 = table.entries.data();
+  // Plain pointers: the stores through `touching` (bytes) may alias anything, so the vectors' data
+  // pointers would be loaded again after each.
+  const std::uint32_t *const firstSlot = pairs.a.data(), *const secondSlot = pairs.b.data();
+  std::uint8_t* const touching = pairs.touching.data();
+  const double* const position = s.position.data()->data();
+  const double* const radius = s.radius.data();
+  std::int64_t contacts = 0;
+  for (std::size_t start = first; start < count; start += block) {
+    const std::size_t end = std::min(start + block, count);
+    std::size_t touchingCount = 0;
+    for (std::size_t p = start; p < end; p += 8) {
+      const __mmask8 lanes = end - p >= 8 ? 0xff : static_cast<__mmask8>((1u << (end - p)) - 1);
+      const __m256i i = _mm256_maskz_loadu_epi32(lanes, firstSlot + p), j = _mm256_maskz_loadu_epi32(lanes, secondSlot + p);
+      const __m256i i3 = _mm256_mullo_epi32(i, three), j3 = _mm256_mullo_epi32(j, three);
+      const WideVec3 d{gather(position, j3, lanes) - gather(position, i3, lanes),
+                       gather(position + 1, j3, lanes) - gather(position + 1, i3, lanes),
+                       gather(position + 2, j3, lanes) - gather(position + 2, i3, lanes)};
+      const Wide ri = gather(radius, i, lanes), rj = gather(radius, j, lanes);
+      const Wide sumR = ri + rj;
+      const Wide dist2 = d.squaredNorm();
+      const __m128i before = _mm_maskz_loadu_epi8(lanes, touching + p);
+      const __mmask8 wasTouching = static_cast<__mmask8>(_mm_test_epi8_mask(before, before));
+      const __mmask8 touch = (dist2 < sumR * sumR).bits & lanes;
+      if ((touch | wasTouching) == 0) continue;  // a pair apart stays zeroed without being rewritten
+      _mm_mask_storeu_epi8(touching + p, lanes, _mm_maskz_mov_epi8(touch, _mm_set1_epi8(1)));
+      for (unsigned ended = wasTouching & ~touch & 0xffu; ended != 0; ended &= ended - 1) {
+        const std::size_t q = p + std::countr_zero(ended);  // the contact ended: zero it, drop its spring
+        if constexpr (keepsLever<Law>)
+          pairs.lever[q] = {Vec3::Zero(), Vec3::Zero(), 0.0};
+        else
+          pairs.force[q].setZero();
+        if constexpr (Law::hasHistory) pairs.spring[q].setZero();
+        if constexpr (Law::Rolling::onOwnSpin) pairs.rollingLimit[q] = 0.0;
+      }
+      const std::size_t at = touchingCount;
+      _mm256_storeu_epi32(touchingPair + at, _mm256_maskz_compress_epi32(
+          touch, _mm256_add_epi32(_mm256_set1_epi32(static_cast<std::int32_t>(p)), laneNumber)));
+      _mm256_storeu_epi32(slotA + at, _mm256_maskz_compress_epi32(touch, i));
+      _mm256_storeu_epi32(slotB + at, _mm256_maskz_compress_epi32(touch, j));
+      _mm512_storeu_pd(dx + at, _mm512_maskz_compress_pd(touch, d.x.v));
+      _mm512_storeu_pd(dy + at, _mm512_maskz_compress_pd(touch, d.y.v));
+      _mm512_storeu_pd(dz + at, _mm512_maskz_compress_pd(touch, d.z.v));
+      _mm512_storeu_pd(distance2 + at, _mm512_maskz_compress_pd(touch, dist2.v));
+      _mm512_storeu_pd(radiusA + at, _mm512_maskz_compress_pd(touch, ri.v));
+      _mm512_storeu_pd(radiusB + at, _mm512_maskz_compress_pd(touch, rj.v));
+      touchingCount += std::popcount(static_cast<unsigned>(touch));
+    }
+    for (std::size_t k = 0; k < touchingCount; k += 8) {
+      const __mmask8 lanes = touchingCount - k >= 8 ? 0xff : static_cast<__mmask8>((1u << (touchingCount - k)) - 1);
+      const __m256i pair = _mm256_maskz_loadu_epi32(lanes, touchingPair + k);
+      const __m256i i = _mm256_maskz_loadu_epi32(lanes, slotA + k), j = _mm256_maskz_loadu_epi32(lanes, slotB + k);
+      const __m256i i3 = _mm256_mullo_epi32(i, three), j3 = _mm256_mullo_epi32(j, three);
+      const WideVec3 d{_mm512_maskz_loadu_pd(lanes, dx + k), _mm512_maskz_loadu_pd(lanes, dy + k),
+                       _mm512_maskz_loadu_pd(lanes, dz + k)};
+      const Wide ri = _mm512_maskz_loadu_pd(lanes, radiusA + k), rj = _mm512_maskz_loadu_pd(lanes, radiusB + k);
+      const auto c = pairContact(d, Wide(_mm512_maskz_loadu_pd(lanes, distance2 + k)), ri, rj);
+      WideVec3 relative = gather(s.velocity, j3, lanes) - gather(s.velocity, i3, lanes);
+      if constexpr (Law::needsRotation)
+        relative -= spinAtContact(gather(s.angularVelocity, i3, lanes), gather(s.angularVelocity, j3, lanes), c);
+      const __m256i materialI = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), lanes, i, s.material.data(), 4);
+      const __m256i materialJ = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), lanes, j, s.material.data(), 4);
+      const __m256i entry =
+          _mm256_mullo_epi32(_mm256_add_epi32(_mm256_mullo_epi32(materialI, columns), materialJ), paramStride);
+      auto field = [&](const double& member) { return gather(&member, entry, lanes); };
+      Params params;
+      params.normalDamping = field(params0->normalDamping);
+      if constexpr (Law::hasHistory) {
+        params.tangentialStiffness = field(params0->tangentialStiffness);
+        params.tangentialDamping = field(params0->tangentialDamping);
+        params.friction = field(params0->friction);
+      }
+      if constexpr (Law::Rolling::onOwnSpin) params.rollingFriction = field(params0->rollingFriction);
+      WideVec3 spring = WideVec3::Zero();
+      if constexpr (Law::hasHistory) spring = gather(pairs.spring, _mm256_mullo_epi32(pair, three), lanes);
+      const Wide kn = gather(pairs.stiffness.data(), pair, lanes);
+      const auto f = evaluateContact<Law>(params, kn, c.normal, c.overlap, relative, slipDuration, &spring);
+      // Each lane's results to its pair, one by one (AMD's scatters are slow).
+      alignas(64) double out[11][8];
+      Wide rollingLimit = 0.0;
+      if constexpr (Law::Rolling::onOwnSpin)
+        rollingLimit = Law::Rolling::capacity(params, Wide(ri * rj / (ri + rj)), f.normal);
+      const Wide values[11] = {f.onA.x,  f.onA.y,  f.onA.z,  f.turning.x, f.turning.y, f.turning.z, 0.5 * c.overlap,
+                               spring.x, spring.y, spring.z, rollingLimit};
+      for (int v = 0; v < 11; ++v) _mm512_store_pd(out[v], values[v].v);
+      for (unsigned m = lanes; m != 0; m &= m - 1) {
+        const int lane = std::countr_zero(m);
+        const std::uint32_t q = touchingPair[k + lane];
+        if constexpr (keepsLever<Law>)
+          pairs.lever[q] = {{out[0][lane], out[1][lane], out[2][lane]}, {out[3][lane], out[4][lane], out[5][lane]},
+                            out[6][lane]};
+        else
+          pairs.force[q] = {out[0][lane], out[1][lane], out[2][lane]};
+        if constexpr (Law::hasHistory) pairs.spring[q] = {out[7][lane], out[8][lane], out[9][lane]};
+        if constexpr (Law::Rolling::onOwnSpin) pairs.rollingLimit[q] = out[10][lane];
+      }
+      // a pair across ranks is counted by the owner of its lower id
+      contacts += std::popcount(static_cast<unsigned>(lanes & _mm256_cmplt_epu32_mask(i, owned)));
+      const Wide smaller = min(ri, rj);
+      if (const __mmask8 deep = (c.overlap > smaller).bits & lanes; deep != 0) [[unlikely]] {
+        alignas(64) double overlap[8], radius[8];
+        _mm512_store_pd(overlap, c.overlap.v);
+        _mm512_store_pd(radius, smaller.v);
+        for (unsigned m = deep; m != 0; m &= m - 1) {
+          const int lane = std::countr_zero(m);
+          report.noteOverlap(overlap[lane] / radius[lane], slotA[k + lane], ForceReport::Partner::Particle,
+                             slotB[k + lane]);
+        }
+      }
+    }
+  }
+  report.pairContacts += contacts;
+}
+#endif
+
+// Pass 1: each candidate pair's force on its lower-id particle (and torques); the springs advanced over
+// slipDuration (see evaluateContact); pairs [first, last) only, so that interior pairs can go while the
+// ghosts are on their way.
+template <class Law>
+void computePairForces(const particles::ParticleStore& s, PairList& pairs, const ParamTable& table, double slipDuration,
+                       ForceReport& report, std::size_t first = 0, std::size_t last = static_cast<std::size_t>(-1)) {
+  const std::size_t count = std::min(last, pairs.size());
+#if defined(SILODEM_WIDE)
+  if constexpr (evaluatesEightAtOnce<Law>) {
+    computePairForcesWide<Law>(s, pairs, table, slipDuration, report, first, count);
+    return;
+  }
+#endif
+  computePairForcesOneByOne<Law>(s, pairs, table, slipDuration, report, first, count);
 }
 
 // A particle's wall contacts: the candidates [begin, end) it touches, less the duplicates, so that a
@@ -293,10 +476,7 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
       if constexpr (Law::Rolling::onOwnSpin) rollingCapacity += pairs.rollingLimit[p];
       if constexpr (keepsLever<Law>) {
         const auto& lever = pairs.lever[p];
-        if (side.isSecond())
-          f -= lever.force;
-        else
-          f += lever.force;
+        f += side.sign() * lever.force;  // ± exactly, without a branch the sides would mispredict
         torque += roundedProduct(r - lever.halfOverlap, lever.turning);
       } else if constexpr (keepsBothTorques<Law>) {
         const auto& action = pairs.action[p];
@@ -308,10 +488,7 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
           torque += action.torqueA;
         }
       } else {
-        if (side.isSecond())
-          f -= pairs.force[p];
-        else
-          f += pairs.force[p];
+        f += side.sign() * pairs.force[p];
       }
     }
     if (walls.start[i] != walls.start[i + 1]) {

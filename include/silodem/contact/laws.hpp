@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <concepts>
+#include <type_traits>
 
 #include "silodem/core/vec3.hpp"
+#include "silodem/core/wide.hpp"
 
 namespace silodem::contact {
 
@@ -24,19 +26,24 @@ struct PairParams {
 // A history vector (a spring) turned into the tangent plane of `normal`, keeping its length (as in
 // LIGGGHTS' tangential history model): by a small angle per step the length is restored by the series
 // 1/√(1-x) ≈ 1 + x/2 (error x², below round-off for x < 1e-8); larger turns take the exact square root.
-inline Vec3 turnedIntoPlane(const Vec3& spring, const Vec3& normal) {
-  const double along = spring.dot(normal);
-  const double length2 = spring.squaredNorm();
-  Vec3 turned = spring - along * normal;
-  if (along != 0.0) {
-    const double x = along * along / length2;
-    if (x < 1e-8) {
-      turned *= 1.0 + 0.5 * x;
-    } else {
+template <class V>
+inline V turnedIntoPlane(const V& spring, const V& normal) {
+  using T = std::remove_cvref_t<decltype(spring.dot(normal))>;
+  using std::sqrt;
+  const T along = spring.dot(normal);
+  const T length2 = spring.squaredNorm();
+  V turned = spring - along * normal;
+  const auto turning = along != 0.0;
+  if (anyOf(turning)) {
+    const T x = along * along / length2;
+    const auto series = x < 1e-8;
+    T factor = 1.0 + 0.5 * x;
+    if (!allOf(series | !turning)) {
       // A spring along the normal (rounding in the slip can leave one) has no tangential part to keep.
-      const double turned2 = turned.squaredNorm();
-      turned *= turned2 > 0.0 ? std::sqrt(length2 / turned2) : 0.0;
+      const T turned2 = turned.squaredNorm();
+      factor = select(series, factor, select(turned2 > 0.0, T(sqrt(length2 / turned2)), T(0.0)));
     }
+    turned = select(turning, V(turned * factor), turned);
   }
   return turned;
 }
@@ -58,8 +65,10 @@ struct HkkNormal {
   static double pairStiffness(const PairParams& p, double reducedRadius) {
     return p.stiffness * std::sqrt(reducedRadius);
   }
-  static double force(const PairParams& p, double kn, double overlap, double overlapRate) {
-    return std::max(0.0, std::sqrt(overlap) * (kn * overlap + p.normalDamping * overlapRate));
+  template <class P, class T>
+  static T force(const P& p, T kn, T overlap, T overlapRate) {
+    using std::max, std::sqrt;
+    return max(T(0.0), sqrt(overlap) * (kn * overlap + p.normalDamping * overlapRate));
   }
   static double tangentStiffness(double kn, double overlap) { return 1.5 * kn * std::sqrt(overlap); }  // dF/dξ
 };
@@ -70,8 +79,10 @@ struct HertzNormal {
   static double pairStiffness(const PairParams& p, double reducedRadius) {
     return p.stiffness * std::sqrt(reducedRadius);
   }
-  static double force(const PairParams&, double kn, double overlap, double) {
-    return kn * std::sqrt(overlap) * overlap;
+  template <class P, class T>
+  static T force(const P&, T kn, T overlap, T) {
+    using std::sqrt;
+    return kn * sqrt(overlap) * overlap;
   }
   static double tangentStiffness(double kn, double overlap) { return 1.5 * kn * std::sqrt(overlap); }
 };
@@ -80,8 +91,10 @@ struct HertzNormal {
 struct LinearNormal {
   static constexpr const char* name = "linear";
   static double pairStiffness(const PairParams& p, double) { return p.stiffness; }
-  static double force(const PairParams& p, double kn, double overlap, double overlapRate) {
-    return std::max(0.0, kn * overlap + p.normalDamping * overlapRate);
+  template <class P, class T>
+  static T force(const P& p, T kn, T overlap, T overlapRate) {
+    using std::max;
+    return max(T(0.0), kn * overlap + p.normalDamping * overlapRate);
   }
   static double tangentStiffness(double kn, double) { return kn; }
 };
@@ -109,15 +122,18 @@ struct CundallTangential {
   static constexpr bool hasHistory = true;
   static constexpr bool needsRotation = true;
 
-  static Vec3 force(const PairParams& p, const Vec3& normal, const Vec3& slip, double normalForce, double springDt,
-                    Vec3& spring) {
+  // One contact (P PairParams, V Vec3, T double) or eight (WideParams, WideVec3, Wide).
+  template <class P, class V, class T>
+  static V force(const P& p, const V& normal, const V& slip, T normalForce, double springDt, V& spring) {
+    using std::sqrt;
     spring = turnedIntoPlane(spring, normal) + slip * springDt;
-    Vec3 f = p.tangentialStiffness * spring + p.tangentialDamping * slip;
-    const double limit = p.friction * normalForce;
-    const double f2 = f.squaredNorm();
-    if (f2 > limit * limit) {
-      f *= limit / std::sqrt(f2);
-      spring = (f - p.tangentialDamping * slip) / p.tangentialStiffness;
+    V f = p.tangentialStiffness * spring + p.tangentialDamping * slip;
+    const T limit = p.friction * normalForce;
+    const T f2 = f.squaredNorm();
+    const auto sliding = f2 > limit * limit;
+    if (anyOf(sliding)) {
+      f = select(sliding, V(f * T(limit / sqrt(f2))), f);
+      spring = select(sliding, V((f - p.tangentialDamping * slip) / p.tangentialStiffness), spring);
     }
     return f;
   }
@@ -142,7 +158,8 @@ struct SpinFrictionRolling {
   static constexpr bool active = true;
   static constexpr bool onOwnSpin = true;
   static constexpr bool betweenBodies = false;
-  static double capacity(const PairParams& p, double reducedRadius, double normalForce) {
+  template <class P, class T>
+  static T capacity(const P& p, T reducedRadius, T normalForce) {
     return p.rollingFriction * reducedRadius * normalForce;
   }
   // `spin` ω at the half step, `torque` the other torques, `spinPerTorque` dt / I.

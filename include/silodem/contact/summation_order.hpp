@@ -14,6 +14,7 @@ class PairSide {
   PairSide(std::uint32_t pair, bool isSecond) : bits_(pair << 1 | (isSecond ? 1u : 0u)) {}
   std::uint32_t pair() const { return bits_ >> 1; }
   bool isSecond() const { return (bits_ & 1u) != 0; }
+  double sign() const { return 1.0 - 2.0 * static_cast<double>(bits_ & 1u); }  // +1 first, -1 second
 
  private:
   std::uint32_t bits_ = 0;  // 4 bytes per entry: the lists are read every step

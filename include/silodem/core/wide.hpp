@@ -1,0 +1,94 @@
+#pragma once
+// Eight doubles at once (AVX-512), for evaluating eight pairs in one pass, and the scalar forms of its
+// few mask operations, so that a contact law is written once for one contact and for eight. Every lane
+// runs the same instructions, so a pair's result does not depend on its lane or on which pairs share
+// its pass: there is no scalar remainder (the last pass masks its unused lanes).
+#include <cmath>
+
+#include "silodem/core/vec3.hpp"
+
+#if defined(__AVX512F__) && defined(__AVX512DQ__) && defined(__AVX512VL__) && defined(__AVX512BW__) && defined(__BMI2__)
+#include <immintrin.h>
+#define SILODEM_WIDE 1
+#endif
+
+namespace silodem {
+
+// Scalar forms: a condition is a bool, select is the conditional, any/all are the condition itself.
+inline bool anyOf(bool condition) { return condition; }
+inline bool allOf(bool condition) { return condition; }
+inline double select(bool condition, double yes, double no) { return condition ? yes : no; }
+inline Vec3 select(bool condition, const Vec3& yes, const Vec3& no) { return condition ? yes : no; }
+
+#if defined(SILODEM_WIDE)
+struct WideMask {
+  __mmask8 bits;
+  WideMask operator&(WideMask o) const { return {static_cast<__mmask8>(bits & o.bits)}; }
+  WideMask operator|(WideMask o) const { return {static_cast<__mmask8>(bits | o.bits)}; }
+  WideMask operator!() const { return {static_cast<__mmask8>(~bits)}; }
+};
+inline bool anyOf(WideMask m) { return m.bits != 0; }
+inline bool allOf(WideMask m) { return m.bits == 0xff; }
+
+struct Wide {
+  __m512d v;
+  Wide() = default;
+  Wide(__m512d value) : v(value) {}
+  Wide(double value) : v(_mm512_set1_pd(value)) {}  // the same value in every lane
+  Wide& operator+=(Wide o) { v = _mm512_add_pd(v, o.v); return *this; }
+  Wide& operator-=(Wide o) { v = _mm512_sub_pd(v, o.v); return *this; }
+  Wide& operator*=(Wide o) { v = _mm512_mul_pd(v, o.v); return *this; }
+};
+inline Wide operator+(Wide a, Wide b) { return _mm512_add_pd(a.v, b.v); }
+inline Wide operator-(Wide a, Wide b) { return _mm512_sub_pd(a.v, b.v); }
+inline Wide operator*(Wide a, Wide b) { return _mm512_mul_pd(a.v, b.v); }
+inline Wide operator/(Wide a, Wide b) { return _mm512_div_pd(a.v, b.v); }
+inline Wide operator-(Wide a) { return _mm512_xor_pd(a.v, _mm512_set1_pd(-0.0)); }
+inline Wide operator+(Wide a, double b) { return a + Wide(b); }
+inline Wide operator+(double a, Wide b) { return Wide(a) + b; }
+inline Wide operator-(double a, Wide b) { return Wide(a) - b; }
+inline Wide operator*(double a, Wide b) { return Wide(a) * b; }
+inline Wide operator/(double a, Wide b) { return Wide(a) / b; }
+inline Wide operator*(Wide a, double b) { return a * Wide(b); }
+inline WideMask operator<(Wide a, Wide b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_LT_OQ)}; }
+inline WideMask operator>(Wide a, Wide b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_GT_OQ)}; }
+inline WideMask operator<=(Wide a, Wide b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_LE_OQ)}; }
+inline WideMask operator!=(Wide a, Wide b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_NEQ_UQ)}; }
+inline WideMask operator<(Wide a, double b) { return a < Wide(b); }
+inline WideMask operator>(Wide a, double b) { return a > Wide(b); }
+inline WideMask operator!=(Wide a, double b) { return a != Wide(b); }
+// The zero-masked forms with every lane on: the plain ones start from an undefined register, which GCC
+// 12 reports as maybe uninitialized.
+inline Wide sqrt(Wide a) { return _mm512_maskz_sqrt_pd(0xff, a.v); }
+// std::max's semantics, (a < b) ? b : a, NaN included: vmaxpd returns its second operand unless the
+// first is greater (and std::min's alike).
+inline Wide max(Wide a, Wide b) { return _mm512_maskz_max_pd(0xff, b.v, a.v); }
+inline Wide min(Wide a, Wide b) { return _mm512_maskz_min_pd(0xff, b.v, a.v); }
+inline Wide select(WideMask m, Wide yes, Wide no) { return _mm512_mask_blend_pd(m.bits, no.v, yes.v); }
+
+// Eight 3-vectors, one per lane, with the members of Vec3 the contact laws use.
+struct WideVec3 {
+  Wide x, y, z;
+  static WideVec3 Zero() { return {0.0, 0.0, 0.0}; }
+  static WideVec3 UnitZ() { return {0.0, 0.0, 1.0}; }
+  Wide dot(const WideVec3& o) const { return x * o.x + y * o.y + z * o.z; }
+  Wide squaredNorm() const { return dot(*this); }
+  WideVec3 cross(const WideVec3& o) const { return {y * o.z - z * o.y, z * o.x - x * o.z, x * o.y - y * o.x}; }
+  WideVec3& operator+=(const WideVec3& o) { x += o.x; y += o.y; z += o.z; return *this; }
+  WideVec3& operator-=(const WideVec3& o) { x -= o.x; y -= o.y; z -= o.z; return *this; }
+  WideVec3& operator*=(Wide s) { x *= s; y *= s; z *= s; return *this; }
+};
+inline WideVec3 operator+(const WideVec3& a, const WideVec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline WideVec3 operator-(const WideVec3& a, const WideVec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline WideVec3 operator-(const WideVec3& a) { return {-a.x, -a.y, -a.z}; }
+inline WideVec3 operator*(Wide s, const WideVec3& a) { return {s * a.x, s * a.y, s * a.z}; }
+inline WideVec3 operator*(const WideVec3& a, Wide s) { return {a.x * s, a.y * s, a.z * s}; }
+inline WideVec3 operator*(double s, const WideVec3& a) { return Wide(s) * a; }
+inline WideVec3 operator*(const WideVec3& a, double s) { return a * Wide(s); }
+inline WideVec3 operator/(const WideVec3& a, Wide s) { return {a.x / s, a.y / s, a.z / s}; }
+inline WideVec3 select(WideMask m, const WideVec3& yes, const WideVec3& no) {
+  return {select(m, yes.x, no.x), select(m, yes.y, no.y), select(m, yes.z, no.z)};
+}
+#endif
+
+}  // namespace silodem

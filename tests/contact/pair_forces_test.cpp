@@ -1,0 +1,148 @@
+// The pair pass eight pairs at a time (AVX-512) against the same laws one pair at a time, and that a
+// pair's result does not depend on the lanes or blocks it falls in.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "silodem/contact/kernels.hpp"
+#include "silodem/core/random.hpp"
+#include "silodem/run/simulation.hpp"
+#include "support/scenes.hpp"
+
+namespace silodem {
+namespace {
+
+using scene::NormalLaw;
+
+// A random packing of two materials (their pairs have three parameter sets), moving and spinning, with
+// springs of every kind: small and large turns out of the tangent plane (the series and the square
+// root of turnedIntoPlane), some nearly along the normal, some beyond the Coulomb cap.
+struct Packing {
+  run::Simulation sim;
+  explicit Packing(NormalLaw law, bool friction, bool rolling) : sim(makeScene(law, friction, rolling), context()) {
+    sim.executeStage(0);
+    sim.world().rebuild();
+    auto& w = sim.world();
+    for (std::size_t i = 0; i < w.store.size() && w.store.rotates; ++i)
+      w.store.angularVelocity[i] = Vec3(u(i, 10) - 0.5, u(i, 11) - 0.5, u(i, 12) - 0.5) * 200.0;
+    if (friction) w.pairs.spring.assign(w.pairs.size(), Vec3::Zero());
+    for (std::size_t p = 0; p < w.pairs.spring.size(); ++p) {
+      const Vec3 d = w.store.position[w.pairs.b[p]] - w.store.position[w.pairs.a[p]];
+      const Vec3 random(u(p, 20) - 0.5, u(p, 21) - 0.5, u(p, 22) - 0.5);
+      const double kind = u(p, 23);
+      // Mostly along the normal, not wholly: what is left in the plane of a spring wholly along it is
+      // rounding, its direction noise that two orders of operations do not share.
+      w.pairs.spring[p] = kind < 0.1 ? Vec3(d.normalized() * 1e-5 + random * 1e-8) : random * (kind < 0.5 ? 1e-6 : 1e-4);
+    }
+  }
+  static double u(std::uint64_t k, std::uint64_t d) { return randomUniform(5, RandomPurpose::RandomFill, k, d); }
+  static parallel::Context& context() {
+    static parallel::Context c;
+    return c;
+  }
+  static scene::Scene makeScene(NormalLaw law, bool friction, bool rolling) {
+    auto s = testing::emptyScene(1e-6, Vec3(0, 0, 0), Vec3(0.02, 0.02, 0.02));
+    const int m0 = testing::addMaterial(s, "a", 2500, 1e7, 0.3);
+    const int m1 = testing::addMaterial(s, "b", 1500, 3e7, 0.25);
+    int k = 0;
+    for (auto [a, b] : {std::pair{m0, m0}, {m0, m1}, {m1, m1}}) {
+      auto& c = testing::addContact(s, a, b, law, law == NormalLaw::Linear ? 0.01 + 0.01 * k : 2.0 + k);
+      if (friction) testing::addFriction(c, 800.0 + 300.0 * k, 0.001 * k, 0.2 + 0.1 * k);
+      if (rolling) c.rollingFriction = 0.05 + 0.05 * k;
+      if (law == NormalLaw::Linear) c.normalStiffness = 1e4 * (1 + k);
+      ++k;
+    }
+    std::vector<scene::ParticleInit> ps;
+    for (std::uint64_t i = 0; i < 1200; ++i) {
+      const Vec3 x(0.02 * u(i, 0), 0.02 * u(i, 1), 0.02 * u(i, 2));
+      const Vec3 v(u(i, 4) - 0.5, u(i, 5) - 0.5, u(i, 6) - 0.5);
+      ps.push_back(testing::particle(x, v, 0.5e-3 + 0.5e-3 * u(i, 3), u(i, 7) < 0.4 ? m1 : m0));
+    }
+    testing::addParticles(s, ps);
+    return s;
+  }
+};
+
+// What the pass leaves per pair, for comparison.
+template <class Law>
+std::vector<double> results(const contact::PairList& pairs) {
+  std::vector<double> out;
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    if constexpr (contact::keepsLever<Law>) {
+      const auto& l = pairs.lever[p];
+      out.insert(out.end(), {l.force.x(), l.force.y(), l.force.z(), l.turning.x(), l.turning.y(), l.turning.z(),
+                             l.halfOverlap});
+    } else {
+      out.insert(out.end(), {pairs.force[p].x(), pairs.force[p].y(), pairs.force[p].z()});
+    }
+    if constexpr (Law::hasHistory) out.insert(out.end(), {pairs.spring[p].x(), pairs.spring[p].y(), pairs.spring[p].z()});
+    if constexpr (Law::Rolling::onOwnSpin) out.push_back(pairs.rollingLimit[p]);
+    out.push_back(pairs.touching[p]);
+  }
+  return out;
+}
+
+template <class Law>
+void checkLaw(NormalLaw law) {
+  Packing packing(law, Law::hasHistory, Law::Rolling::active);
+  auto& w = packing.sim.world();
+  contact::computePairStiffness<Law>(w.store, w.pairs, w.params);
+  const contact::PairList start = w.pairs;
+  const double dt = 1e-6;
+
+  contact::ForceReport oneByOneReport;
+  contact::computePairForcesOneByOne<Law>(w.store, w.pairs, w.params, dt, oneByOneReport, 0, w.pairs.size());
+  const auto oneByOne = results<Law>(w.pairs);
+
+  w.pairs = start;
+  contact::ForceReport report;
+  contact::computePairForces<Law>(w.store, w.pairs, w.params, dt, report);
+  const auto all = results<Law>(w.pairs);
+  ASSERT_GT(report.pairContacts, 500);
+  EXPECT_EQ(report.pairContacts, oneByOneReport.pairContacts);
+  EXPECT_EQ(report.deepestParticle, oneByOneReport.deepestParticle);
+  EXPECT_NEAR(report.deepestRatio, oneByOneReport.deepestRatio, 1e-14 * oneByOneReport.deepestRatio);
+
+  // The same laws: equal within rounding. Each value against the largest of its kind in the packing
+  // (a force component near zero is the difference of larger terms): 1e-12 of it, some thousand
+  // roundings of the order the two passes take differently (fused multiply–adds, sums of products).
+  const std::size_t stride = all.size() / w.pairs.size();
+  std::vector<double> scale(stride, 0.0);
+  for (std::size_t k = 0; k < all.size(); ++k) scale[k % stride] = std::max(scale[k % stride], std::abs(oneByOne[k]));
+  for (std::size_t k = 0; k < all.size(); ++k)
+    ASSERT_NEAR(all[k], oneByOne[k], 1e-12 * scale[k % stride]) << "pair " << k / stride << ", value " << k % stride;
+
+  // The same pass split at other places (other lanes, other blocks): the same bits.
+  for (std::size_t split : {std::size_t{1}, std::size_t{3}, std::size_t{7}, std::size_t{100}, std::size_t{257},
+                            w.pairs.size() / 2}) {
+    w.pairs = start;
+    contact::ForceReport first, second;
+    contact::computePairForces<Law>(w.store, w.pairs, w.params, dt, first, 0, split);
+    contact::computePairForces<Law>(w.store, w.pairs, w.params, dt, second, split);
+    EXPECT_EQ(first.pairContacts + second.pairContacts, report.pairContacts);
+    EXPECT_TRUE(results<Law>(w.pairs) == all) << "split at " << split;
+  }
+
+  // Moved apart: every pair's force and spring go to zero, and it is no longer touching.
+  for (auto& x : w.store.position) x *= 100.0;
+  contact::ForceReport apart;
+  contact::computePairForces<Law>(w.store, w.pairs, w.params, dt, apart);
+  EXPECT_EQ(apart.pairContacts, 0);
+  for (double v : results<Law>(w.pairs)) ASSERT_EQ(v, 0.0);
+}
+
+TEST(PairForces, EightAtOnceMatchesOneByOneHkkFriction) {
+  checkLaw<contact::Law<contact::HkkNormal, contact::CundallTangential>>(NormalLaw::Hkk);
+}
+TEST(PairForces, EightAtOnceMatchesOneByOneHkkFrictionRolling) {
+  checkLaw<contact::Law<contact::HkkNormal, contact::CundallTangential, contact::SpinFrictionRolling>>(NormalLaw::Hkk);
+}
+TEST(PairForces, EightAtOnceMatchesOneByOneHertzFrictionless) {
+  checkLaw<contact::Law<contact::HertzNormal, contact::NoTangential>>(NormalLaw::Hertz);
+}
+TEST(PairForces, EightAtOnceMatchesOneByOneLinearFriction) {
+  checkLaw<contact::Law<contact::LinearNormal, contact::CundallTangential>>(NormalLaw::Linear);
+}
+
+}  // namespace
+}  // namespace silodem
