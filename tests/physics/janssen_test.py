@@ -6,8 +6,8 @@ with the same K.
 
 Runs tests/physics/janssen.toml (a flat-bottomed 0.04 m square silo, filled by pouring, then a floor
 lowered by 16 mm that mobilizes the wall friction as Janssen assumes, then a servo lid pressing
-about q = 350 Pa and the floor lowered by 16 mm more; the scene's comments say why) with seeds 7 and 8,
-two packings, side by side. Each run is measured the way tools/plot-janssen measures it (its functions
+about q = 350 Pa and the floor lowered by 16 mm more; the scene's comments say why) with seeds 7 to 10,
+four packings, two at a time. Each run is measured the way tools/plot-janssen measures it (its functions
 are used, and the tool itself is run on each file): the wall-pressure profile is the mean over the last
 0.3 s of each sinking (the first ends when the lid's servo starts), in 3 cm bins; A/U from the bin
 walls; rho_b, the surface and the mean diameter d from the nearest snapshot; mu_w from /contacts. p_J
@@ -24,11 +24,13 @@ uses the measured rho_b. z0 = (A/U)/(mu_w K).
   the lid as its surface and the q the servo measured, over the bins wholly 2 d or more below the lid):
   every bin of both must lie within 10 % of its curve. And the surcharge must show: without its term
   (q = 0, the same K) the loaded profile's worst bin must be off by more than twice that.
-Why two packings: in a silo 10 beads wide the pressure of a 4 cm bin scatters by about 5 % from one
+Why four packings: in a silo 10 beads wide the pressure of a 4 cm bin scatters by about 5 % from one
 packing to the next (force chains frozen into the sliding bed), of a 3 cm bin more: in 4 cm bins single
-runs came within 2-9 % of the curve, the mean of seeds 7 and 8 within 4 %; in 3 cm bins the mean came
-within 6.5 % unloaded and 7.2 % under the lid (the figures move with the compiler's rounding, as the
-packings are chaotic).
+runs came within 2-9 % of the curve, the mean of seeds 7 and 8 within 4 %; in 3 cm bins the mean of the
+two came within 6.5 % unloaded and 7.2 % under the lid, and a change of rounding alone (the packings are
+chaotic) moved the latter to 13.1 % once and to 8.0 % another time: the mean of two packings was a
+rounding away from failing. Four make the scatter of the mean √2 smaller (seeds 7 to 10, 2026-12-18:
+2.6 % unloaded, 7.4 % under the lid).
 
 usage: janssen_test.py SILODEM
 """
@@ -51,7 +53,8 @@ import silodem_tools as st  # noqa: E402
 import h5py  # noqa: E402
 import numpy as np  # noqa: E402
 
-SEEDS = (7, 8)
+SEEDS = (7, 8, 9, 10)
+AT_ONCE = 2           # runs side by side: one core each
 AVERAGE = 0.3          # s: the profile is the mean over the last 0.3 s of the run (the sinking floor)
 GRAVITY = 9.81         # m/s², the scene's
 PARTICLES = 5500       # the scene pours this many; none may be lost
@@ -188,12 +191,15 @@ def measure(output):
 def main(silodem):
     with tempfile.TemporaryDirectory() as work:
         start = time.monotonic()
-        started = [start_scene(silodem, work, seed) for seed in SEEDS]  # in parallel: one core each
-        for process, _ in started:
-            if process.wait() != 0:
-                raise AssertionError(f"silodem exited with {process.returncode}")
+        outputs = []
+        for first in range(0, len(SEEDS), AT_ONCE):
+            started = [start_scene(silodem, work, seed) for seed in SEEDS[first:first + AT_ONCE]]
+            for process, output in started:
+                if process.wait() != 0:
+                    raise AssertionError(f"silodem exited with {process.returncode}")
+                outputs.append(output)
         print(f"seeds {SEEDS}: ran in {time.monotonic() - start:.0f} s")
-        return judge([output for _, output in started])
+        return judge(outputs)
 
 
 def judge(outputs):
