@@ -301,7 +301,12 @@ void computePairForcesWide(const particles::ParticleStore& s, PairList& pairs, c
       const __m256i materialJ = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), lanes, j, s.material.data(), 4);
       const __m256i entry =
           _mm256_mullo_epi32(_mm256_add_epi32(_mm256_mullo_epi32(materialI, columns), materialJ), paramStride);
-      auto field = [&](const double& member) { return gather(&member, entry, lanes); };
+      // One pair of materials in all lanes (a scene of one material: always) reads its parameters once.
+      const std::int32_t firstEntry = _mm_cvtsi128_si32(_mm256_castsi256_si128(entry));
+      const bool oneEntry = _mm256_mask_cmpeq_epi32_mask(lanes, entry, _mm256_set1_epi32(firstEntry)) == lanes;
+      auto field = [&](const double& member) {
+        return oneEntry ? Wide((&member)[firstEntry]) : gather(&member, entry, lanes);
+      };
       Params params;
       params.normalDamping = field(params0->normalDamping);
       if constexpr (Law::hasHistory) {
