@@ -103,20 +103,6 @@ inline Vec3 wallRelativeVelocity(const particles::ParticleStore& s, std::uint32_
   return relative;
 }
 
-// arm × turning rounded before it is summed: not fused into the sum (FMA contraction), so the torque
-// is the same bits as when each side's torque was stored with the pair. The empty asm hides the product
-// from the optimiser (x: an x86 vector register, w: an ARM one); elsewhere the compiler may fuse it,
-// which still gives the same bits on every rank.
-inline Vec3 roundedProduct(double arm, const Vec3& turning) {
-  double x = arm * turning.x(), y = arm * turning.y(), z = arm * turning.z();
-#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
-  asm("" : "+x"(x), "+x"(y), "+x"(z));
-#elif defined(__GNUC__) && defined(__aarch64__)
-  asm("" : "+w"(x), "+w"(y), "+w"(z));
-#endif
-  return {x, y, z};
-}
-
 // How a pair's action is kept for the per-particle sum (see PairList): force only, force and lever, or
 // force and both torques.
 template <class Law>
@@ -210,7 +196,8 @@ struct Params {
 inline Wide gather(const double* base, __m256i index, __mmask8 lanes) {
   return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), lanes, index, base, 8);
 }
-// Vec3 of the slots `index3` (three times the slot).
+// Vec3 of the slots `index3` (three times the slot; gathers take signed 32-bit indices, so a rank's
+// particles and pairs stay below 715 million).
 inline WideVec3 gather(const std::vector<Vec3>& field, __m256i index3, __mmask8 lanes) {
   const double* base = field.data()->data();
   return {gather(base, index3, lanes), gather(base + 1, index3, lanes), gather(base + 2, index3, lanes)};
@@ -482,7 +469,7 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
       if constexpr (keepsLever<Law>) {
         const auto& lever = pairs.lever[p];
         f += side.sign() * lever.force;  // ± exactly, without a branch the sides would mispredict
-        torque += roundedProduct(r - lever.halfOverlap, lever.turning);
+        torque += (r - lever.halfOverlap) * lever.turning;
       } else if constexpr (keepsBothTorques<Law>) {
         const auto& action = pairs.action[p];
         if (side.isSecond()) {
