@@ -82,8 +82,13 @@ std::vector<double> results(const contact::PairList& pairs) {
   return out;
 }
 
+// Without AVX-512 (SILODEM_WIDE undefined) both passes are one by one and the comparison is trivial;
+// the splits are still checked.
 template <class Law>
 void checkLaw(NormalLaw law) {
+#if defined(SILODEM_WIDE)
+  static_assert(contact::evaluatesEightAtOnce<Law>, "the laws tested here run eight at a time");
+#endif
   Packing packing(law, Law::hasHistory, Law::Rolling::active);
   auto& w = packing.sim.world();
   contact::computePairStiffness<Law>(w.store, w.pairs, w.params);
