@@ -122,7 +122,7 @@ struct CundallTangential {
   static constexpr bool hasHistory = true;
   static constexpr bool needsRotation = true;
 
-  // One contact (P PairParams, V Vec3, T double) or eight (WideParams, WideVec3, Wide).
+  // One contact (P PairParams, V Vec3, T double) or eight (wide::Params, WideVec3, Wide).
   template <class P, class V, class T>
   static V force(const P& p, const V& normal, const V& slip, T normalForce, double springDt, V& spring) {
     using std::sqrt;
