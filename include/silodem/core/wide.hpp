@@ -23,7 +23,6 @@ inline Vec3 select(bool condition, const Vec3& yes, const Vec3& no) { return con
 #if defined(SILODEM_WIDE)
 struct WideMask {
   __mmask8 bits;
-  WideMask operator&(WideMask o) const { return {static_cast<__mmask8>(bits & o.bits)}; }
   WideMask operator|(WideMask o) const { return {static_cast<__mmask8>(bits | o.bits)}; }
   WideMask operator!() const { return {static_cast<__mmask8>(~bits)}; }
 };
@@ -34,29 +33,17 @@ struct Wide {
   __m512d v;
   Wide() = default;
   Wide(__m512d value) : v(value) {}
-  Wide(double value) : v(_mm512_set1_pd(value)) {}  // the same value in every lane
-  Wide& operator+=(Wide o) { v = _mm512_add_pd(v, o.v); return *this; }
+  Wide(double value) : v(_mm512_set1_pd(value)) {}  // the same value in every lane (also in mixed operations)
   Wide& operator-=(Wide o) { v = _mm512_sub_pd(v, o.v); return *this; }
-  Wide& operator*=(Wide o) { v = _mm512_mul_pd(v, o.v); return *this; }
 };
 inline Wide operator+(Wide a, Wide b) { return _mm512_add_pd(a.v, b.v); }
 inline Wide operator-(Wide a, Wide b) { return _mm512_sub_pd(a.v, b.v); }
 inline Wide operator*(Wide a, Wide b) { return _mm512_mul_pd(a.v, b.v); }
 inline Wide operator/(Wide a, Wide b) { return _mm512_div_pd(a.v, b.v); }
 inline Wide operator-(Wide a) { return _mm512_xor_pd(a.v, _mm512_set1_pd(-0.0)); }
-inline Wide operator+(Wide a, double b) { return a + Wide(b); }
-inline Wide operator+(double a, Wide b) { return Wide(a) + b; }
-inline Wide operator-(double a, Wide b) { return Wide(a) - b; }
-inline Wide operator*(double a, Wide b) { return Wide(a) * b; }
-inline Wide operator/(double a, Wide b) { return Wide(a) / b; }
-inline Wide operator*(Wide a, double b) { return a * Wide(b); }
 inline WideMask operator<(Wide a, Wide b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_LT_OQ)}; }
 inline WideMask operator>(Wide a, Wide b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_GT_OQ)}; }
-inline WideMask operator<=(Wide a, Wide b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_LE_OQ)}; }
 inline WideMask operator!=(Wide a, Wide b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_NEQ_UQ)}; }
-inline WideMask operator<(Wide a, double b) { return a < Wide(b); }
-inline WideMask operator>(Wide a, double b) { return a > Wide(b); }
-inline WideMask operator!=(Wide a, double b) { return a != Wide(b); }
 // The zero-masked forms with every lane on: the plain ones start from an undefined register, which GCC
 // 12 reports as maybe uninitialized.
 inline Wide sqrt(Wide a) { return _mm512_maskz_sqrt_pd(0xff, a.v); }
@@ -74,17 +61,12 @@ struct WideVec3 {
   Wide dot(const WideVec3& o) const { return x * o.x + y * o.y + z * o.z; }
   Wide squaredNorm() const { return dot(*this); }
   WideVec3 cross(const WideVec3& o) const { return {y * o.z - z * o.y, z * o.x - x * o.z, x * o.y - y * o.x}; }
-  WideVec3& operator+=(const WideVec3& o) { x += o.x; y += o.y; z += o.z; return *this; }
   WideVec3& operator-=(const WideVec3& o) { x -= o.x; y -= o.y; z -= o.z; return *this; }
-  WideVec3& operator*=(Wide s) { x *= s; y *= s; z *= s; return *this; }
 };
 inline WideVec3 operator+(const WideVec3& a, const WideVec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 inline WideVec3 operator-(const WideVec3& a, const WideVec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-inline WideVec3 operator-(const WideVec3& a) { return {-a.x, -a.y, -a.z}; }
 inline WideVec3 operator*(Wide s, const WideVec3& a) { return {s * a.x, s * a.y, s * a.z}; }
 inline WideVec3 operator*(const WideVec3& a, Wide s) { return {a.x * s, a.y * s, a.z * s}; }
-inline WideVec3 operator*(double s, const WideVec3& a) { return Wide(s) * a; }
-inline WideVec3 operator*(const WideVec3& a, double s) { return a * Wide(s); }
 inline WideVec3 operator/(const WideVec3& a, Wide s) { return {a.x / s, a.y / s, a.z / s}; }
 inline WideVec3 select(WideMask m, const WideVec3& yes, const WideVec3& no) {
   return {select(m, yes.x, no.x), select(m, yes.y, no.y), select(m, yes.z, no.z)};
