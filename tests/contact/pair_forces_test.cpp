@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 #include "silodem/contact/kernels.hpp"
 #include "silodem/core/random.hpp"
@@ -32,7 +34,11 @@ struct Packing {
       const double kind = u(p, 23);
       // Mostly along the normal, not wholly: what is left in the plane of a spring wholly along it is
       // rounding, its direction noise that two orders of operations do not share.
-      w.pairs.spring[p] = kind < 0.1 ? Vec3(d.normalized() * 1e-5 + random * 1e-8) : random * (kind < 0.5 ? 1e-6 : 1e-4);
+      // The rest in the tangent plane's neighbourhood, 1e-6 m, or 1e-5 to 1e-3 m (some within the cap, some
+      // beyond it, for the softer and the stiffer laws alike).
+      w.pairs.spring[p] = kind < 0.1   ? Vec3(d.normalized() * 1e-5 + random * 1e-8)
+                          : kind < 0.5 ? Vec3(random * 1e-6)
+                                       : Vec3(random * (1e-5 * std::pow(100.0, 2.0 * (kind - 0.5))));
     }
   }
   static double u(std::uint64_t k, std::uint64_t d) { return randomUniform(5, RandomPurpose::RandomFill, k, d); }
@@ -49,7 +55,7 @@ struct Packing {
       auto& c = testing::addContact(s, a, b, law, law == NormalLaw::Linear ? 0.01 + 0.01 * k : 2.0 + k);
       if (friction) testing::addFriction(c, 800.0 + 300.0 * k, 0.001 * k, 0.2 + 0.1 * k);
       if (rolling) c.rollingFriction = 0.05 + 0.05 * k;
-      if (law == NormalLaw::Linear) c.normalStiffness = 1e4 * (1 + k);
+      if (law == NormalLaw::Linear) c.normalStiffness = 2e3 * (1 + k);
       ++k;
     }
     std::vector<scene::ParticleInit> ps;
@@ -98,6 +104,22 @@ void checkLaw(NormalLaw law) {
   contact::ForceReport oneByOneReport;
   contact::computePairForcesOneByOne<Law>(w.store, w.pairs, w.params, dt, oneByOneReport, 0, w.pairs.size());
   const auto oneByOne = results<Law>(w.pairs);
+  if constexpr (Law::hasHistory) {
+    // The packing has the cases the comparison is meant to cover. Slip over dt adds at most about 1.5e-6 m
+    // to a spring: one of 2e-5 m or more that comes out shorter by a fifth was cut back by the Coulomb
+    // cap; a spring within 8° of the normal is turned by the square root, not the series.
+    int capped = 0, nearlyNormal = 0;
+    for (std::size_t p = 0; p < w.pairs.size(); ++p) {
+      if (!w.pairs.touching[p]) continue;
+      const Vec3& before = start.spring[p];
+      capped += before.norm() > 2e-5 && w.pairs.spring[p].norm() < 0.8 * before.norm();
+      const Vec3 d = w.store.position[w.pairs.b[p]] - w.store.position[w.pairs.a[p]];
+      nearlyNormal += std::abs(before.normalized().dot(d.normalized())) > 0.99;
+    }
+    EXPECT_GT(capped, 50);
+    EXPECT_GT(nearlyNormal, 20);
+    std::printf("touching pairs cut back by the cap: %d, springs nearly along the normal: %d\n", capped, nearlyNormal);
+  }
 
   w.pairs = start;
   contact::ForceReport report;
