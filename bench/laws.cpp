@@ -217,7 +217,7 @@ void lawBenchmark(benchmark::State& state, Variant v) {
   const auto& pairs = w.pairs;
   const auto& walls = w.wallContacts;
   const double history = capacityBytes(pairs.spring) + capacityBytes(walls.spring);
-  const double lists = history + capacityBytes(pairs.a) + capacityBytes(pairs.b) + capacityBytes(pairs.stiffness) +
+  const double lists = history + capacityBytes(pairs.a) + capacityBytes(pairs.b) +
                        capacityBytes(pairs.force) + capacityBytes(pairs.lever) + capacityBytes(pairs.action) +
                        capacityBytes(pairs.rollingLimit) + capacityBytes(pairs.rollingSpring) +
                        capacityBytes(pairs.touching) + capacityBytes(pairs.start) + capacityBytes(pairs.entries) +

@@ -24,14 +24,15 @@ void CellGrid::bin(std::span<const Vec3> positions) {
   const std::size_t n = positions.size();
   if (slotOfCell_.size() != cellCount()) slotOfCell_.assign(cellCount(), empty);
   for (const auto& o : occupied_) slotOfCell_[o.cell] = empty;
-  keys_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) keys_[i] = (std::uint64_t{cellOf(positions[i])} << 32) | i;
-  std::sort(keys_.begin(), keys_.end());
+  // Scratch of 8 bytes a particle, freed on return: a rebuild's allocation costs less than keeping it.
+  std::vector<std::uint64_t> keys(n);  // cell << 32 | particle
+  for (std::size_t i = 0; i < n; ++i) keys[i] = (std::uint64_t{cellOf(positions[i])} << 32) | i;
+  std::sort(keys.begin(), keys.end());
   order_.resize(n);
   occupied_.clear();
   for (std::size_t k = 0; k < n; ++k) {
-    const auto cell = static_cast<std::uint32_t>(keys_[k] >> 32);
-    order_[k] = static_cast<std::uint32_t>(keys_[k]);
+    const auto cell = static_cast<std::uint32_t>(keys[k] >> 32);
+    order_[k] = static_cast<std::uint32_t>(keys[k]);
     if (occupied_.empty() || occupied_.back().cell != cell) {
       slotOfCell_[cell] = static_cast<std::uint32_t>(occupied_.size());
       occupied_.push_back({cell, static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(k)});

@@ -24,7 +24,7 @@ class StepLoop final : public Stepper {
 
   void rebuild(World& w, World::Rebuild mode) override {
     w.rebuild(mode);
-    contact::computePairStiffness<Law>(w.store, w.pairs, w.params);
+    contact::clearPairActions<Law>(w.pairs);
   }
 
   void refreshForces(World& w) override {

@@ -54,8 +54,7 @@ TEST(ContactSearch, MatchesBruteForceOnPolydispersePackings) {
       // The force pass counts exactly the touching pairs (called directly: random packings overlap
       // deeper than the run's safety check allows).
       contact::ForceReport report;
-      contact::computePairStiffness<contact::Law<contact::HertzNormal, contact::NoTangential>>(
-          sim.world().store, sim.world().pairs, sim.world().params);
+      contact::clearPairActions<contact::Law<contact::HertzNormal, contact::NoTangential>>(sim.world().pairs);
       contact::computePairForces<contact::Law<contact::HertzNormal, contact::NoTangential>>(
           sim.world().store, sim.world().pairs, sim.world().params, 0.0, report);
       EXPECT_EQ(static_cast<std::size_t>(report.pairContacts), touching.size());

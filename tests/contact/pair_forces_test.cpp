@@ -76,8 +76,7 @@ std::vector<double> results(const contact::PairList& pairs) {
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     if constexpr (contact::keepsLever<Law>) {
       const auto& l = pairs.lever[p];
-      out.insert(out.end(), {l.force.x(), l.force.y(), l.force.z(), l.turning.x(), l.turning.y(), l.turning.z(),
-                             l.halfOverlap});
+      out.insert(out.end(), {l.force.x(), l.force.y(), l.force.z(), l.lopsided});
     } else {
       out.insert(out.end(), {pairs.force[p].x(), pairs.force[p].y(), pairs.force[p].z()});
     }
@@ -97,7 +96,7 @@ void checkLaw(NormalLaw law) {
 #endif
   Packing packing(law, Law::hasHistory, Law::Rolling::active);
   auto& w = packing.sim.world();
-  contact::computePairStiffness<Law>(w.store, w.pairs, w.params);
+  contact::clearPairActions<Law>(w.pairs);
   const contact::PairList start = w.pairs;
   const double dt = 1e-6;
 

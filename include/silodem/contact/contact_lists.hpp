@@ -18,7 +18,6 @@ struct PairList {
   // Each pair once, lower id first: a pair's force is a pure function of the two states, evaluated in
   // one order whatever rank or slot the particles are in.
   std::vector<std::uint32_t> a, b;
-  std::vector<double> stiffness;  // kn of the pair (its radii do not change)
   // Whether the pair touched at the last evaluation: a pair apart stays zeroed without being rewritten
   // each step (memory traffic is what limits two ranks sharing a machine).
   std::vector<std::uint8_t> touching;
@@ -26,12 +25,11 @@ struct PairList {
   std::vector<Vec3> rollingSpring;  // N m, rolling history, only for laws with rolling between bodies
   std::vector<Vec3> force;   // on a, this step (b gets the opposite); laws without torque
   // Laws with torque keep what the per-particle sum reads side by side (one read instead of three).
-  // Friction alone: the force, n × ft and half the overlap; each side's torque is its own lever arm
-  // (its radius less half the overlap, so the arms add up to the distance) times n × ft, formed in the
-  // sum: 56 bytes, not the 72 of both torques.
+  // Friction alone: the force and the pair's lopsidedness s = (r_a − r_b)/|d|; the sum forms each side's
+  // torque from them and the centres (pairTorque): 32 bytes, not the 72 of both torques.
   struct Lever {
-    Vec3 force, turning;
-    double halfOverlap;
+    Vec3 force;
+    double lopsided;
   };
   std::vector<Lever> lever;
   // Rolling between bodies adds a torque of its own to each side: both torques are kept.
@@ -52,7 +50,7 @@ struct PairList {
 
   // What one pair takes in these lists for a law with these effects (silodem check's memory estimate).
   static std::size_t bytesPerPair(bool torque, bool history, bool rollingHistory, bool rollingLimit) {
-    std::size_t bytes = 2 * sizeof(std::uint32_t) + sizeof(double) + sizeof(std::uint8_t) + 2 * sizeof(PairSide);
+    std::size_t bytes = 2 * sizeof(std::uint32_t) + sizeof(std::uint8_t) + 2 * sizeof(PairSide);
     bytes += !torque ? sizeof(Vec3) : rollingHistory ? sizeof(Action) : sizeof(Lever);
     if (history) bytes += sizeof(Vec3);
     if (rollingHistory) bytes += 2 * sizeof(Vec3);  // spring and torque

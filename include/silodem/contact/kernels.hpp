@@ -51,13 +51,14 @@ struct ForceReport {
   }
 };
 
-// The geometry of a touching pair i–j with d = x_j − x_i: the normal from i to j, the overlap and the
-// lever arms to the contact point (la + lb = |d|, so angular momentum is conserved exactly). V, T: Vec3
-// and double for one pair, WideVec3 and Wide for eight.
+// The geometry of a touching pair i–j with d = x_j − x_i: the normal from i to j, the overlap, the
+// lever arms to the contact point (la + lb = |d|, so angular momentum is conserved exactly) and the
+// pair's lopsidedness s = (ri − rj)/|d|, with which la = |d|(1 + s)/2 and lb = |d|(1 − s)/2 (zero for
+// equal radii). V, T: Vec3 and double for one pair, WideVec3 and Wide for eight.
 template <class V, class T>
 struct BasicPairContact {
   V normal;
-  T overlap, armA, armB;
+  T overlap, armA, armB, lopsided;
 };
 using PairContact = BasicPairContact<Vec3, double>;
 // Coincident centres (no direction) push apart along +z, a defined force; the overlap of two radii then
@@ -67,7 +68,18 @@ inline BasicPairContact<V, T> pairContact(const V& d, T dist2, T ri, T rj) {
   using std::sqrt;
   const T dist = sqrt(dist2);
   const T overlap = ri + rj - dist;
-  return {select(dist > 0.0, V(d * T(1.0 / dist)), V::UnitZ()), overlap, ri - 0.5 * overlap, rj - 0.5 * overlap};
+  const T inverse = 1.0 / dist;
+  const auto apart = dist > 0.0;
+  return {select(apart, V(d * inverse), V::UnitZ()), overlap, ri - 0.5 * overlap, rj - 0.5 * overlap,
+          select(apart, T((ri - rj) * inverse), T(0.0))};
+}
+
+// The torque a pair's force exerts on one of its particles: its lever arm |d|(1 ± s)/2 (+ for the pair's
+// first particle, `sign` 1; − for the second, `sign` −1) times n × f, which is (1 ± s)/2 (toPartner × f),
+// as the normal part of f lies along toPartner. `onThis` is the force on this particle, `toPartner` the
+// vector from its centre to the partner's. The per-particle sum forms it, so a pair keeps 32 bytes.
+inline Vec3 pairTorque(const Vec3& toPartner, const Vec3& onThis, double sign, double lopsided) {
+  return (0.5 + 0.5 * sign * lopsided) * toPartner.cross(onThis);
 }
 
 // A particle's moment of inertia about a contact point at `arm` from its centre (I + m arm²), kg m².
@@ -110,22 +122,16 @@ inline constexpr bool keepsBothTorques = Law::hasRollingHistory;
 template <class Law>
 inline constexpr bool keepsLever = Law::needsRotation && !Law::hasRollingHistory;
 
-// kn of every candidate pair, and its action zeroed, when the list is built.
+// Every candidate pair's action zeroed, when the list is built.
 template <class Law>
-void computePairStiffness(const particles::ParticleStore& s, PairList& pairs, const ParamTable& table) {
+void clearPairActions(PairList& pairs) {
   if constexpr (keepsBothTorques<Law>)
     pairs.action.assign(pairs.size(), {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
   else if constexpr (keepsLever<Law>)
-    pairs.lever.assign(pairs.size(), {Vec3::Zero(), Vec3::Zero(), 0.0});
+    pairs.lever.assign(pairs.size(), {Vec3::Zero(), 0.0});
   else
     pairs.force.assign(pairs.size(), Vec3::Zero());
-  pairs.stiffness.resize(pairs.size());
   if constexpr (Law::Rolling::onOwnSpin) pairs.rollingLimit.assign(pairs.size(), 0.0);
-  for (std::size_t p = 0; p < pairs.size(); ++p) {
-    const std::uint32_t i = pairs.a[p], j = pairs.b[p];
-    const double ri = s.radius[i], rj = s.radius[j];
-    pairs.stiffness[p] = Law::Normal::pairStiffness(table.of(s.material[i], s.material[j]), ri * rj / (ri + rj));
-  }
 }
 
 // Pass 1 one pair at a time (see computePairForces).
@@ -144,7 +150,7 @@ void computePairForcesOneByOne(const particles::ParticleStore& s, PairList& pair
         if constexpr (keepsBothTorques<Law>)
           pairs.action[p] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
         else if constexpr (keepsLever<Law>)
-          pairs.lever[p] = {Vec3::Zero(), Vec3::Zero(), 0.0};
+          pairs.lever[p] = {Vec3::Zero(), 0.0};
         else
           pairs.force[p].setZero();
         if constexpr (Law::hasHistory) pairs.spring[p].setZero();  // the contact ended: drop its spring
@@ -157,19 +163,20 @@ void computePairForcesOneByOne(const particles::ParticleStore& s, PairList& pair
     pairs.touching[p] = 1;
     const PairContact c = pairContact(d, dist2, ri, rj);
     const PairParams& params = table.of(s.material[i], s.material[j]);
-    const ContactForce f =
-        evaluateContact<Law>(params, pairs.stiffness[p], c.normal, c.overlap, pairRelativeVelocity<Law>(s, i, j, c),
-                             slipDuration, Law::hasHistory ? &pairs.spring[p] : nullptr);
+    const double reducedRadius = ri * rj / sumR;
+    const double kn = Law::Normal::pairStiffness(params, reducedRadius);
+    const ContactForce f = evaluateContact<Law>(params, kn, c.normal, c.overlap, pairRelativeVelocity<Law>(s, i, j, c),
+                                                slipDuration, Law::hasHistory ? &pairs.spring[p] : nullptr);
     if constexpr (Law::hasRollingHistory) {
       const double inertia = 1.0 / (1.0 / inertiaAboutContact(s, i, ri) + 1.0 / inertiaAboutContact(s, j, rj));
       const Vec3 rolling = Law::Rolling::torque(params, c.normal, s.angularVelocity[i] - s.angularVelocity[j],
-                                                Law::Normal::tangentStiffness(pairs.stiffness[p], c.overlap),
-                                                ri * rj / sumR, f.normal, inertia, slipDuration, pairs.rollingSpring[p]);
+                                                Law::Normal::tangentStiffness(kn, c.overlap), reducedRadius, f.normal,
+                                                inertia, slipDuration, pairs.rollingSpring[p]);
       pairs.action[p] = {f.onA, c.armA * f.turning + rolling, c.armB * f.turning - rolling};
     } else if constexpr (keepsLever<Law>) {
-      pairs.lever[p] = {f.onA, f.turning, 0.5 * c.overlap};
+      pairs.lever[p] = {f.onA, c.lopsided};
       if constexpr (Law::Rolling::onOwnSpin)
-        pairs.rollingLimit[p] = Law::Rolling::capacity(params, ri * rj / sumR, f.normal);
+        pairs.rollingLimit[p] = Law::Rolling::capacity(params, reducedRadius, f.normal);
     } else {
       pairs.force[p] = f.onA;
     }
@@ -190,7 +197,7 @@ static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(PairParams) == 7 * si
 
 // The fields of PairParams the eight-lane laws read, lane by lane.
 struct Params {
-  Wide normalDamping, tangentialStiffness, tangentialDamping, friction, rollingFriction;
+  Wide stiffness, normalDamping, tangentialStiffness, tangentialDamping, friction, rollingFriction;
 };
 
 inline Wide gather(const double* base, __m256i index, __mmask8 lanes) {
@@ -253,7 +260,7 @@ void computePairForcesWide(const particles::ParticleStore& s, PairList& pairs, c
       for (unsigned ended = wasTouching & ~touch & 0xffu; ended != 0; ended &= ended - 1) {
         const std::size_t q = p + std::countr_zero(ended);  // the contact ended: zero it, drop its spring
         if constexpr (keepsLever<Law>)
-          pairs.lever[q] = {Vec3::Zero(), Vec3::Zero(), 0.0};
+          pairs.lever[q] = {Vec3::Zero(), 0.0};
         else
           pairs.force[q].setZero();
         if constexpr (Law::hasHistory) pairs.spring[q].setZero();
@@ -295,6 +302,7 @@ void computePairForcesWide(const particles::ParticleStore& s, PairList& pairs, c
         return oneEntry ? Wide((&member)[firstEntry]) : gather(&member, entry, lanes);
       };
       Params params;
+      params.stiffness = field(params0->stiffness);
       params.normalDamping = field(params0->normalDamping);
       if constexpr (Law::hasHistory) {
         params.tangentialStiffness = field(params0->tangentialStiffness);
@@ -304,26 +312,25 @@ void computePairForcesWide(const particles::ParticleStore& s, PairList& pairs, c
       if constexpr (Law::Rolling::onOwnSpin) params.rollingFriction = field(params0->rollingFriction);
       WideVec3 spring = WideVec3::Zero();
       if constexpr (Law::hasHistory) spring = gather(pairs.spring, _mm256_mullo_epi32(pair, three), lanes);
-      const Wide kn = gather(pairs.stiffness.data(), pair, lanes);
-      const auto f = evaluateContact<Law>(params, kn, c.normal, c.overlap, relative, slipDuration, &spring);
+      const Wide reducedRadius = ri * rj / (ri + rj);
+      const auto f = evaluateContact<Law>(params, Law::Normal::pairStiffness(params, reducedRadius), c.normal,
+                                          c.overlap, relative, slipDuration, &spring);
       // Each lane's results to its pair, one by one (AMD's scatters are slow).
-      alignas(64) double out[11][8];
+      alignas(64) double out[8][8];
       Wide rollingLimit = 0.0;
       if constexpr (Law::Rolling::onOwnSpin)
-        rollingLimit = Law::Rolling::capacity(params, Wide(ri * rj / (ri + rj)), f.normal);
-      const Wide values[11] = {f.onA.x,  f.onA.y,  f.onA.z,  f.turning.x, f.turning.y, f.turning.z, 0.5 * c.overlap,
-                               spring.x, spring.y, spring.z, rollingLimit};
-      for (int v = 0; v < 11; ++v) _mm512_store_pd(out[v], values[v].v);
+        rollingLimit = Law::Rolling::capacity(params, reducedRadius, f.normal);
+      const Wide values[8] = {f.onA.x, f.onA.y, f.onA.z, c.lopsided, spring.x, spring.y, spring.z, rollingLimit};
+      for (int v = 0; v < 8; ++v) _mm512_store_pd(out[v], values[v].v);
       for (unsigned m = lanes; m != 0; m &= m - 1) {
         const int lane = std::countr_zero(m);
         const std::uint32_t q = touchingPair[k + lane];
         if constexpr (keepsLever<Law>)
-          pairs.lever[q] = {{out[0][lane], out[1][lane], out[2][lane]}, {out[3][lane], out[4][lane], out[5][lane]},
-                            out[6][lane]};
+          pairs.lever[q] = {{out[0][lane], out[1][lane], out[2][lane]}, out[3][lane]};
         else
           pairs.force[q] = {out[0][lane], out[1][lane], out[2][lane]};
-        if constexpr (Law::hasHistory) pairs.spring[q] = {out[7][lane], out[8][lane], out[9][lane]};
-        if constexpr (Law::Rolling::onOwnSpin) pairs.rollingLimit[q] = out[10][lane];
+        if constexpr (Law::hasHistory) pairs.spring[q] = {out[4][lane], out[5][lane], out[6][lane]};
+        if constexpr (Law::Rolling::onOwnSpin) pairs.rollingLimit[q] = out[7][lane];
       }
       // a pair across ranks is counted by the owner of its lower id
       contacts += std::popcount(static_cast<unsigned>(lanes & _mm256_cmplt_epu32_mask(i, owned)));
@@ -457,19 +464,23 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
   WallTouch touches[maxWallContacts];
   for (auto& w : wallForce) w = {};
   const std::size_t count = s.owned;  // ghosts' forces are their owners' business
+  const std::uint32_t* const partnerOf[2] = {pairs.b.data(), pairs.a.data()};  // by side: the first's is b
   for (std::size_t i = 0; i < count; ++i) {
     Vec3 f = Vec3::Zero();
     Vec3 torque = Vec3::Zero();
     double rollingCapacity = 0.0;
     const double r = s.radius[i];
+    const Vec3& x = s.position[i];
     for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1]; ++k) {
       const PairSide side = pairs.entries[k];
       const std::uint32_t p = side.pair();
       if constexpr (Law::Rolling::onOwnSpin) rollingCapacity += pairs.rollingLimit[p];
       if constexpr (keepsLever<Law>) {
         const auto& lever = pairs.lever[p];
-        f += side.sign() * lever.force;  // ± exactly, without a branch the sides would mispredict
-        torque += (r - lever.halfOverlap) * lever.turning;
+        const double sign = side.sign();  // ± exactly, without a branch the sides would mispredict
+        const Vec3 onThis = sign * lever.force;
+        f += onThis;
+        torque += pairTorque(s.position[partnerOf[side.isSecond()][p]] - x, onThis, sign, lever.lopsided);
       } else if constexpr (keepsBothTorques<Law>) {
         const auto& action = pairs.action[p];
         if (side.isSecond()) {
@@ -484,7 +495,6 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
       }
     }
     if (walls.start[i] != walls.start[i + 1]) {
-      const Vec3& x = s.position[i];
       const int touching =
           findWallTouches(
               x, r, walls, walls.start[i], walls.start[i + 1], geometry, touches,
@@ -579,8 +589,10 @@ void recordContacts(const particles::ParticleStore& s, const PairList& pairs, co
     const Vec3 d = s.position[j] - s.position[i];
     const PairContact c = pairContact(d, d.squaredNorm(), s.radius[i], s.radius[j]);
     Vec3 spring = Law::hasHistory ? pairs.spring[p] : Vec3::Zero();
-    const ContactForce f = evaluateContact<Law>(table.of(s.material[i], s.material[j]), pairs.stiffness[p], c.normal,
-                                                c.overlap, pairRelativeVelocity<Law>(s, i, j, c), 0.0, &spring);
+    const PairParams& params = table.of(s.material[i], s.material[j]);
+    const double kn = Law::Normal::pairStiffness(params, s.radius[i] * s.radius[j] / (s.radius[i] + s.radius[j]));
+    const ContactForce f =
+        evaluateContact<Law>(params, kn, c.normal, c.overlap, pairRelativeVelocity<Law>(s, i, j, c), 0.0, &spring);
     out.pairs.push_back({i, j, f.normal});
   }
   WallTouch touches[maxWallContacts];

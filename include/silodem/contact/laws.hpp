@@ -49,8 +49,8 @@ inline V turnedIntoPlane(const V& spring, const V& normal) {
 }
 
 // Normal parts: the magnitude of the repulsive normal force, never attractive. `stiffness` is the pair's
-// kn from pairStiffness (fixed for a pair's life, so computed when the contact list is built);
-// overlapRate = dξ/dt > 0 while approaching.
+// kn from pairStiffness (formed at each evaluation from the radii: one square root over eight pairs
+// costs less than reading 8 bytes kept per candidate pair); overlapRate = dξ/dt > 0 while approaching.
 template <class T>
 concept NormalPart = requires(const PairParams& p, double kn, double overlap, double overlapRate,
                               double reducedRadius) {
@@ -62,8 +62,10 @@ concept NormalPart = requires(const PairParams& p, double kn, double overlap, do
 // kn = 4/3 E* √R* (Hertz 1882; Johnson, Contact Mechanics, 1985, eq. 4.23).
 struct HkkNormal {
   static constexpr const char* name = "hkk";
-  static double pairStiffness(const PairParams& p, double reducedRadius) {
-    return p.stiffness * std::sqrt(reducedRadius);
+  template <class P, class T>
+  static T pairStiffness(const P& p, T reducedRadius) {
+    using std::sqrt;
+    return p.stiffness * sqrt(reducedRadius);
   }
   template <class P, class T>
   static T force(const P& p, T kn, T overlap, T overlapRate) {
@@ -76,8 +78,10 @@ struct HkkNormal {
 // Hertz (1882): F = kn ξ^{3/2}, elastic.
 struct HertzNormal {
   static constexpr const char* name = "hertz";
-  static double pairStiffness(const PairParams& p, double reducedRadius) {
-    return p.stiffness * std::sqrt(reducedRadius);
+  template <class P, class T>
+  static T pairStiffness(const P& p, T reducedRadius) {
+    using std::sqrt;
+    return p.stiffness * sqrt(reducedRadius);
   }
   template <class P, class T>
   static T force(const P&, T kn, T overlap, T) {
@@ -90,7 +94,10 @@ struct HertzNormal {
 // Linear spring–dashpot (Cundall & Strack 1979): F = kn ξ + γn ξ̇, clipped at 0.
 struct LinearNormal {
   static constexpr const char* name = "linear";
-  static double pairStiffness(const PairParams& p, double) { return p.stiffness; }
+  template <class P, class T>
+  static T pairStiffness(const P& p, T) {
+    return p.stiffness;
+  }
   template <class P, class T>
   static T force(const P& p, T kn, T overlap, T overlapRate) {
     using std::max;

@@ -45,9 +45,9 @@ class CellGrid {
     std::uint32_t cell, begin, end;
   };
   const std::vector<Occupied>& occupied() const { return occupied_; }
-  // What binning takes: per particle its key, its slot in order() and at most one occupied cell; per
-  // cell its slot (silodem check's memory estimate).
-  static constexpr std::size_t bytesPerParticle = sizeof(std::uint64_t) + sizeof(std::uint32_t) + sizeof(Occupied);
+  // What binning keeps: per particle its slot in order() and at most one occupied cell; per cell its
+  // slot (silodem check's memory estimate; the keys it sorts, 8 bytes a particle, go on return).
+  static constexpr std::size_t bytesPerParticle = sizeof(std::uint32_t) + sizeof(Occupied);
   static constexpr std::size_t bytesPerCell = sizeof(std::uint32_t);
   struct Range {
     std::uint32_t begin = 0, end = 0;
@@ -66,7 +66,6 @@ class CellGrid {
   std::vector<std::uint32_t> order_;
   std::vector<Occupied> occupied_;
   std::vector<std::uint32_t> slotOfCell_;  // index into occupied_, or empty
-  std::vector<std::uint64_t> keys_;        // cell << 32 | particle, scratch
 };
 
 }  // namespace silodem::geometry
