@@ -224,8 +224,8 @@ void lawBenchmark(benchmark::State& state, Variant v) {
                        capacityBytes(walls.start) + capacityBytes(walls.wall);
   const auto& p = w.store;
   const double store = capacityBytes(p.id) + capacityBytes(p.position) + capacityBytes(p.velocity) +
-                       capacityBytes(p.radius) + capacityBytes(p.inverseMass) + capacityBytes(p.material) +
-                       capacityBytes(p.force) + capacityBytes(p.angularVelocity) + capacityBytes(p.inverseInertia) +
+                       capacityBytes(p.radius) + capacityBytes(p.material) +
+                       capacityBytes(p.force) + capacityBytes(p.angularVelocity) +
                        capacityBytes(p.torque) + capacityBytes(p.positionAtRebuild);
 
   using C = benchmark::Counter;

@@ -63,9 +63,7 @@ class StepLoop final : public Stepper {
       w.work.ghostSteps += static_cast<std::int64_t>(w.store.size() - w.store.owned);
       if (w.motions.steers()) w.motions.steer(w.time(), w.dt, w.globalWallForces(w.motions.servoWalls()));
       const auto t4 = Clock::now();
-      integrate::kick<Law::needsRotation>(w.store, w.gravity, w.dt);
-      const auto t5 = Clock::now();
-      w.times.integrate += seconds(t0, t1) + seconds(t4, t5);
+      w.times.integrate += seconds(t0, t1);  // the closing half-kick is part of the force pass
       w.times.communication += seconds(t1, t2);
       w.times.force += seconds(t3, t4);
     }
@@ -104,7 +102,7 @@ class StepLoop final : public Stepper {
     auto gather = [&]<bool stress, bool moving>() {
       contact::gatherForces<Law, stress, moving>(w.store, w.pairs, w.wallContacts, w.walls, w.params, slipDuration,
                                                  w.dt, w.wallForceSums, report, stress ? &w.wallStress : nullptr,
-                                                 w.motions.velocities());
+                                                 w.motions.velocities(), isStep ? &w.gravity : nullptr);
     };
     if (w.motions.any())
       sampleStress ? gather.template operator()<true, true>() : gather.template operator()<false, true>();

@@ -65,8 +65,9 @@ std::vector<Vec3> World::globalWallForces() const {
 ExactSum World::kineticEnergySum() const {
   ExactSum energy;
   for (std::size_t i = 0; i < store.owned; ++i) {
-    energy.add(0.5 * store.velocity[i].squaredNorm() / store.inverseMass[i]);
-    if (store.rotates) energy.add(0.5 * store.angularVelocity[i].squaredNorm() / store.inverseInertia[i]);
+    const SphereInverses inverse = store.inverses(i);
+    energy.add(0.5 * store.velocity[i].squaredNorm() / inverse.mass);
+    if (store.rotates) energy.add(0.5 * store.angularVelocity[i].squaredNorm() / inverse.inertia);
   }
   return energy;
 }

@@ -1,5 +1,5 @@
-// A World in a checkpoint: the step, the walls' switches, what was removed, every particle field that
-// the field table marks as checkpointed (the others are derived), and the springs. Restored on any rank
+// A World in a checkpoint: the step, the walls' switches, what was removed, every particle field of the
+// field table (mass and inertia are formed from radius and material), and the springs. Restored on any rank
 // count: each rank keeps the particles in its domain at their last rebuild.
 #include <array>
 #include <type_traits>
@@ -57,7 +57,7 @@ void World::save(io::CheckpointWriter& out) const {
   out.global("left_through_face", left);
 
   store.forEachField([&](const auto& field, const auto& column) {
-    if (field.checkpointed) writeColumn(out, field.name, column, store.owned);
+    writeColumn(out, field.name, column, store.owned);
   });
 
   // Springs: each once, from the rank that owns its lower-id particle.
@@ -88,9 +88,10 @@ void World::save(io::CheckpointWriter& out) const {
 
 void World::restore(const io::CheckpointReader& in, const std::vector<double>& materialDensity) {
   saveSpringsAndDropGhosts();
-  const bool rotating = store.rotates;
-  store = particles::ParticleStore{};
-  store.rotates = rotating;
+  particles::ParticleStore empty;
+  empty.rotates = store.rotates;
+  empty.inverseDensity = store.inverseDensity;
+  store = std::move(empty);
   step = in.integerAttribute("step");
   const auto active = in.integers("walls_active");
   if (active.size() != walls.size()) throw CheckpointMismatch("it has " + std::to_string(active.size()) + " walls");
@@ -128,12 +129,10 @@ void World::restore(const io::CheckpointReader& in, const std::vector<double>& m
     const std::size_t start = store.size();
     store.appendOwned(mine.size());
     store.forEachField([&](const auto& field, auto& column) {
-      if (!field.checkpointed) return;
       const auto values =
           readColumn<particles::detail::ValueOf<decltype(column)>>(in, field.name, first, particleChunk);
       for (std::size_t k = 0; k < mine.size(); ++k) column[start + k] = values[mine[k]];
     });
-    for (std::size_t k = start; k < store.size(); ++k) store.deriveMass(k, materialDensity[store.material[k]]);
   }
 
   contact::SavedSprings springs;

@@ -51,6 +51,7 @@ Vec3 spinOf(ParticleId id, int step) { return Vec3(-3.0 * id, step, 7.0); }
 particles::ParticleStore misplacedStore(const parallel::Context& context) {
   particles::ParticleStore store;
   store.rotates = true;
+  for (int m = 0; m < 2; ++m) store.setDensity(m, 2500.0);  // the particles that arrive may be of either
   for (int k = context.rank(); k < particleCount; k += context.size())
     store.add(k, positionOf(k), velocityOf(k, 0), spinOf(k, 0), 0.002 + 1e-5 * k, 2500.0, k % 2);
   return store;
@@ -116,7 +117,7 @@ TEST(Migration, EveryParticleEndsWithItsOwnerWithItsSprings) {
     EXPECT_EQ(store.angularVelocity[i], spinOf(k, 0));
     EXPECT_EQ(store.radius[i], 0.002 + 1e-5 * k);
     EXPECT_EQ(store.material[i], static_cast<std::int32_t>(k % 2));
-    EXPECT_EQ(store.inverseMass[i], 1.0 / sphereMass(2500.0, store.radius[i]));
+    EXPECT_NEAR(store.mass(i), sphereMass(2500.0, store.radius[i]), 1e-14 * store.mass(i));
   }
   // Each particle's springs are where it is: its wall spring, and the pair springs it is part of.
   for (const ParticleId k : expected) {
@@ -177,7 +178,7 @@ TEST(Halo, GhostsAreTheOtherRanksParticlesBesideMineAndFollowThemEveryStep) {
       EXPECT_EQ(store.velocity[g], velocityOf(k, step));
       EXPECT_EQ(store.angularVelocity[g], spinOf(k, step));
       EXPECT_EQ(store.radius[g], 0.002 + 1e-5 * k);
-      EXPECT_EQ(store.inverseMass[g], 1.0 / sphereMass(2500.0, store.radius[g]));
+      EXPECT_NEAR(store.mass(g), sphereMass(2500.0, store.radius[g]), 1e-14 * store.mass(g));
       EXPECT_EQ(store.force[g], Vec3::Zero()) << "forces are the owner's business";
     }
   }

@@ -29,7 +29,7 @@ TEST(Conservation, FrictionalPairKeepsMomentumAndAngularMomentum) {
   auto angular = [&] {
     Vec3 l = Vec3::Zero();
     for (int i = 0; i < 2; ++i)
-      l += st.mass(i) * st.position[i].cross(st.velocity[i]) + st.angularVelocity[i] / st.inverseInertia[i];
+      l += st.mass(i) * st.position[i].cross(st.velocity[i]) + st.angularVelocity[i] / st.inverseInertia(i);
     return l;
   };
   const Vec3 p0 = momentum(), l0 = angular();

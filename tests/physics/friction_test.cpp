@@ -259,7 +259,7 @@ double angularMomentumChange(scene::RollingModel model) {
   auto momentum = [&] {
     Vec3 l = Vec3::Zero();
     for (std::size_t i = 0; i < st.owned; ++i)
-      l += st.angularVelocity[i] / st.inverseInertia[i] + st.position[i].cross(st.velocity[i]) / st.inverseMass[i];
+      l += st.angularVelocity[i] / st.inverseInertia(i) + st.position[i].cross(st.velocity[i]) / st.inverseMass(i);
     return l;
   };
   const Vec3 l0 = momentum();

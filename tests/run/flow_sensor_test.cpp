@@ -80,7 +80,8 @@ TEST(FlowSensor, CountsEachCrossingOnceWithItsMassAndSpeed) {
   EXPECT_EQ(removedCount.values[last], 16.0) << "the grid has left the domain";
   EXPECT_EQ(total.values[2 * last], removedMass.values[last]) << "the net mass through \"all\", bit for bit";
   const double sphere = 2500 * 4.0 / 3.0 * std::numbers::pi * R * R * R;
-  EXPECT_NEAR(total.values[2 * last + 1], 8 * sphere, 1e-15 * sphere);
+  // Each mass is formed from 1/ρ and 1/r (a few roundings), then eight are summed: 1e-14 of one.
+  EXPECT_NEAR(total.values[2 * last + 1], 8 * sphere, 1e-14 * sphere);
   double forward[2] = {0, 0}, back[2] = {0, 0}, net = 0, bins[2] = {0, 0};
   int speedRows = 0;
   const double speed = std::sqrt(2 * g * 0.1);

@@ -71,7 +71,7 @@ struct Particle {
 std::map<ParticleId, Particle> particlesOf(const run::World& w) {
   std::map<ParticleId, Particle> out;
   for (std::size_t i = 0; i < w.store.owned; ++i)
-    out[w.store.id[i]] = {w.store.position[i], w.store.radius[i], 1.0 / w.store.inverseMass[i]};
+    out[w.store.id[i]] = {w.store.position[i], w.store.radius[i], w.store.mass(i)};
   return out;
 }
 

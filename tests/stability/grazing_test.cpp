@@ -162,7 +162,7 @@ Measured measure(const Case& c) {
   sim.executeStage(0);
   sim.advanceSteps(0);  // forces at the start
   auto& w = sim.world();
-  EXPECT_NEAR(1.0 / w.store.inverseMass[0], mass, 1e-12 * mass);
+  EXPECT_NEAR(w.store.mass(0), mass, 1e-12 * mass);
   Measured m;
   double largestForce = 0, worstForceDifference = 0;
   std::vector<char> touching(c.walls.size(), 0), wasTouching(c.walls.size(), 0);

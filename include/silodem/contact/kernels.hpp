@@ -16,6 +16,7 @@
 #include "silodem/contact/evaluate.hpp"
 #include "silodem/contact/laws.hpp"
 #include "silodem/contact/summation_order.hpp"
+#include "silodem/integrate/leapfrog.hpp"
 #include "silodem/contact/wall_stress.hpp"
 #include "silodem/geometry/wall.hpp"
 #include "silodem/particles/store.hpp"
@@ -84,7 +85,8 @@ inline Vec3 pairTorque(const Vec3& toPartner, const Vec3& onThis, double sign, d
 
 // A particle's moment of inertia about a contact point at `arm` from its centre (I + m arm²), kg m².
 inline double inertiaAboutContact(const particles::ParticleStore& s, std::uint32_t i, double arm) {
-  return 1.0 / s.inverseInertia[i] + arm * arm / s.inverseMass[i];
+  const SphereInverses inverse = s.inverses(i);
+  return 1.0 / inverse.inertia + arm * arm / inverse.mass;
 }
 
 // What the two spins ωi, ωj add to the velocity of j's material point relative to i's at the contact.
@@ -454,12 +456,15 @@ inline int findWallTouches(const Vec3& x, double r, const WallList& walls, std::
 // (summation_order.hpp), wall contacts as findWallTouches keeps them. With `sampleStress`, each wall
 // contact's force is also binned by height (a step of the wall-stress average); with `movingWalls`, the
 // walls' velocities (by wall) enter the relative velocity. Each a separate instantiation, so the loop
-// without them stays as lean. `dt` bounds the rolling torque (what stops a spin within one step).
+// without them stays as lean. `dt` bounds the rolling torque (what stops a spin within one step). With
+// `kickGravity` (a step, not a refresh of the forces) each particle then gets the leapfrog's closing
+// half-kick over dt/2.
 template <class Law, bool sampleStress = false, bool movingWalls = false>
 void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& walls,
                   const std::vector<geometry::Wall>& geometry, const ParamTable& table, double slipDuration, double dt,
                   std::vector<std::array<ExactSum, 3>>& wallForce, ForceReport& report,
-                  WallStressSums* stress = nullptr, std::span<const geometry::WallVelocity> wallVelocity = {}) {
+                  WallStressSums* stress = nullptr, std::span<const geometry::WallVelocity> wallVelocity = {},
+                  const Vec3* kickGravity = nullptr) {
   using Normal = typename Law::Normal;
   WallTouch touches[maxWallContacts];
   for (auto& w : wallForce) w = {};
@@ -547,8 +552,9 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
     }
     s.force[i] = f;
     if constexpr (Law::Rolling::onOwnSpin)
-      torque += Law::Rolling::torque(s.angularVelocity[i], torque, rollingCapacity, dt * s.inverseInertia[i]);
+      torque += Law::Rolling::torque(s.angularVelocity[i], torque, rollingCapacity, dt * s.inverseInertia(i));
     if constexpr (Law::needsRotation) s.torque[i] = torque;
+    if (kickGravity) integrate::halfKick<Law::needsRotation>(s, i, *kickGravity, 0.5 * dt);
   }
 }
 

@@ -18,14 +18,22 @@ struct DriftReport {
   double largestSinceRebuild2 = 0.0;  // m², for the neighbour-list skin criterion
 };
 
+// Particle i's half-kick by its force and torque over `half` = dt/2. The step's closing one is given by
+// the force pass as each particle's sum is done (contact::gatherForces), while it is in cache.
+template <bool rotates>
+inline void halfKick(particles::ParticleStore& s, std::size_t i, const Vec3& gravity, double half) {
+  const SphereInverses inverse = s.inverses(i);
+  s.velocity[i] += half * (s.force[i] * inverse.mass + gravity);
+  if constexpr (rotates) s.angularVelocity[i] += half * inverse.inertia * s.torque[i];
+}
+
 template <bool rotates>
 DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double dt) {
   DriftReport report;
   const double half = 0.5 * dt;
   const std::size_t count = s.owned;
   for (std::size_t i = 0; i < count; ++i) {
-    s.velocity[i] += half * (s.force[i] * s.inverseMass[i] + gravity);
-    if constexpr (rotates) s.angularVelocity[i] += half * s.inverseInertia[i] * s.torque[i];
+    halfKick<rotates>(s, i, gravity, half);
     const Vec3 step = dt * s.velocity[i];
     s.position[i] += step;
     const double step2 = step.squaredNorm();
@@ -40,14 +48,5 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
   return report;
 }
 
-template <bool rotates>
-void kick(particles::ParticleStore& s, const Vec3& gravity, double dt) {
-  const double half = 0.5 * dt;
-  const std::size_t count = s.owned;
-  for (std::size_t i = 0; i < count; ++i) {
-    s.velocity[i] += half * (s.force[i] * s.inverseMass[i] + gravity);
-    if constexpr (rotates) s.angularVelocity[i] += half * s.inverseInertia[i] * s.torque[i];
-  }
-}
 
 }  // namespace silodem::integrate

@@ -21,22 +21,31 @@ struct ParticleStore {
   std::vector<Vec3> position;       // m
   std::vector<Vec3> velocity;       // m/s
   std::vector<double> radius;       // m
-  std::vector<double> inverseMass;  // 1/kg
   std::vector<std::int32_t> material;
   std::vector<Vec3> force;              // N, sum of contact forces (gravity added by the integrator)
   std::vector<Vec3> positionAtRebuild;  // for the skin criterion of the neighbour list
   // Rotation fields stay empty in scenes whose contact law exerts no torque.
-  std::vector<Vec3> angularVelocity;   // rad/s
-  std::vector<double> inverseInertia;  // 1/(kg m²)
-  std::vector<Vec3> torque;            // N m
+  std::vector<Vec3> angularVelocity;  // rad/s
+  std::vector<Vec3> torque;           // N m
+  // By material, 1/ρ (m³/kg): each sphere's mass and moment of inertia follow from it and the radius
+  // (sphereInverses). Every material the store may meet is set before its particles arrive.
+  std::vector<double> inverseDensity;
 
   bool rotates = false;
   std::size_t owned = 0;  // slots [0, owned) are this rank's particles, [owned, size()) ghost copies
 
   std::size_t size() const { return id.size(); }
-  double mass(std::size_t i) const { return 1.0 / inverseMass[i]; }
+  SphereInverses inverses(std::size_t i) const { return sphereInverses(inverseDensity[material[i]], radius[i]); }
+  double inverseMass(std::size_t i) const { return inverses(i).mass; }
+  double inverseInertia(std::size_t i) const { return inverses(i).inertia; }
+  double mass(std::size_t i) const { return 1.0 / inverseMass(i); }
+  void setDensity(std::int32_t mat, double density) {
+    if (inverseDensity.size() <= static_cast<std::size_t>(mat)) inverseDensity.resize(mat + 1, 0.0);
+    inverseDensity[mat] = 1.0 / density;
+  }
 
-  // A new owned particle (only while there are no ghosts); the fields not given start at zero.
+  // A new owned particle (only while there are no ghosts); the fields not given start at zero; sets
+  // its material's density.
   void add(ParticleId newId, const Vec3& x, const Vec3& v, const Vec3& omega, double r, double density,
            std::int32_t mat);
   // `count` owned particles with every field zero (only while there are no ghosts): a checkpoint's
@@ -45,9 +54,6 @@ struct ParticleStore {
     resize(size() + count);
     owned += count;
   }
-  // The fields derived from radius and density (those not checkpointed): a solid sphere's mass and
-  // moment of inertia (core/sphere.hpp).
-  void deriveMass(std::size_t i, double density);
   // Applies a permutation of the owned particles (ghosts must have been dropped): new slot k takes the
   // particle that was in slot order[k]; slots not listed are dropped. Used for removal, migration and
   // the spatial sort at rebuild.
@@ -89,7 +95,6 @@ struct Field {
   std::vector<T> ParticleStore::*column;
   Travel travel = Travel::Never;
   bool rotational = false;   // only in stores that rotate
-  bool checkpointed = true;  // false: derived from the others when restored (deriveMass)
   bool inSnapshots = false;  // written as zeros where the store does not have it
 };
 
@@ -99,12 +104,10 @@ inline const auto particleFields = std::make_tuple(
   Field<Vec3>        {.name = "position",            .column = &ParticleStore::position,          .travel = Travel::EveryStep,                          .inSnapshots = true},
   Field<Vec3>        {.name = "velocity",            .column = &ParticleStore::velocity,          .travel = Travel::EveryStep,                          .inSnapshots = true},
   Field<double>      {.name = "radius",              .column = &ParticleStore::radius,            .travel = Travel::WithParticle,                       .inSnapshots = true},
-  Field<double>      {.name = "inverse_mass",        .column = &ParticleStore::inverseMass,       .travel = Travel::WithParticle, .checkpointed = false},
   Field<std::int32_t>{.name = "material",            .column = &ParticleStore::material,          .travel = Travel::WithParticle,                       .inSnapshots = true},
   Field<Vec3>        {.name = "force",               .column = &ParticleStore::force},
   Field<Vec3>        {.name = "position_at_rebuild", .column = &ParticleStore::positionAtRebuild},
   Field<Vec3>        {.name = "angular_velocity",    .column = &ParticleStore::angularVelocity,   .travel = Travel::EveryStep,    .rotational = true,   .inSnapshots = true},
-  Field<double>      {.name = "inverse_inertia",     .column = &ParticleStore::inverseInertia,    .travel = Travel::WithParticle, .rotational = true,   .checkpointed = false},
   Field<Vec3>        {.name = "torque",              .column = &ParticleStore::torque,                                            .rotational = true});
 // clang-format on
 
@@ -177,13 +180,7 @@ inline void ParticleStore::add(ParticleId newId, const Vec3& x, const Vec3& v, c
   material[k] = mat;
   positionAtRebuild[k] = x;
   if (rotates) angularVelocity[k] = omega;
-  deriveMass(k, density);
-}
-
-inline void ParticleStore::deriveMass(std::size_t i, double density) {
-  const double m = sphereMass(density, radius[i]);
-  inverseMass[i] = 1.0 / m;
-  if (rotates) inverseInertia[i] = 1.0 / sphereInertia(m, radius[i]);
+  setDensity(mat, density);
 }
 
 inline void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
