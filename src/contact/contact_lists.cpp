@@ -11,17 +11,27 @@ namespace silodem::contact {
 
 namespace {
 
-void addPair(const particles::ParticleStore& s, std::uint32_t i, std::uint32_t j, double skin, PairList& pairs) {
-  if (i >= s.owned && j >= s.owned) return;  // two ghosts: their owners see the pair
+// The pairs with a ghost, kept apart while searching (few: those along the rank boundary) and put after
+// the interior ones (see PairList::interior), so that ordering the list needs no copy of it.
+struct BoundaryPairs {
+  std::vector<std::uint32_t> a, b;
+};
+
+void addPair(const particles::ParticleStore& s, std::uint32_t i, std::uint32_t j, double skin, PairList& pairs,
+             BoundaryPairs& boundary) {
+  const bool ghostI = i >= s.owned, ghostJ = j >= s.owned;
+  if (ghostI && ghostJ) return;  // two ghosts: their owners see the pair
   ++pairs.distanceTests;
   const double reach = s.radius[i] + s.radius[j] + skin;
   if ((s.position[i] - s.position[j]).squaredNorm() >= reach * reach) return;
+  auto& a = ghostI || ghostJ ? boundary.a : pairs.a;
+  auto& b = ghostI || ghostJ ? boundary.b : pairs.b;
   if (s.id[i] < s.id[j]) {
-    pairs.a.push_back(i);
-    pairs.b.push_back(j);
+    a.push_back(i);
+    b.push_back(j);
   } else {
-    pairs.a.push_back(j);
-    pairs.b.push_back(i);
+    a.push_back(j);
+    b.push_back(i);
   }
 }
 
@@ -108,11 +118,12 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
     smallest = std::min(smallest, r);
     largest = std::max(largest, r);
   }
+  BoundaryPairs boundary;
   std::optional<LevelGrid> levels;
   if (s.size() > 0 && 2.0 * largest + skin > 2.0 * (2.0 * smallest + skin)) {
     levels.emplace(s, grid.origin(), smallest, largest, skin);
     for (std::uint32_t i = 0; i < s.size(); ++i)
-      levels->partners(s, i, skin, [&](std::uint32_t j) { addPair(s, i, j, skin, pairs); });
+      levels->partners(s, i, skin, [&](std::uint32_t j) { addPair(s, i, j, skin, pairs, boundary); });
   }
   const auto& dims = grid.dims();
   const auto& order = grid.order();
@@ -126,32 +137,25 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
     const int z = static_cast<int>(cell.cell / dims[0] / dims[1]);
     for (std::uint32_t p = cell.begin; p < cell.end; ++p) {
       const std::uint32_t i = order[p];
-      for (std::uint32_t q = p + 1; q < cell.end; ++q) addPair(s, i, order[q], skin, pairs);
+      for (std::uint32_t q = p + 1; q < cell.end; ++q) addPair(s, i, order[q], skin, pairs, boundary);
     }
     for (const auto& d : stencil) {
       const int nx = x + d[0], ny = y + d[1], nz = z + d[2];
       if (nx < 0 || ny < 0 || nz < 0 || nx >= dims[0] || ny >= dims[1] || nz >= dims[2]) continue;
       const auto other = grid.range(grid.cellIndex({nx, ny, nz}));
       for (std::uint32_t p = cell.begin; p < cell.end; ++p)
-        for (std::uint32_t q = other.begin; q < other.end; ++q) addPair(s, order[p], order[q], skin, pairs);
+        for (std::uint32_t q = other.begin; q < other.end; ++q)
+          addPair(s, order[p], order[q], skin, pairs, boundary);
     }
   }
 
   // Interior pairs first (see PairList::interior), each group in the order found.
-  {
-    std::vector<std::uint32_t> a, b;
-    a.reserve(pairs.size());
-    b.reserve(pairs.size());
-    for (int boundary = 0; boundary < 2; ++boundary) {
-      for (std::size_t p = 0; p < pairs.size(); ++p)
-        if ((pairs.a[p] >= s.owned || pairs.b[p] >= s.owned) == (boundary == 1)) {
-          a.push_back(pairs.a[p]);
-          b.push_back(pairs.b[p]);
-        }
-      if (boundary == 0) pairs.interior = a.size();
-    }
-    pairs.a.swap(a);
-    pairs.b.swap(b);
+  pairs.interior = pairs.a.size();
+  pairs.a.insert(pairs.a.end(), boundary.a.begin(), boundary.a.end());
+  pairs.b.insert(pairs.b.end(), boundary.b.begin(), boundary.b.end());
+  if (pairs.a.capacity() > pairs.size() + pairs.size() / 4) {  // grown past the last build's: no slack kept
+    pairs.a.shrink_to_fit();
+    pairs.b.shrink_to_fit();
   }
 
   // Per-particle entries sorted by partner id.

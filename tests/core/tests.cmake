@@ -1,1 +1,2 @@
-silodem_test(test_core LABEL unit SOURCES ${CMAKE_CURRENT_LIST_DIR}/exact_sum_test.cpp DEPS silodem_core)
+silodem_test(test_core LABEL unit SOURCES ${CMAKE_CURRENT_LIST_DIR}/exact_sum_test.cpp ${CMAKE_CURRENT_LIST_DIR}/store_test.cpp
+             DEPS silodem_core)

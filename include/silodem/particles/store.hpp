@@ -183,13 +183,42 @@ inline void ParticleStore::add(ParticleId newId, const Vec3& x, const Vec3& v, c
   setDensity(mat, density);
 }
 
+// In place where it can be (a rebuild's spatial sort is a permutation, a removal keeps slots in order),
+// so that a rebuild holds no second copy of a column: at a million particles that copy, freed and taken
+// again column by column, is what the peak memory of a rebuilding run would add.
 inline void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
-  owned = order.size();
-  forEachField([&](const auto&, auto& column) {
-    std::remove_reference_t<decltype(column)> next(order.size());
-    for (std::size_t k = 0; k < order.size(); ++k) next[k] = column[order[k]];
-    column.swap(next);
-  });
+  const std::size_t n = order.size();
+  bool increasing = true;
+  for (std::size_t k = 1; k < n && increasing; ++k) increasing = order[k - 1] < order[k];
+  if (increasing) {  // order[k] >= k: a forward pass reads each slot before it is written
+    forEachField([&](const auto&, auto& column) {
+      for (std::size_t k = 0; k < n; ++k) column[k] = column[order[k]];
+    });
+    resize(n);
+  } else if (n == size()) {  // a permutation: follow its cycles, each column with one value aside
+    std::vector<std::uint32_t> leaders;  // the first slot of each cycle longer than one
+    std::vector<bool> seen(n, false);
+    for (std::uint32_t s = 0; s < n; ++s) {
+      if (seen[s] || order[s] == s) continue;
+      leaders.push_back(s);
+      for (std::uint32_t j = s; !seen[j]; j = order[j]) seen[j] = true;
+    }
+    forEachField([&](const auto&, auto& column) {
+      for (const std::uint32_t s : leaders) {
+        const auto first = column[s];
+        std::uint32_t j = s;
+        for (; order[j] != s; j = order[j]) column[j] = column[order[j]];
+        column[j] = first;
+      }
+    });
+  } else {
+    forEachField([&](const auto&, auto& column) {
+      std::remove_reference_t<decltype(column)> next(n);
+      for (std::size_t k = 0; k < n; ++k) next[k] = column[order[k]];
+      column.swap(next);
+    });
+  }
+  owned = n;
 }
 
 inline std::size_t ParticleStore::packedSize() const {
