@@ -157,6 +157,46 @@ void checkLaw(NormalLaw law) {
   for (double v : results<Law>(w.pairs)) ASSERT_EQ(v, 0.0);
 }
 
+// The per-particle sum forms each side's torque from the pair's force and the two centres (pairTorque):
+// it must be each particle's lever arm r − ξ/2 times n × f_t, summed over its pairs, for spheres of
+// different sizes (rounding apart: 1e-12 of the largest torque).
+TEST(PairForces, EachSidesTorqueIsItsLeverArmTimesTheFrictionForce) {
+  using Law = contact::Law<contact::HkkNormal, contact::CundallTangential>;
+  Packing packing(NormalLaw::Hkk, true, false);
+  auto& w = packing.sim.world();
+  const auto& s = w.store;
+  const double dt = 1e-6;
+  contact::clearPairActions<Law>(w.pairs);
+  contact::ForceReport report;
+  contact::computePairForces<Law>(w.store, w.pairs, w.params, dt, report);
+  contact::gatherForces<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.params, dt, dt, w.wallForceSums, report);
+  std::vector<Vec3> expected(s.size(), Vec3::Zero());
+  int lopsided = 0;
+  for (std::size_t p = 0; p < w.pairs.size(); ++p) {
+    if (!w.pairs.touching[p]) continue;
+    const std::uint32_t a = w.pairs.a[p], b = w.pairs.b[p];
+    const Vec3 d = s.position[b] - s.position[a];
+    const Vec3 n = d.normalized();
+    const double overlap = s.radius[a] + s.radius[b] - d.norm();
+    const Vec3& onA = w.pairs.lever[p].force;
+    const Vec3 turning = n.cross(Vec3(onA - onA.dot(n) * n));
+    expected[a] += (s.radius[a] - 0.5 * overlap) * turning;
+    expected[b] += (s.radius[b] - 0.5 * overlap) * turning;
+    lopsided += std::abs(s.radius[a] - s.radius[b]) > 0.2 * std::min(s.radius[a], s.radius[b]);
+  }
+  ASSERT_GT(lopsided, 100) << "the packing must have pairs of quite different sizes";
+  double scale = 0.0;
+  for (const Vec3& t : expected) scale = std::max(scale, t.cwiseAbs().maxCoeff());
+  ASSERT_GT(scale, 0.0);
+  int checked = 0;
+  for (std::size_t i = 0; i < s.owned; ++i) {
+    if (w.wallContacts.start[i] != w.wallContacts.start[i + 1]) continue;  // walls add torques of their own
+    for (int k = 0; k < 3; ++k) ASSERT_NEAR(s.torque[i][k], expected[i][k], 1e-12 * scale) << "particle " << i;
+    ++checked;
+  }
+  EXPECT_GT(checked, 500);
+}
+
 TEST(PairForces, EightAtOnceMatchesOneByOneHkkFriction) {
   checkLaw<contact::Law<contact::HkkNormal, contact::CundallTangential>>(NormalLaw::Hkk);
 }
