@@ -46,7 +46,8 @@ void World::setUp(const scene::Scene& scene, const scene::Composition& compositi
   domainMin = sim.domain.min;
   domainMax = sim.domain.max;
   store.rotates = composition.friction;
-  for (std::size_t m = 0; m < scene.materials.size(); ++m) store.setDensity(static_cast<std::int32_t>(m), scene.materials[m].density);
+  for (std::size_t m = 0; m < scene.materials.size(); ++m)
+    store.setDensity(static_cast<std::int32_t>(m), scene.materials[m].density);
   hasHistory = composition.friction;
   hasRollingHistory = composition.rolling && composition.rollingModel == scene::RollingModel::Epsd;
   params = paramTable(scene);

@@ -1,2 +1,3 @@
-silodem_test(test_core LABEL unit SOURCES ${CMAKE_CURRENT_LIST_DIR}/exact_sum_test.cpp ${CMAKE_CURRENT_LIST_DIR}/store_test.cpp
+silodem_test(test_core LABEL unit
+             SOURCES ${CMAKE_CURRENT_LIST_DIR}/exact_sum_test.cpp ${CMAKE_CURRENT_LIST_DIR}/store_test.cpp
              DEPS silodem_core)
