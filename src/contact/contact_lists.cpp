@@ -131,10 +131,9 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
   static constexpr int stencil[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0}, {-1, -1, 1},
                                          {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1}, {1, 0, 1},
                                          {-1, 1, 1}, {0, 1, 1},  {1, 1, 1}};
-  for (const auto& cell : levels ? std::span<const geometry::CellGrid::Occupied>() : std::span(grid.occupied())) {
-    const int x = static_cast<int>(cell.cell % dims[0]);
-    const int y = static_cast<int>(cell.cell / dims[0] % dims[1]);
-    const int z = static_cast<int>(cell.cell / dims[0] / dims[1]);
+  for (std::size_t k = 0, cells = levels ? 0 : grid.occupiedCount(); k < cells; ++k) {
+    const auto cell = grid.occupied(k);
+    const auto [x, y, z] = grid.coordinatesOfCell(cell.cell);
     for (std::uint32_t p = cell.begin; p < cell.end; ++p) {
       const std::uint32_t i = order[p];
       for (std::uint32_t q = p + 1; q < cell.end; ++q) addPair(s, i, order[q], skin, pairs, boundary);
@@ -167,11 +166,13 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
   }
   for (std::size_t i = 0; i < n; ++i) pairs.start[i + 1] += pairs.start[i];
   pairs.entries.resize(pairs.start[n]);
-  std::vector<std::uint32_t> fill(pairs.start.begin(), pairs.start.end() - 1);
+  // Each particle's start serves as its cursor (no scratch), then is shifted back.
   for (std::uint32_t p = 0; p < pairs.size(); ++p) {
-    pairs.entries[fill[pairs.a[p]]++] = PairSide(p, false);
-    pairs.entries[fill[pairs.b[p]]++] = PairSide(p, true);
+    pairs.entries[pairs.start[pairs.a[p]]++] = PairSide(p, false);
+    pairs.entries[pairs.start[pairs.b[p]]++] = PairSide(p, true);
   }
+  for (std::size_t i = n; i > 0; --i) pairs.start[i] = pairs.start[i - 1];
+  pairs.start[0] = 0;
   auto partner = [&](PairSide side) { return s.id[side.isSecond() ? pairs.a[side.pair()] : pairs.b[side.pair()]]; };
   for (std::size_t i = 0; i < n; ++i)
     std::sort(pairs.entries.begin() + pairs.start[i], pairs.entries.begin() + pairs.start[i + 1],
@@ -206,7 +207,7 @@ void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& 
     const auto hi = grid.cellCoordinates(wall.boundsMax() + reach);
     const std::size_t boxCells =
         static_cast<std::size_t>(hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1);
-    if (boxCells <= grid.occupied().size()) {
+    if (boxCells <= grid.occupiedCount()) {
       for (int z = lo[2]; z <= hi[2]; ++z)
         for (int y = lo[1]; y <= hi[1]; ++y)
           for (int x = lo[0]; x <= hi[0]; ++x) {
@@ -214,11 +215,9 @@ void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& 
             consider(r.begin, r.end, w);
           }
     } else {  // a wall spanning more cells than are occupied: visit the occupied ones inside its box
-      const auto& dims = grid.dims();
-      for (const auto& cell : grid.occupied()) {
-        const int x = static_cast<int>(cell.cell % dims[0]);
-        const int y = static_cast<int>(cell.cell / dims[0] % dims[1]);
-        const int z = static_cast<int>(cell.cell / dims[0] / dims[1]);
+      for (std::size_t k = 0; k < grid.occupiedCount(); ++k) {
+        const auto cell = grid.occupied(k);
+        const auto [x, y, z] = grid.coordinatesOfCell(cell.cell);
         if (x >= lo[0] && x <= hi[0] && y >= lo[1] && y <= hi[1] && z >= lo[2] && z <= hi[2])
           consider(cell.begin, cell.end, w);
       }

@@ -23,22 +23,32 @@ CellGrid::CellGrid(const Vec3& domainMin, const Vec3& domainMax, double minimumE
 void CellGrid::bin(std::span<const Vec3> positions) {
   const std::size_t n = positions.size();
   if (slotOfCell_.size() != cellCount()) slotOfCell_.assign(cellCount(), empty);
-  for (const auto& o : occupied_) slotOfCell_[o.cell] = empty;
-  // Scratch of 8 bytes a particle, freed on return: a rebuild's allocation costs less than keeping it.
-  std::vector<std::uint64_t> keys(n);  // cell << 32 | particle
-  for (std::size_t i = 0; i < n; ++i) keys[i] = (std::uint64_t{cellOf(positions[i])} << 32) | i;
-  std::sort(keys.begin(), keys.end());
+  for (const std::uint32_t cell : occupiedCell_) slotOfCell_[cell] = empty;
+  occupiedCell_.clear();
+  // The non-empty cells, each once; meanwhile order_ holds each particle's cell.
   order_.resize(n);
-  occupied_.clear();
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto cell = static_cast<std::uint32_t>(keys[k] >> 32);
-    order_[k] = static_cast<std::uint32_t>(keys[k]);
-    if (occupied_.empty() || occupied_.back().cell != cell) {
-      slotOfCell_[cell] = static_cast<std::uint32_t>(occupied_.size());
-      occupied_.push_back({cell, static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(k)});
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t cell = cellOf(positions[i]);
+    order_[i] = cell;
+    if (slotOfCell_[cell] == empty) {
+      slotOfCell_[cell] = 0;  // seen; its slot is set once the cells are in order
+      occupiedCell_.push_back(cell);
     }
-    ++occupied_.back().end;
   }
+  // Particles sorted at the last rebuild mostly come in cell order already.
+  if (!std::is_sorted(occupiedCell_.begin(), occupiedCell_.end()))
+    std::sort(occupiedCell_.begin(), occupiedCell_.end());
+  const std::size_t cells = occupiedCell_.size();
+  for (std::size_t k = 0; k < cells; ++k) slotOfCell_[occupiedCell_[k]] = static_cast<std::uint32_t>(k);
+  occupiedBegin_.assign(cells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++occupiedBegin_[slotOfCell_[order_[i]] + 1];
+  for (std::size_t k = 0; k < cells; ++k) occupiedBegin_[k + 1] += occupiedBegin_[k];
+  // Each cell's begin serves as its cursor, so a cell lists its particles by increasing index; the
+  // cursors end at the next cell's begin and are shifted back.
+  for (std::size_t i = 0; i < n; ++i)
+    order_[occupiedBegin_[slotOfCell_[cellOf(positions[i])]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t k = cells; k > 0; --k) occupiedBegin_[k] = occupiedBegin_[k - 1];
+  if (cells > 0) occupiedBegin_[0] = 0;
 }
 
 }  // namespace silodem::geometry

@@ -13,12 +13,15 @@ Decomposition::Decomposition(const Context& context, const geometry::CellGrid& g
     : context_(&context), grid_(grid), rank_(context.rank()), ranks_(context.size()), blockEdge_(blockEdge) {
   const auto& dims = grid_.dims();
   for (int k = 0; k < 3; ++k) blockDims_[k] = (dims[k] + blockEdge_ - 1) / blockEdge_;
-  blockOfCell_.resize(grid_.cellCount());
-  for (int z = 0; z < dims[2]; ++z)
-    for (int y = 0; y < dims[1]; ++y)
-      for (int x = 0; x < dims[0]; ++x)
-        blockOfCell_[grid_.cellIndex({x, y, z})] = static_cast<std::uint32_t>(
-            ((z / blockEdge_) * blockDims_[1] + y / blockEdge_) * blockDims_[0] + x / blockEdge_);
+  const std::uint32_t cellsAcrossBlock[3] = {1, static_cast<std::uint32_t>(blockEdge_),
+                                              static_cast<std::uint32_t>(blockEdge_ * blockEdge_)};
+  const std::uint32_t blocksAcross[3] = {1, static_cast<std::uint32_t>(blockDims_[0]),
+                                         static_cast<std::uint32_t>(blockDims_[0] * blockDims_[1])};
+  for (int k = 0; k < 3; ++k)
+    for (int c = 0; c < dims[k]; ++c) {
+      blockAlong_[k].push_back(static_cast<std::uint32_t>(c / blockEdge_) * blocksAcross[k]);
+      inBlockAlong_[k].push_back(static_cast<std::uint32_t>(c % blockEdge_) * cellsAcrossBlock[k]);
+    }
   const std::size_t blocks = static_cast<std::size_t>(blockDims_[0]) * blockDims_[1] * blockDims_[2];
   partition(std::vector<std::int64_t>(blocks, 1));
 }
@@ -75,48 +78,54 @@ void Decomposition::assign(const std::vector<int>& rankOfBlock) {
 
 void Decomposition::deriveCellTables() {
   const auto& dims = grid_.dims();
-  haloStart_.assign(grid_.cellCount() + 1, 0);
+  haloCellsOfBlock_.assign(rankOfBlock_.size(), noHalo);
+  haloStart_.assign(1, 0);
   haloRanks_.clear();
   std::vector<char> isNeighbour(ranks_, 0);
-  // A block whose 26 neighbour blocks are all its rank's has no cell next to another rank: its cells
-  // skip the search below (most of the grid, as only blocks along a cut are mixed).
-  std::vector<char> mixed(rankOfBlock_.size(), 0);
-  if (ranks_ > 1)
-    for (int bz = 0; bz < blockDims_[2]; ++bz)
-      for (int by = 0; by < blockDims_[1]; ++by)
-        for (int bx = 0; bx < blockDims_[0]; ++bx) {
-          const std::size_t b = (static_cast<std::size_t>(bz) * blockDims_[1] + by) * blockDims_[0] + bx;
-          for (int dz = -1; dz <= 1 && !mixed[b]; ++dz)
-            for (int dy = -1; dy <= 1 && !mixed[b]; ++dy)
-              for (int dx = -1; dx <= 1 && !mixed[b]; ++dx) {
-                const int nx = bx + dx, ny = by + dy, nz = bz + dz;
-                if (nx < 0 || ny < 0 || nz < 0 || nx >= blockDims_[0] || ny >= blockDims_[1] || nz >= blockDims_[2])
-                  continue;
-                mixed[b] = rankOfBlock_[(static_cast<std::size_t>(nz) * blockDims_[1] + ny) * blockDims_[0] + nx] !=
-                           rankOfBlock_[b];
+  auto rankOfCellAt = [&](int x, int y, int z) { return rankOfBlock_[blockOf(std::array<int, 3>{x, y, z})]; };
+  // Only a block with a neighbour block of another rank has cells next to another rank (the blocks
+  // along a cut): only its cells are searched and listed.
+  for (int bz = 0; bz < blockDims_[2] && ranks_ > 1; ++bz)
+    for (int by = 0; by < blockDims_[1]; ++by)
+      for (int bx = 0; bx < blockDims_[0]; ++bx) {
+        const std::size_t b = (static_cast<std::size_t>(bz) * blockDims_[1] + by) * blockDims_[0] + bx;
+        bool mixed = false;
+        for (int dz = -1; dz <= 1 && !mixed; ++dz)
+          for (int dy = -1; dy <= 1 && !mixed; ++dy)
+            for (int dx = -1; dx <= 1 && !mixed; ++dx) {
+              const int nx = bx + dx, ny = by + dy, nz = bz + dz;
+              if (nx < 0 || ny < 0 || nz < 0 || nx >= blockDims_[0] || ny >= blockDims_[1] || nz >= blockDims_[2])
+                continue;
+              mixed = rankOfBlock_[(static_cast<std::size_t>(nz) * blockDims_[1] + ny) * blockDims_[0] + nx] !=
+                      rankOfBlock_[b];
+            }
+        if (!mixed) continue;
+        haloCellsOfBlock_[b] = static_cast<std::uint32_t>(haloStart_.size() - 1);
+        // Every cell of the block in its in-block order (haloRanksOf's index), those past the grid's
+        // edge listed empty.
+        for (int lz = 0; lz < blockEdge_; ++lz)
+          for (int ly = 0; ly < blockEdge_; ++ly)
+            for (int lx = 0; lx < blockEdge_; ++lx) {
+              const int x = bx * blockEdge_ + lx, y = by * blockEdge_ + ly, z = bz * blockEdge_ + lz;
+              const std::size_t first = haloRanks_.size();
+              if (x < dims[0] && y < dims[1] && z < dims[2]) {
+                const int owner = rankOfCellAt(x, y, z);
+                for (int dz = -1; dz <= 1; ++dz)
+                  for (int dy = -1; dy <= 1; ++dy)
+                    for (int dx = -1; dx <= 1; ++dx) {
+                      const int nx = x + dx, ny = y + dy, nz = z + dz;
+                      if (nx < 0 || ny < 0 || nz < 0 || nx >= dims[0] || ny >= dims[1] || nz >= dims[2]) continue;
+                      const int r = rankOfCellAt(nx, ny, nz);
+                      if (r == owner || std::find(haloRanks_.begin() + first, haloRanks_.end(), r) != haloRanks_.end())
+                        continue;
+                      haloRanks_.push_back(r);
+                    }
+                std::sort(haloRanks_.begin() + first, haloRanks_.end());
+                if (owner == rank_)
+                  for (std::size_t k = first; k < haloRanks_.size(); ++k) isNeighbour[haloRanks_[k]] = 1;
               }
-        }
-  for (int z = 0; z < dims[2]; ++z)
-    for (int y = 0; y < dims[1]; ++y)
-      for (int x = 0; x < dims[0]; ++x) {
-        const std::uint32_t c = grid_.cellIndex({x, y, z});
-        const std::size_t first = haloRanks_.size();
-        if (mixed[blockOfCell_[c]])
-          for (int dz = -1; dz <= 1; ++dz)
-            for (int dy = -1; dy <= 1; ++dy)
-              for (int dx = -1; dx <= 1; ++dx) {
-                const int nx = x + dx, ny = y + dy, nz = z + dz;
-                if (nx < 0 || ny < 0 || nz < 0 || nx >= dims[0] || ny >= dims[1] || nz >= dims[2]) continue;
-                const int r = rankOfCell(grid_.cellIndex({nx, ny, nz}));
-                if (r == rankOfCell(c) ||
-                    std::find(haloRanks_.begin() + first, haloRanks_.end(), r) != haloRanks_.end())
-                  continue;
-                haloRanks_.push_back(r);
-              }
-        std::sort(haloRanks_.begin() + first, haloRanks_.end());
-        if (rankOfCell(c) == rank_)
-          for (std::size_t k = first; k < haloRanks_.size(); ++k) isNeighbour[haloRanks_[k]] = 1;
-        haloStart_[c + 1] = static_cast<std::uint32_t>(haloRanks_.size());
+              haloStart_.push_back(static_cast<std::uint32_t>(haloRanks_.size()));
+            }
       }
   neighbours_.clear();
   for (int r = 0; r < ranks_; ++r)

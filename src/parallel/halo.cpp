@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <numeric>
 #include <unordered_map>
 
 namespace silodem::parallel {
@@ -45,6 +46,7 @@ std::vector<std::vector<T>> exchange(MPI_Comm comm, const std::vector<int>& rank
 
 // Appends the particles packed in `bytes` (ParticleStore::pack) to the store.
 void appendPacked(particles::ParticleStore& store, const std::vector<std::byte>& bytes, bool asOwned) {
+  store.makeRoom(bytes.size() / std::max<std::size_t>(store.packedSize(), 1));
   for (std::size_t read = 0; read < bytes.size();) read += store.unpackAppend(bytes.data() + read, asOwned);
 }
 
@@ -63,14 +65,14 @@ struct Halo::Plan {
 Halo::Halo() : plan_(std::make_unique<Plan>()) {}
 Halo::~Halo() = default;
 
-void Halo::build(particles::ParticleStore& store, const Decomposition& domains, const geometry::CellGrid& grid) {
+void Halo::build(particles::ParticleStore& store, const Decomposition& domains) {
   Plan& plan = *plan_;
   plan.ranks = domains.neighbours();
   const std::size_t n = plan.ranks.size();
   plan.send.assign(n, {});
   std::vector<std::vector<std::byte>> outgoing(n);
   for (std::uint32_t i = 0; i < store.owned; ++i)
-    for (int r : domains.haloRanksOfCell(grid.cellOf(store.position[i]))) {
+    for (int r : domains.haloRanksOf(store.position[i])) {
       const std::size_t k =
           static_cast<std::size_t>(std::lower_bound(plan.ranks.begin(), plan.ranks.end(), r) - plan.ranks.begin());
       plan.send[k].push_back(i);
@@ -136,15 +138,19 @@ std::int64_t migrate(particles::ParticleStore& store, contact::SavedSprings& spr
   std::vector<std::vector<contact::SavedSprings::PairSpring>> pairOut(ranks);
   std::vector<std::vector<contact::SavedSprings::WallSpring>> wallOut(ranks);
   std::unordered_map<ParticleId, int> leaving;
-  std::vector<std::uint32_t> keep;
+  std::vector<std::uint32_t> keep;  // only when some leave: it is 4 B a particle
   for (std::uint32_t i = 0; i < store.owned; ++i) {
     const int r = domains.rankOf(store.position[i]);
     if (r == me) {
-      keep.push_back(i);
-    } else {
-      store.pack(i, out[r]);
-      leaving.emplace(store.id[i], r);
+      if (!leaving.empty()) keep.push_back(i);
+      continue;
     }
+    if (leaving.empty()) {
+      keep.resize(i);
+      std::iota(keep.begin(), keep.end(), 0u);
+    }
+    store.pack(i, out[r]);
+    leaving.emplace(store.id[i], r);
   }
   if (!leaving.empty()) {
     for (const auto& s : springs.pairs) {
@@ -171,7 +177,7 @@ std::int64_t migrate(particles::ParticleStore& store, contact::SavedSprings& spr
   const auto inRecords = exchange(comm, all, outRecords);
   const auto inPairs = exchange(comm, all, outPairs);
   const auto inWalls = exchange(comm, all, outWalls);
-  if (keep.size() != store.owned) store.permute(keep);
+  if (!leaving.empty()) store.permute(keep);
   for (const auto& records : inRecords) appendPacked(store, records, true);
   bool added = false;
   for (const auto& list : inPairs) {

@@ -134,10 +134,13 @@ void ParticleFactory::create(const scene::CreateAction& action, std::size_t stag
     if (context_.size() > 1) {
       std::vector<std::int64_t> incoming(world_.domains->blockCount(), 0);
       forEachCreated(action, seed, nextId_, [&](const NewParticle& p) {
-        ++incoming[world_.domains->blockOfCell(world_.grid.cellOf(p.x))];
+        ++incoming[world_.domains->blockOf(p.x)];
       });
       world_.balanceBeforeCreating(incoming);
     }
+    std::size_t ownedHere = 0;  // counted first, so that the store takes exactly the room they need
+    forEachCreated(action, seed, nextId_, [&](const NewParticle& p) { ownedHere += world_.owns(p.x); });
+    world_.store.reserve(world_.store.size() + ownedHere);
     forEachCreated(action, seed, nextId_, [&](const NewParticle& p) { add(p.x, p.v, p.omega, p.radius, p.material); });
   }
   world_.needsRebuild = true;
@@ -168,6 +171,9 @@ void ParticleFactory::createRandom(const scene::RandomFill& fill, std::size_t st
                      "random fill placed only " + std::to_string(accepted.size()) + " of " +
                          std::to_string(fill.count) + " particles without overlap after " +
                          std::to_string(maxAttempts) + " attempts; enlarge the region or lower count or radius");
+  std::size_t ownedHere = 0;
+  for (const auto& c : accepted) ownedHere += world_.owns(c.x);
+  world_.store.reserve(world_.store.size() + ownedHere);
   for (const auto& c : accepted) add(c.x, fill.velocity, Vec3::Zero(), c.r, fill.material);
 }
 

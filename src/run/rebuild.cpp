@@ -1,6 +1,7 @@
 // Rebuilding the contact lists: removal of particles that left the domain, migration and rebalancing,
 // the spatial sort, the ghosts, the link cells and the candidate lists, the springs carried over.
 #include <chrono>
+#include <numeric>
 
 #include "silodem/run/world.hpp"
 
@@ -42,7 +43,7 @@ void World::rebalanceIfNeeded(std::span<const std::int64_t> incoming) {
   for (std::uint32_t i = 0; i < store.owned; ++i) {
     const std::int64_t pairsOfParticle =
         i + 1 < pairs.start.size() ? static_cast<std::int64_t>(pairs.start[i + 1] - pairs.start[i]) : 0;
-    work[domains->blockOfCell(grid.cellOf(store.position[i]))] += 1 + pairsOfParticle;
+    work[domains->blockOf(store.position[i])] += 1 + pairsOfParticle;
   }
   context->sumInPlace(work);
   for (std::size_t b = 0; b < incoming.size(); ++b) work[b] += incoming[b];
@@ -98,19 +99,26 @@ void World::rebuild(Rebuild mode) {
 
   // Leaving the domain ends a particle's life; one that leaves faster than the scene can make it was
   // thrown out by an instability, which stops the run.
-  std::vector<std::uint32_t> inside;
-  inside.reserve(store.owned);
-  for (std::uint32_t i = 0; i < store.owned; ++i) {
+  auto isInside = [&](std::uint32_t i) {
     const Vec3& x = store.position[i];
-    if (restoring || ((x.array() >= domainMin.array()).all() && (x.array() <= domainMax.array()).all())) {
-      inside.push_back(i);
-      continue;
+    return restoring || ((x.array() >= domainMin.array()).all() && (x.array() <= domainMax.array()).all());
+  };
+  std::uint32_t firstOutside = 0;
+  while (firstOutside < store.owned && isInside(firstOutside)) ++firstOutside;
+  if (firstOutside < store.owned) {  // the list of those staying only when some leave: it is 4 B a particle
+    std::vector<std::uint32_t> inside;
+    inside.reserve(store.owned);
+    inside.resize(firstOutside);
+    std::iota(inside.begin(), inside.end(), 0u);
+    for (std::uint32_t i = firstOutside; i < store.owned; ++i) {
+      if (isInside(i)) {
+        inside.push_back(i);
+        continue;
+      }
+      const int face = exitFace(store.position[i]);
+      ++leftThroughFace[face];
+      if (!(store.velocity[i].norm() <= ejectionSpeed) && !trouble) trouble = describeEjected(i, face);
     }
-    const int face = exitFace(x);
-    ++leftThroughFace[face];
-    if (!(store.velocity[i].norm() <= ejectionSpeed) && !trouble) trouble = describeEjected(i, face);
-  }
-  if (inside.size() != store.owned) {
     noteRemoved(inside);
     store.permute(inside);
   }
@@ -123,7 +131,7 @@ void World::rebuild(Rebuild mode) {
   // Sorting by cell puts neighbours next to each other in memory.
   grid.bin(std::span<const Vec3>(store.position.data(), store.owned));
   store.permute(grid.order());
-  halo.build(store, *domains, grid);
+  halo.build(store, *domains);
   grid.bin(store.position);
   if (!restoring) store.positionAtRebuild = store.position;
 

@@ -142,7 +142,7 @@ TEST(Halo, GhostsAreTheOtherRanksParticlesBesideMineAndFollowThemEveryStep) {
   contact::SavedSprings none;
   parallel::migrate(store, none, domains);
   parallel::Halo halo;
-  halo.build(store, domains, cells);
+  halo.build(store, domains);
 
   // Brute force: another rank's particle is my ghost when its cell touches one of my cells.
   auto beside = [&](const Vec3& x) {

@@ -35,26 +35,32 @@ class CellGrid {
     return static_cast<std::uint32_t>((c[2] * dims_[1] + c[1]) * dims_[0] + c[0]);
   }
   std::uint32_t cellOf(const Vec3& p) const { return cellIndex(cellCoordinates(p)); }
+  std::array<int, 3> coordinatesOfCell(std::uint32_t cell) const {
+    return {static_cast<int>(cell % dims_[0]), static_cast<int>(cell / dims_[0] % dims_[1]),
+            static_cast<int>(cell / dims_[0] / dims_[1])};
+  }
 
   // Sorts the positions by cell (by index within a cell): afterwards order() lists particle indices
-  // cell by cell, occupied() the non-empty cells, and range(c) cell c's part of order(). The work is
-  // O(N) (O(N log N) on grids much larger than N), never O(cells), so sparse domains stay cheap.
+  // cell by cell, occupied(k) is the k-th non-empty cell in increasing cell index, and range(c) cell c's
+  // part of order(). A counting sort over the occupied cells only, without scratch: the work is O(N)
+  // (O(N log N) when the particles are not in cell order), never O(cells), so sparse domains stay cheap.
   void bin(std::span<const Vec3> positions);
   const std::vector<std::uint32_t>& order() const { return order_; }
   struct Occupied {
     std::uint32_t cell, begin, end;
   };
-  const std::vector<Occupied>& occupied() const { return occupied_; }
-  // What binning keeps: per particle its slot in order() and at most one occupied cell; per cell its
-  // slot (silodem check's memory estimate; the keys it sorts, 8 bytes a particle, go on return).
-  static constexpr std::size_t bytesPerParticle = sizeof(std::uint32_t) + sizeof(Occupied);
+  std::size_t occupiedCount() const { return occupiedCell_.size(); }
+  Occupied occupied(std::size_t k) const { return {occupiedCell_[k], occupiedBegin_[k], occupiedBegin_[k + 1]}; }
+  // What binning keeps: per particle its slot in order() and at most one occupied cell (its index and
+  // where its part of order() begins); per cell its slot (silodem check's memory estimate).
+  static constexpr std::size_t bytesPerParticle = 3 * sizeof(std::uint32_t);
   static constexpr std::size_t bytesPerCell = sizeof(std::uint32_t);
   struct Range {
     std::uint32_t begin = 0, end = 0;
   };
   Range range(std::uint32_t cell) const {
     const std::uint32_t k = slotOfCell_[cell];
-    return k == empty ? Range{} : Range{occupied_[k].begin, occupied_[k].end};
+    return k == empty ? Range{} : Range{occupiedBegin_[k], occupiedBegin_[k + 1]};
   }
 
  private:
@@ -64,8 +70,9 @@ class CellGrid {
   Vec3 inverseEdge_ = Vec3::Ones();
   static constexpr std::uint32_t empty = ~std::uint32_t{0};
   std::vector<std::uint32_t> order_;
-  std::vector<Occupied> occupied_;
-  std::vector<std::uint32_t> slotOfCell_;  // index into occupied_, or empty
+  std::vector<std::uint32_t> occupiedCell_;   // the non-empty cells, increasing
+  std::vector<std::uint32_t> occupiedBegin_;  // where each one's part of order_ begins; one more at the end
+  std::vector<std::uint32_t> slotOfCell_;     // index into occupiedCell_, or empty
 };
 
 }  // namespace silodem::geometry

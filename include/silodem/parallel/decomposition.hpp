@@ -22,13 +22,24 @@ class Decomposition {
   int rank() const { return rank_; }
   int ranks() const { return ranks_; }
   std::size_t blockCount() const { return rankOfBlock_.size(); }
-  std::uint32_t blockOfCell(std::uint32_t cell) const { return blockOfCell_[cell]; }
-  int rankOfCell(std::uint32_t cell) const { return rankOfBlock_[blockOfCell_[cell]]; }
-  int rankOf(const Vec3& p) const { return rankOfCell(grid_.cellOf(p)); }
-  // The other ranks owning a cell next to `cell` (within one cell): where its particles are ghosts.
-  std::span<const int> haloRanksOfCell(std::uint32_t cell) const {
-    return {haloRanks_.data() + haloStart_[cell], haloRanks_.data() + haloStart_[cell + 1]};
+  // Looked up in small per-axis tables, not in tables per cell: a grid may have many more cells than
+  // particles.
+  std::uint32_t blockOf(const std::array<int, 3>& cell) const {
+    return blockAlong_[0][cell[0]] + blockAlong_[1][cell[1]] + blockAlong_[2][cell[2]];
   }
+  std::uint32_t blockOf(const Vec3& p) const { return blockOf(grid_.cellCoordinates(p)); }
+  int rankOf(const Vec3& p) const { return rankOfBlock_[blockOf(p)]; }
+  int rankOfCell(std::uint32_t cell) const { return rankOfBlock_[blockOf(grid_.coordinatesOfCell(cell))]; }
+  // The other ranks owning a cell next to this cell (within one cell): where its particles are ghosts.
+  // Only blocks next to another rank's have cells with any; theirs are listed cell by cell.
+  std::span<const int> haloRanksOf(const std::array<int, 3>& cell) const {
+    const std::uint32_t first = haloCellsOfBlock_[blockOf(cell)];
+    if (first == noHalo) return {};
+    const std::uint32_t k = first + inBlockAlong_[0][cell[0]] + inBlockAlong_[1][cell[1]] + inBlockAlong_[2][cell[2]];
+    return {haloRanks_.data() + haloStart_[k], haloRanks_.data() + haloStart_[k + 1]};
+  }
+  std::span<const int> haloRanksOf(const Vec3& p) const { return haloRanksOf(grid_.cellCoordinates(p)); }
+  std::span<const int> haloRanksOfCell(std::uint32_t cell) const { return haloRanksOf(grid_.coordinatesOfCell(cell)); }
   // Ranks that exchange ghosts with this one (symmetric).
   const std::vector<int>& neighbours() const { return neighbours_; }
   const std::vector<int>& rankOfBlock() const { return rankOfBlock_; }
@@ -59,9 +70,12 @@ class Decomposition {
   geometry::CellGrid grid_;
   int rank_, ranks_, blockEdge_;
   std::array<int, 3> blockDims_{};
-  std::vector<std::uint32_t> blockOfCell_;
+  static constexpr std::uint32_t noHalo = ~std::uint32_t{0};
+  std::array<std::vector<std::uint32_t>, 3> blockAlong_;    // per axis, a cell coordinate's part of its block index
+  std::array<std::vector<std::uint32_t>, 3> inBlockAlong_;  // and of its index within the block
   std::vector<int> rankOfBlock_;
-  std::vector<std::uint32_t> haloStart_;
+  std::vector<std::uint32_t> haloCellsOfBlock_;  // per block, its first cell in haloStart_, or noHalo
+  std::vector<std::uint32_t> haloStart_;         // per cell of those blocks, its first in haloRanks_; one more
   std::vector<int> haloRanks_;
   std::vector<int> neighbours_;
 };

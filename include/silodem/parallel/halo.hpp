@@ -19,7 +19,7 @@ class Halo {
   ~Halo();
   // Appends ghost copies of the neighbours' particles in the cells next to this rank's blocks (the store
   // holds owned particles only on entry) and records the plan.
-  void build(particles::ParticleStore& store, const Decomposition& domains, const geometry::CellGrid& grid);
+  void build(particles::ParticleStore& store, const Decomposition& domains);
   // Refreshes the ghosts' positions and velocities (and angular velocities when the store rotates):
   // start() sends this rank's boundary particles and posts the receives, finish() waits and unpacks.
   void start(const particles::ParticleStore& store);

@@ -44,6 +44,17 @@ struct ParticleStore {
     inverseDensity[mat] = 1.0 / density;
   }
 
+  // Room for `count` particles in every column, exactly (a create stage that knows how many it adds).
+  void reserve(std::size_t count) {
+    forEachField([&](const auto&, auto& column) { column.reserve(count); });
+  }
+  // Room for `extra` more; growing, the columns take an eighth to spare, not std::vector's doubling: a
+  // poured million would otherwise hold up to 160 MB of nothing.
+  void makeRoom(std::size_t extra) {
+    const std::size_t needed = size() + extra;
+    if (needed > id.capacity()) reserve(needed + needed / 8);
+  }
+
   // A new owned particle (only while there are no ghosts); the fields not given start at zero; sets
   // its material's density.
   void add(ParticleId newId, const Vec3& x, const Vec3& v, const Vec3& omega, double r, double density,
@@ -171,6 +182,7 @@ inline void ParticleStore::resize(std::size_t n) {
 inline void ParticleStore::add(ParticleId newId, const Vec3& x, const Vec3& v, const Vec3& omega, double r,
                                double density, std::int32_t mat) {
   const std::size_t k = size();
+  makeRoom(1);
   resize(k + 1);
   ++owned;
   id[k] = newId;
@@ -240,6 +252,7 @@ inline void ParticleStore::pack(std::size_t i, std::vector<std::byte>& out) cons
 
 inline std::size_t ParticleStore::unpackAppend(const std::byte* in, bool asOwned) {
   const std::size_t k = size();
+  makeRoom(1);
   resize(k + 1);
   if (asOwned) ++owned;
   std::size_t read = 0;

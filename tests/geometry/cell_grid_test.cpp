@@ -1,0 +1,68 @@
+// CellGrid::bin: each particle listed once, cell by cell in increasing cell index and by increasing
+// index within a cell, every cell's range exactly its particles, the grid reused from one binning to
+// the next (cells emptied, cells newly filled, particles out of cell order, points outside clamped).
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+#include <vector>
+
+#include "silodem/geometry/cell_grid.hpp"
+
+namespace silodem::geometry {
+namespace {
+
+// What bin must give: for each non-empty cell, its particles in increasing index.
+std::map<std::uint32_t, std::vector<std::uint32_t>> expectedCells(const CellGrid& grid,
+                                                                  const std::vector<Vec3>& positions) {
+  std::map<std::uint32_t, std::vector<std::uint32_t>> cells;
+  for (std::uint32_t i = 0; i < positions.size(); ++i) cells[grid.cellOf(positions[i])].push_back(i);
+  return cells;
+}
+
+void expectBinned(const CellGrid& grid, const std::vector<Vec3>& positions) {
+  const auto cells = expectedCells(grid, positions);
+  ASSERT_EQ(grid.order().size(), positions.size());
+  ASSERT_EQ(grid.occupiedCount(), cells.size());
+  std::size_t k = 0;
+  std::uint32_t at = 0;
+  for (const auto& [cell, members] : cells) {
+    const auto occupied = grid.occupied(k++);
+    EXPECT_EQ(occupied.cell, cell);
+    EXPECT_EQ(occupied.begin, at);
+    EXPECT_EQ(occupied.end, at + members.size());
+    const auto range = grid.range(cell);
+    EXPECT_EQ(range.begin, occupied.begin);
+    EXPECT_EQ(range.end, occupied.end);
+    for (std::uint32_t m : members) EXPECT_EQ(grid.order()[at++], m) << "cell " << cell;
+  }
+  for (std::uint32_t cell = 0; cell < grid.cellCount(); ++cell)
+    if (!cells.count(cell)) EXPECT_EQ(grid.range(cell).end - grid.range(cell).begin, 0u) << "empty cell " << cell;
+}
+
+TEST(CellGrid, BinListsEachParticleOnceCellByCellAndIndexWithinACell) {
+  CellGrid grid(Vec3(0, 0, 0), Vec3(1, 0.5, 0.3), 0.1);
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> u(-0.05, 1.05);  // a few in the margin cells and beyond
+  std::vector<Vec3> positions(2000);
+  for (auto& x : positions) x = Vec3(u(random), 0.5 * u(random), 0.3 * u(random));
+  grid.bin(positions);
+  expectBinned(grid, positions);
+
+  // Sorted by cell (the rebuild's spatial sort), then moved: some cells empty, others fill.
+  std::vector<Vec3> sorted;
+  for (std::uint32_t i : grid.order()) sorted.push_back(positions[i]);
+  for (std::size_t i = 0; i < sorted.size(); i += 3) sorted[i] += Vec3(0.13, -0.02, 0.05);
+  sorted.resize(1500);
+  grid.bin(sorted);
+  expectBinned(grid, sorted);
+
+  // All in one cell, then none.
+  grid.bin(std::vector<Vec3>(50, Vec3(0.55, 0.25, 0.15)));
+  expectBinned(grid, std::vector<Vec3>(50, Vec3(0.55, 0.25, 0.15)));
+  grid.bin({});
+  expectBinned(grid, {});
+}
+
+}  // namespace
+}  // namespace silodem::geometry
