@@ -240,27 +240,54 @@ SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pair
   auto rollingOf = [](const std::vector<Vec3>& springs, std::size_t k) {
     return k < springs.size() ? springs[k] : Vec3(Vec3::Zero());
   };
-  auto keeps = [&](std::size_t p, const Vec3& roll) {
-    return (!pairs.spring[p].isZero(0.0) || !roll.isZero(0.0)) && (!ownedOnly || pairs.a[p] < s.owned);
+  auto pairKept = [&](PairSide side) {  // from the side of the pair's lower id only: each pair once
+    const std::uint32_t p = side.pair();
+    return !side.isSecond() && p < pairs.spring.size() &&
+           (!pairs.spring[p].isZero(0.0) || (rolling && !rollingOf(pairs.rollingSpring, p).isZero(0.0)));
   };
-  // Counted first: the saved springs live beside the lists through a rebuild, so no growth slack.
-  std::size_t kept = 0;
-  for (std::size_t p = 0; p < pairs.spring.size(); ++p)
-    kept += keeps(p, rolling ? rollingOf(pairs.rollingSpring, p) : Vec3(Vec3::Zero()));
-  saved.pairs.reserve(kept);
-  for (std::size_t p = 0; p < pairs.spring.size(); ++p) {
-    const Vec3 roll = rolling ? rollingOf(pairs.rollingSpring, p) : Vec3(Vec3::Zero());
-    if (keeps(p, roll)) saved.pairs.push_back({s.id[pairs.a[p]], s.id[pairs.b[p]], pairs.spring[p], roll});
+  auto wallKept = [&](std::uint32_t k) {
+    return k < walls.spring.size() &&
+           (!walls.spring[k].isZero(0.0) || (rolling && !rollingOf(walls.rollingSpring, k).isZero(0.0)));
+  };
+  const std::size_t pairParticles = pairs.start.empty() ? 0 : pairs.start.size() - 1;
+  const std::size_t wallParticles = walls.start.empty() ? 0 : walls.start.size() - 1;
+  std::size_t particles = std::max(pairParticles, wallParticles);
+  if (ownedOnly) particles = std::min(particles, s.owned);
+  // Each particle's springs come in its entries' order, by partner id (and its walls by index): taking
+  // the particles by id gives the springs sorted as restoreSprings reads them, without sorting them.
+  std::vector<std::pair<ParticleId, std::uint32_t>> withSprings;  // (id, slot)
+  std::size_t pairCount = 0, wallCount = 0;
+  for (std::uint32_t i = 0; i < particles; ++i) {
+    std::size_t here = 0;
+    if (i < pairParticles)
+      for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1]; ++k) here += pairKept(pairs.entries[k]);
+    pairCount += here;
+    if (i < wallParticles)
+      for (std::uint32_t k = walls.start[i]; k < walls.start[i + 1]; ++k) {
+        const bool kept = wallKept(k);
+        here += kept;
+        wallCount += kept;
+      }
+    if (here > 0) withSprings.emplace_back(s.id[i], i);
   }
-  const std::size_t particles = ownedOnly ? std::min(s.owned + 1, walls.start.size()) : walls.start.size();
-  for (std::size_t i = 0; i + 1 < particles; ++i)
-    for (std::uint32_t k = walls.start[i]; k < walls.start[i + 1]; ++k) {
-      if (k >= walls.spring.size()) continue;
-      const Vec3 roll = rolling ? rollingOf(walls.rollingSpring, k) : Vec3(Vec3::Zero());
-      if (!walls.spring[k].isZero(0.0) || !roll.isZero(0.0))
-        saved.walls.push_back({s.id[i], walls.wall[k], walls.spring[k], roll});
-    }
-  sortSprings(saved);
+  std::sort(withSprings.begin(), withSprings.end());
+  // Counted first: the saved springs live beside the lists through a rebuild, so no growth slack.
+  saved.pairs.reserve(pairCount);
+  saved.walls.reserve(wallCount);
+  for (const auto& [id, i] : withSprings) {
+    if (i < pairParticles)
+      for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1]; ++k)
+        if (const PairSide side = pairs.entries[k]; pairKept(side)) {
+          const std::uint32_t p = side.pair();
+          saved.pairs.push_back({id, s.id[pairs.b[p]], pairs.spring[p],
+                                 rolling ? rollingOf(pairs.rollingSpring, p) : Vec3(Vec3::Zero())});
+        }
+    if (i < wallParticles)
+      for (std::uint32_t k = walls.start[i]; k < walls.start[i + 1]; ++k)
+        if (wallKept(k))
+          saved.walls.push_back(
+              {id, walls.wall[k], walls.spring[k], rolling ? rollingOf(walls.rollingSpring, k) : Vec3(Vec3::Zero())});
+  }
   return saved;
 }
 
@@ -279,32 +306,40 @@ void restoreSprings(const particles::ParticleStore& s, const SavedSprings& saved
     pairs.rollingSpring.assign(pairs.size(), Vec3::Zero());
     walls.rollingSpring.assign(walls.wall.size(), Vec3::Zero());
   }
+  // Per particle, its saved springs (a range, by partner id) merged with its pairs (by partner id too):
+  // one search a particle, not one a pair.
+  const auto byFirst = [](const auto& x, ParticleId id) { return x.a < id; };
   if (!saved.pairs.empty())
-    for (std::size_t p = 0; p < pairs.size(); ++p) {
-      const ParticleId ia = s.id[pairs.a[p]], ib = s.id[pairs.b[p]];
-      auto it = std::lower_bound(saved.pairs.begin(), saved.pairs.end(), std::make_pair(ia, ib),
-                                 [](const SavedSprings::PairSpring& x, const std::pair<ParticleId, ParticleId>& key) {
-                                   return std::tie(x.a, x.b) < std::tie(key.first, key.second);
-                                 });
-      if (it != saved.pairs.end() && it->a == ia && it->b == ib) {
-        pairs.spring[p] = it->spring;
-        if (rolling) pairs.rollingSpring[p] = it->rolling;
+    for (std::size_t i = 0; i + 1 < pairs.start.size(); ++i) {
+      const ParticleId ia = s.id[i];
+      auto it = std::lower_bound(saved.pairs.begin(), saved.pairs.end(), ia, byFirst);
+      for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1] && it != saved.pairs.end() && it->a == ia; ++k) {
+        const PairSide side = pairs.entries[k];
+        if (side.isSecond()) continue;  // the pair's lower id is the partner's: restored from its side
+        const std::uint32_t p = side.pair();
+        const ParticleId ib = s.id[pairs.b[p]];
+        while (it != saved.pairs.end() && it->a == ia && it->b < ib) ++it;
+        if (it != saved.pairs.end() && it->a == ia && it->b == ib) {
+          pairs.spring[p] = it->spring;
+          if (rolling) pairs.rollingSpring[p] = it->rolling;
+        }
       }
     }
+  const auto byParticle = [](const auto& x, ParticleId id) { return x.particle < id; };
   if (!saved.walls.empty())
-    for (std::size_t i = 0; i + 1 < walls.start.size(); ++i)
-      for (std::uint32_t k = walls.start[i]; k < walls.start[i + 1]; ++k) {
-        const auto key = std::make_pair(s.id[i], walls.wall[k]);
-        auto it =
-            std::lower_bound(saved.walls.begin(), saved.walls.end(), key,
-                             [](const SavedSprings::WallSpring& x, const std::pair<ParticleId, std::uint32_t>& k2) {
-                               return std::tie(x.particle, x.wall) < std::tie(k2.first, k2.second);
-                             });
-        if (it != saved.walls.end() && it->particle == key.first && it->wall == key.second) {
+    for (std::size_t i = 0; i + 1 < walls.start.size(); ++i) {
+      if (walls.start[i] == walls.start[i + 1]) continue;
+      const ParticleId id = s.id[i];
+      auto it = std::lower_bound(saved.walls.begin(), saved.walls.end(), id, byParticle);
+      for (std::uint32_t k = walls.start[i]; k < walls.start[i + 1]; ++k) {  // by wall index, as saved
+        while (it != saved.walls.end() && it->particle == id && it->wall < walls.wall[k]) ++it;
+        if (it == saved.walls.end() || it->particle != id) break;
+        if (it->wall == walls.wall[k]) {
           walls.spring[k] = it->spring;
           if (rolling) walls.rollingSpring[k] = it->rolling;
         }
       }
+    }
 }
 
 }  // namespace silodem::contact

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <set>
+#include <tuple>
 
 #include "silodem/core/random.hpp"
 #include "silodem/run/simulation.hpp"
@@ -87,6 +88,80 @@ TEST(ContactSearch, PartnersAreSortedById) {
       previous = partner;
     }
   }
+}
+
+// Springs saved by particle id come out sorted by (lower id, higher id) and (particle, wall), and are
+// restored onto the same contacts after the store is reordered and the lists rebuilt; contacts without
+// a spring get zero.
+TEST(Springs, SavedByIdAndRestoredOntoTheSameContactsAfterReordering) {
+  auto s = testing::emptyScene(1e-6, Vec3(0, 0, 0), Vec3(0.02, 0.02, 0.02));
+  const int m = testing::addMaterial(s, "m", 2500, 1e7, 0.3);
+  testing::addContact(s, m, m, NormalLaw::Hertz);
+  testing::addBox(s, m, Vec3(0, 0, 0), Vec3(0.02, 0.02, 0.02));
+  std::vector<scene::ParticleInit> ps;
+  for (std::uint64_t k = 0; k < 900; ++k) {
+    auto u = [&](std::uint64_t d) { return randomUniform(11, RandomPurpose::RandomFill, k, d); };
+    ps.push_back(testing::particle(Vec3(0.02 * u(0), 0.02 * u(1), 0.02 * u(2)), Vec3::Zero(), 0.8e-3, m));
+  }
+  testing::addParticles(s, ps);
+  parallel::Context context;
+  run::Simulation sim(s, context);
+  sim.executeStage(0);
+  auto& w = sim.world();
+  w.rebuild();
+  auto& st = w.store;
+  // A spring for two pairs in three and every other wall contact, each a function of its ids.
+  auto pairSpring = [](ParticleId a, ParticleId b) {
+    return (a + b) % 3 == 0 ? Vec3(Vec3::Zero()) : Vec3(double(a), double(b), 1.0);
+  };
+  auto wallSpring = [](ParticleId i, std::uint32_t wall) {
+    return (i + wall) % 2 == 0 ? Vec3(Vec3::Zero()) : Vec3(double(i), double(wall), 2.0);
+  };
+  w.pairs.spring.resize(w.pairs.size());
+  std::size_t pairSprings = 0, wallSprings = 0;
+  for (std::size_t p = 0; p < w.pairs.size(); ++p) {
+    w.pairs.spring[p] = pairSpring(st.id[w.pairs.a[p]], st.id[w.pairs.b[p]]);
+    pairSprings += !w.pairs.spring[p].isZero(0.0);
+  }
+  w.wallContacts.spring.resize(w.wallContacts.wall.size());
+  for (std::size_t i = 0; i < st.size(); ++i)
+    for (std::uint32_t k = w.wallContacts.start[i]; k < w.wallContacts.start[i + 1]; ++k) {
+      w.wallContacts.spring[k] = wallSpring(st.id[i], w.wallContacts.wall[k]);
+      wallSprings += !w.wallContacts.spring[k].isZero(0.0);
+    }
+  ASSERT_GT(pairSprings, 500u);
+  ASSERT_GT(wallSprings, 20u);
+
+  const auto saved = contact::saveSprings(st, w.pairs, w.wallContacts);
+  ASSERT_EQ(saved.pairs.size(), pairSprings);
+  ASSERT_EQ(saved.walls.size(), wallSprings);
+  for (std::size_t k = 0; k < saved.pairs.size(); ++k) {
+    EXPECT_EQ(saved.pairs[k].spring, pairSpring(saved.pairs[k].a, saved.pairs[k].b));
+    if (k > 0) {
+      EXPECT_LT(std::tie(saved.pairs[k - 1].a, saved.pairs[k - 1].b), std::tie(saved.pairs[k].a, saved.pairs[k].b));
+    }
+  }
+  for (std::size_t k = 0; k < saved.walls.size(); ++k) {
+    EXPECT_EQ(saved.walls[k].spring, wallSpring(saved.walls[k].particle, saved.walls[k].wall));
+    if (k > 0) {
+      EXPECT_LT(std::tie(saved.walls[k - 1].particle, saved.walls[k - 1].wall),
+                std::tie(saved.walls[k].particle, saved.walls[k].wall));
+    }
+  }
+
+  // The store reversed, the lists rebuilt, the springs restored: each contact gets its own back.
+  std::vector<std::uint32_t> reversed(st.owned);
+  for (std::uint32_t k = 0; k < st.owned; ++k) reversed[k] = static_cast<std::uint32_t>(st.owned - 1 - k);
+  st.permute(reversed);
+  w.grid.bin(st.position);
+  contact::buildPairList(st, w.grid, w.skin, w.pairs);
+  contact::buildWallList(st, w.grid, w.walls, w.skin, w.wallContacts);
+  contact::restoreSprings(st, saved, w.pairs, w.wallContacts);
+  for (std::size_t p = 0; p < w.pairs.size(); ++p)
+    EXPECT_EQ(w.pairs.spring[p], pairSpring(st.id[w.pairs.a[p]], st.id[w.pairs.b[p]])) << "pair " << p;
+  for (std::size_t i = 0; i < st.size(); ++i)
+    for (std::uint32_t k = w.wallContacts.start[i]; k < w.wallContacts.start[i + 1]; ++k)
+      EXPECT_EQ(w.wallContacts.spring[k], wallSpring(st.id[i], w.wallContacts.wall[k])) << "particle " << st.id[i];
 }
 
 // A frictionless scene stores no tangential history and no rotation state, even with contacts.
