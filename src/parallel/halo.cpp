@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cstddef>
-#include <numeric>
 #include <unordered_map>
 
 namespace silodem::parallel {
@@ -138,20 +137,13 @@ std::int64_t migrate(particles::ParticleStore& store, contact::SavedSprings& spr
   std::vector<std::vector<contact::SavedSprings::PairSpring>> pairOut(ranks);
   std::vector<std::vector<contact::SavedSprings::WallSpring>> wallOut(ranks);
   std::unordered_map<ParticleId, int> leaving;
-  std::vector<std::uint32_t> keep;  // only when some leave: it is 4 B a particle
-  for (std::uint32_t i = 0; i < store.owned; ++i) {
+  const auto keep = particles::slotsStaying(store.owned, [&](std::uint32_t i) {
     const int r = domains.rankOf(store.position[i]);
-    if (r == me) {
-      if (!leaving.empty()) keep.push_back(i);
-      continue;
-    }
-    if (leaving.empty()) {
-      keep.resize(i);
-      std::iota(keep.begin(), keep.end(), 0u);
-    }
+    if (r == me) return true;
     store.pack(i, out[r]);
     leaving.emplace(store.id[i], r);
-  }
+    return false;
+  });
   if (!leaving.empty()) {
     for (const auto& s : springs.pairs) {
       if (auto it = leaving.find(s.a); it != leaving.end()) pairOut[it->second].push_back(s);
@@ -177,7 +169,7 @@ std::int64_t migrate(particles::ParticleStore& store, contact::SavedSprings& spr
   const auto inRecords = exchange(comm, all, outRecords);
   const auto inPairs = exchange(comm, all, outPairs);
   const auto inWalls = exchange(comm, all, outWalls);
-  if (!leaving.empty()) store.permute(keep);
+  if (keep) store.permute(*keep);
   for (const auto& records : inRecords) appendPacked(store, records, true);
   bool added = false;
   for (const auto& list : inPairs) {

@@ -1,7 +1,6 @@
 // Rebuilding the contact lists: removal of particles that left the domain, migration and rebalancing,
 // the spatial sort, the ghosts, the link cells and the candidate lists, the springs carried over.
 #include <chrono>
-#include <numeric>
 
 #include "silodem/run/world.hpp"
 
@@ -99,28 +98,17 @@ void World::rebuild(Rebuild mode) {
 
   // Leaving the domain ends a particle's life; one that leaves faster than the scene can make it was
   // thrown out by an instability, which stops the run.
-  auto isInside = [&](std::uint32_t i) {
+  auto staysInside = [&](std::uint32_t i) {
     const Vec3& x = store.position[i];
-    return restoring || ((x.array() >= domainMin.array()).all() && (x.array() <= domainMax.array()).all());
+    if (restoring || ((x.array() >= domainMin.array()).all() && (x.array() <= domainMax.array()).all())) return true;
+    const int face = exitFace(x);
+    ++leftThroughFace[face];
+    if (!(store.velocity[i].norm() <= ejectionSpeed) && !trouble) trouble = describeEjected(i, face);
+    return false;
   };
-  std::uint32_t firstOutside = 0;
-  while (firstOutside < store.owned && isInside(firstOutside)) ++firstOutside;
-  if (firstOutside < store.owned) {  // the list of those staying only when some leave: it is 4 B a particle
-    std::vector<std::uint32_t> inside;
-    inside.reserve(store.owned);
-    inside.resize(firstOutside);
-    std::iota(inside.begin(), inside.end(), 0u);
-    for (std::uint32_t i = firstOutside; i < store.owned; ++i) {
-      if (isInside(i)) {
-        inside.push_back(i);
-        continue;
-      }
-      const int face = exitFace(store.position[i]);
-      ++leftThroughFace[face];
-      if (!(store.velocity[i].norm() <= ejectionSpeed) && !trouble) trouble = describeEjected(i, face);
-    }
-    noteRemoved(inside);
-    store.permute(inside);
+  if (const auto inside = particles::slotsStaying(store.owned, staysInside)) {  // freed before the lists
+    noteRemoved(*inside);
+    store.permute(*inside);
   }
 
   const auto communicationBegin = Clock::now();

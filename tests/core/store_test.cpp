@@ -1,5 +1,6 @@
 // The particle store's permutation (removal, migration, the spatial sort at each rebuild), done in place
-// where it can be: every field must end as a copy through the order would leave it.
+// where it can be: every field must end as a copy through the order would leave it; which slots stay;
+// how the columns grow.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -69,6 +70,38 @@ TEST(ParticleStore, SubsetInAnyOrder) {
   std::vector<std::uint32_t> order;
   for (std::uint32_t k = 999; k >= 500; --k) order.push_back(k);
   expectPermutedAsACopy(order);
+}
+
+// slotsStaying asks each slot once, in order, and lists those staying only when some go.
+TEST(ParticleStore, SlotsStayingListsThemOnlyWhenSomeGo) {
+  std::vector<std::uint32_t> asked;
+  const auto all = silodem::particles::slotsStaying(10, [&](std::uint32_t i) {
+    asked.push_back(i);
+    return true;
+  });
+  EXPECT_FALSE(all.has_value());
+  std::vector<std::uint32_t> everySlot(10);
+  std::iota(everySlot.begin(), everySlot.end(), 0u);
+  EXPECT_EQ(asked, everySlot);
+  const auto some = silodem::particles::slotsStaying(10, [](std::uint32_t i) { return i != 3 && i != 7; });
+  ASSERT_TRUE(some.has_value());
+  EXPECT_EQ(*some, (std::vector<std::uint32_t>{0, 1, 2, 4, 5, 6, 8, 9}));
+  const auto none = silodem::particles::slotsStaying(4, [](std::uint32_t) { return false; });
+  ASSERT_TRUE(none.has_value());
+  EXPECT_TRUE(none->empty());
+}
+
+// Grown one particle at a time the columns keep at most an eighth (and one) to spare, not the doubling
+// of std::vector; a reservation is exact.
+TEST(ParticleStore, GrowsByAnEighthAndReservesExactly) {
+  const ParticleStore grown = numberedStore(10000);
+  EXPECT_LE(grown.id.capacity(), grown.size() + grown.size() / 8 + 1);
+  EXPECT_LE(grown.position.capacity(), grown.size() + grown.size() / 8 + 1);
+  ParticleStore reserved;
+  reserved.reserve(1234);
+  for (std::size_t k = 0; k < 1234; ++k) reserved.add(k, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 1e-3, 2500.0, 0);
+  EXPECT_EQ(reserved.id.capacity(), 1234u);
+  EXPECT_EQ(reserved.velocity.capacity(), 1234u);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <tuple>
 #include <type_traits>
 #include <vector>
@@ -92,6 +93,24 @@ struct ParticleStore {
  private:
   void resize(std::size_t n);
 };
+
+// The slots i in [0, count) for which stays(i) holds, in order, as permute() takes them (stays is called
+// once for each slot, in order); nothing when every slot stays, so that the list, 4 B a particle, is
+// only taken once one goes.
+template <class Stays>
+std::optional<std::vector<std::uint32_t>> slotsStaying(std::size_t count, Stays&& stays) {
+  std::optional<std::vector<std::uint32_t>> kept;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const bool staying = stays(i);
+    if (staying && kept) kept->push_back(i);
+    if (!staying && !kept) {
+      kept.emplace();
+      kept->reserve(count);
+      for (std::uint32_t k = 0; k < i; ++k) kept->push_back(k);
+    }
+  }
+  return kept;
+}
 
 // When a copy of a particle on another rank gets a field.
 enum class Travel {
