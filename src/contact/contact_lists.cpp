@@ -240,9 +240,8 @@ SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pair
   auto rollingOf = [](const std::vector<Vec3>& springs, std::size_t k) {
     return k < springs.size() ? springs[k] : Vec3(Vec3::Zero());
   };
-  auto pairKept = [&](PairSide side) {  // from the side of the pair's lower id only: each pair once
-    const std::uint32_t p = side.pair();
-    return !side.isSecond() && p < pairs.spring.size() &&
+  auto pairKept = [&](std::uint32_t p) {
+    return p < pairs.spring.size() &&
            (!pairs.spring[p].isZero(0.0) || (rolling && !rollingOf(pairs.rollingSpring, p).isZero(0.0)));
   };
   auto wallKept = [&](std::uint32_t k) {
@@ -253,23 +252,26 @@ SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pair
   const std::size_t wallParticles = walls.start.empty() ? 0 : walls.start.size() - 1;
   std::size_t particles = std::max(pairParticles, wallParticles);
   if (ownedOnly) particles = std::min(particles, s.owned);
+  // The particles with a spring to save (on their side of a pair, the lower id's, or on a wall), found by
+  // passes over the springs in memory order.
+  std::vector<std::uint8_t> hasSpring(particles, 0);
+  std::size_t pairCount = 0, wallCount = 0;
+  for (std::uint32_t p = 0; p < pairs.spring.size(); ++p)
+    if (pairs.a[p] < particles && pairKept(p)) {
+      hasSpring[pairs.a[p]] = 1;
+      ++pairCount;
+    }
+  for (std::uint32_t i = 0; i < std::min(particles, wallParticles); ++i)
+    for (std::uint32_t k = walls.start[i]; k < walls.start[i + 1]; ++k)
+      if (wallKept(k)) {
+        hasSpring[i] = 1;
+        ++wallCount;
+      }
   // Each particle's springs come in its entries' order, by partner id (and its walls by index): taking
   // the particles by id gives the springs sorted as restoreSprings reads them, without sorting them.
   std::vector<std::pair<ParticleId, std::uint32_t>> withSprings;  // (id, slot)
-  std::size_t pairCount = 0, wallCount = 0;
-  for (std::uint32_t i = 0; i < particles; ++i) {
-    std::size_t here = 0;
-    if (i < pairParticles)
-      for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1]; ++k) here += pairKept(pairs.entries[k]);
-    pairCount += here;
-    if (i < wallParticles)
-      for (std::uint32_t k = walls.start[i]; k < walls.start[i + 1]; ++k) {
-        const bool kept = wallKept(k);
-        here += kept;
-        wallCount += kept;
-      }
-    if (here > 0) withSprings.emplace_back(s.id[i], i);
-  }
+  for (std::uint32_t i = 0; i < particles; ++i)
+    if (hasSpring[i]) withSprings.emplace_back(s.id[i], i);
   std::sort(withSprings.begin(), withSprings.end());
   // Counted first: the saved springs live beside the lists through a rebuild, so no growth slack.
   saved.pairs.reserve(pairCount);
@@ -277,7 +279,7 @@ SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pair
   for (const auto& [id, i] : withSprings) {
     if (i < pairParticles)
       for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1]; ++k)
-        if (const PairSide side = pairs.entries[k]; pairKept(side)) {
+        if (const PairSide side = pairs.entries[k]; !side.isSecond() && pairKept(side.pair())) {
           const std::uint32_t p = side.pair();
           saved.pairs.push_back({id, s.id[pairs.b[p]], pairs.spring[p],
                                  rolling ? rollingOf(pairs.rollingSpring, p) : Vec3(Vec3::Zero())});
@@ -311,9 +313,12 @@ void restoreSprings(const particles::ParticleStore& s, const SavedSprings& saved
   const auto byFirst = [](const auto& x, ParticleId id) { return x.a < id; };
   if (!saved.pairs.empty())
     for (std::size_t i = 0; i + 1 < pairs.start.size(); ++i) {
+      std::uint32_t first = pairs.start[i];  // its first pair on the lower id's side: none, no search
+      while (first < pairs.start[i + 1] && pairs.entries[first].isSecond()) ++first;
+      if (first == pairs.start[i + 1]) continue;
       const ParticleId ia = s.id[i];
       auto it = std::lower_bound(saved.pairs.begin(), saved.pairs.end(), ia, byFirst);
-      for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1] && it != saved.pairs.end() && it->a == ia; ++k) {
+      for (std::uint32_t k = first; k < pairs.start[i + 1] && it != saved.pairs.end() && it->a == ia; ++k) {
         const PairSide side = pairs.entries[k];
         if (side.isSecond()) continue;  // the pair's lower id is the partner's: restored from its side
         const std::uint32_t p = side.pair();
