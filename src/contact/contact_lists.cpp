@@ -236,18 +236,15 @@ void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& 
 SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pairs, const WallList& walls,
                          bool ownedOnly) {
   SavedSprings saved;
-  const bool rolling = !pairs.rollingSpring.empty() || !walls.rollingSpring.empty();
+  // A contact's rolling spring: zero where its list keeps none (laws without rolling history).
   auto rollingOf = [](const std::vector<Vec3>& springs, std::size_t k) {
     return k < springs.size() ? springs[k] : Vec3(Vec3::Zero());
   };
-  auto pairKept = [&](std::uint32_t p) {
-    return p < pairs.spring.size() &&
-           (!pairs.spring[p].isZero(0.0) || (rolling && !rollingOf(pairs.rollingSpring, p).isZero(0.0)));
+  auto kept = [&](const std::vector<Vec3>& springs, const std::vector<Vec3>& rollingSprings, std::size_t k) {
+    return k < springs.size() && (!springs[k].isZero(0.0) || !rollingOf(rollingSprings, k).isZero(0.0));
   };
-  auto wallKept = [&](std::uint32_t k) {
-    return k < walls.spring.size() &&
-           (!walls.spring[k].isZero(0.0) || (rolling && !rollingOf(walls.rollingSpring, k).isZero(0.0)));
-  };
+  auto pairKept = [&](std::uint32_t p) { return kept(pairs.spring, pairs.rollingSpring, p); };
+  auto wallKept = [&](std::uint32_t k) { return kept(walls.spring, walls.rollingSpring, k); };
   const std::size_t pairParticles = pairs.start.empty() ? 0 : pairs.start.size() - 1;
   const std::size_t wallParticles = walls.start.empty() ? 0 : walls.start.size() - 1;
   std::size_t particles = std::max(pairParticles, wallParticles);
@@ -281,14 +278,12 @@ SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pair
       for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1]; ++k)
         if (const PairSide side = pairs.entries[k]; !side.isSecond() && pairKept(side.pair())) {
           const std::uint32_t p = side.pair();
-          saved.pairs.push_back({id, s.id[pairs.b[p]], pairs.spring[p],
-                                 rolling ? rollingOf(pairs.rollingSpring, p) : Vec3(Vec3::Zero())});
+          saved.pairs.push_back({id, s.id[pairs.b[p]], pairs.spring[p], rollingOf(pairs.rollingSpring, p)});
         }
     if (i < wallParticles)
       for (std::uint32_t k = walls.start[i]; k < walls.start[i + 1]; ++k)
         if (wallKept(k))
-          saved.walls.push_back(
-              {id, walls.wall[k], walls.spring[k], rolling ? rollingOf(walls.rollingSpring, k) : Vec3(Vec3::Zero())});
+          saved.walls.push_back({id, walls.wall[k], walls.spring[k], rollingOf(walls.rollingSpring, k)});
   }
   return saved;
 }
