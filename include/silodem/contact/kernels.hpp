@@ -452,6 +452,43 @@ inline int findWallTouches(const Vec3& x, double r, const WallList& walls, std::
   return kept;
 }
 
+#if defined(SILODEM_WIDE)
+// The pair part of a particle's sum for a law that keeps levers, one entry per 256-bit register: the
+// lever (force and lopsidedness) is one load, the partner's centre a masked one, the cross product three
+// permutes; the sums run in the same order as one component at a time. With `rolling`, the pairs'
+// rolling limits are summed into `rollingCapacity` too.
+template <bool rolling>
+inline void sumLeversWide(const PairList& pairs, std::uint32_t begin, std::uint32_t end, const Vec3& centre,
+                          const std::uint32_t* const partnerOf[2], const double* position, Vec3& force,
+                          Vec3& torque, double& rollingCapacity) {
+  const __m256d x = _mm256_maskz_loadu_pd(0x7, centre.data());
+  const __m256d half = _mm256_set1_pd(0.5);
+  __m256d f = _mm256_setzero_pd(), t = _mm256_setzero_pd();
+  for (std::uint32_t k = begin; k < end; ++k) {
+    const PairSide side = pairs.entries[k];
+    const std::uint32_t p = side.pair();
+    if constexpr (rolling) rollingCapacity += pairs.rollingLimit[p];
+    const __m256d onThis = _mm256_mul_pd(_mm256_set1_pd(side.sign()), _mm256_loadu_pd(pairs.lever[p].force.data()));
+    f = _mm256_add_pd(f, onThis);  // lane 3 gathers ± lopsidedness, unread
+    const __m256d toPartner =
+        _mm256_sub_pd(_mm256_maskz_loadu_pd(0x7, position + 3 * std::size_t{partnerOf[side.isSecond()][p]}), x);
+    // a × b = (a b_yzx − a_yzx b)_yzx
+    const __m256d aRotated = _mm256_permute4x64_pd(toPartner, _MM_SHUFFLE(3, 0, 2, 1));
+    const __m256d bRotated = _mm256_permute4x64_pd(onThis, _MM_SHUFFLE(3, 0, 2, 1));
+    const __m256d crossRotated = _mm256_fmsub_pd(toPartner, bRotated, _mm256_mul_pd(aRotated, onThis));
+    const __m256d cross = _mm256_permute4x64_pd(crossRotated, _MM_SHUFFLE(3, 0, 2, 1));
+    // the side's share of the lever arm: (1 ± s)/2, ± s in lane 3 of onThis
+    const __m256d share = _mm256_fmadd_pd(half, _mm256_permute4x64_pd(onThis, _MM_SHUFFLE(3, 3, 3, 3)), half);
+    t = _mm256_fmadd_pd(share, cross, t);
+  }
+  alignas(32) double out[8];
+  _mm256_store_pd(out, f);
+  _mm256_store_pd(out + 4, t);
+  force = Vec3(out[0], out[1], out[2]);
+  torque = Vec3(out[4], out[5], out[6]);
+}
+#endif
+
 // Pass 2, per particle: the sum of its pair forces, then its wall contacts, in the canonical order
 // (summation_order.hpp), wall contacts as findWallTouches keeps them. With `sampleStress`, each wall
 // contact's force is also binned by height (a step of the wall-stress average); with `movingWalls`, the
@@ -476,6 +513,12 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
     double rollingCapacity = 0.0;
     const double r = s.radius[i];
     const Vec3& x = s.position[i];
+#if defined(SILODEM_WIDE)
+    if constexpr (keepsLever<Law>) {
+      sumLeversWide<Law::Rolling::onOwnSpin>(pairs, pairs.start[i], pairs.start[i + 1], x, partnerOf,
+                                             s.position.data()->data(), f, torque, rollingCapacity);
+    } else  // the loop below
+#endif
     for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1]; ++k) {
       const PairSide side = pairs.entries[k];
       const std::uint32_t p = side.pair();
