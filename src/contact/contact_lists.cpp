@@ -1,7 +1,9 @@
 #include "silodem/contact/contact_lists.hpp"
+#include "silodem/core/wide.hpp"
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <limits>
 #include <optional>
 #include <span>
@@ -33,6 +35,45 @@ void addPair(const particles::ParticleStore& s, std::uint32_t i, std::uint32_t j
     a.push_back(j);
     b.push_back(i);
   }
+}
+
+// Particle i against the particles order[from, to), as addPair each (on AVX-512 eight at a time: the
+// distance tests of a dense bed mostly fail, and their branches mispredicted).
+void addPairs(const particles::ParticleStore& s, std::uint32_t i, const std::uint32_t* order, std::uint32_t from,
+              std::uint32_t to, double skin, PairList& pairs, BoundaryPairs& boundary) {
+#if defined(SILODEM_WIDE)
+  if (from >= to) return;
+  const double* const position = s.position.data()->data();
+  const Vec3& xi = s.position[i];
+  const Wide x{xi.x()}, y{xi.y()}, z{xi.z()}, ri{s.radius[i]};
+  const bool ghostI = i >= s.owned;
+  const __m256i owned = _mm256_set1_epi32(static_cast<std::int32_t>(s.owned)), three = _mm256_set1_epi32(3);
+  alignas(32) std::uint32_t near[8];
+  for (std::uint32_t q = from; q < to; q += 8) {
+    __mmask8 lanes = to - q >= 8 ? 0xff : static_cast<__mmask8>((1u << (to - q)) - 1);
+    const __m256i j = _mm256_maskz_loadu_epi32(lanes, order + q);
+    if (ghostI) lanes &= _mm256_cmplt_epu32_mask(j, owned);  // two ghosts: their owners see the pair
+    pairs.distanceTests += static_cast<std::uint64_t>(std::popcount(static_cast<unsigned>(lanes)));
+    const __m256i j3 = _mm256_mullo_epi32(j, three);
+    auto gather = [&](const double* base, __m256i index) {
+      return Wide(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), lanes, index, base, 8));
+    };
+    const WideVec3 d{x - gather(position, j3), y - gather(position + 1, j3), z - gather(position + 2, j3)};
+    const Wide reach = ri + gather(s.radius.data(), j) + skin;
+    const __mmask8 found = (d.squaredNorm() < reach * reach).bits & lanes;
+    if (found == 0) continue;
+    _mm256_store_si256(reinterpret_cast<__m256i*>(near), _mm256_maskz_compress_epi32(found, j));
+    for (int k = 0, count = std::popcount(static_cast<unsigned>(found)); k < count; ++k) {
+      const std::uint32_t partner = near[k];
+      const bool first = s.id[i] < s.id[partner];
+      const bool crossing = ghostI || partner >= s.owned;
+      (crossing ? boundary.a : pairs.a).push_back(first ? i : partner);
+      (crossing ? boundary.b : pairs.b).push_back(first ? partner : i);
+    }
+  }
+#else
+  for (std::uint32_t q = from; q < to; ++q) addPair(s, i, order[q], skin, pairs, boundary);
+#endif
 }
 
 // Levels of cells doubling in edge from the smallest sphere's reach up to the largest's; each particle
@@ -127,24 +168,23 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
   }
   const auto& dims = grid.dims();
   const auto& order = grid.order();
-  // Half stencil: the cell itself and 13 of its 26 neighbours, so each pair is seen once.
-  static constexpr int stencil[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0}, {-1, -1, 1},
-                                         {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1}, {1, 0, 1},
-                                         {-1, 1, 1}, {0, 1, 1},  {1, 1, 1}};
+  // Half stencil, so each pair is seen once: the particles after this one in its cell and the next cell
+  // along x (one part of the order), and four rows of three cells above (each one part too).
+  static constexpr int rows[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};  // (dy, dz)
   for (std::size_t k = 0, cells = levels ? 0 : grid.occupiedCount(); k < cells; ++k) {
     const auto cell = grid.occupied(k);
     const auto [x, y, z] = grid.coordinatesOfCell(cell.cell);
+    const std::uint32_t along = x + 1 < dims[0] ? grid.range(cell.cell, cell.cell + 1).end : cell.end;
+    geometry::CellGrid::Range above[4];
+    for (int r = 0; r < 4; ++r) {
+      const int ny = y + rows[r][0], nz = z + rows[r][1];
+      if (ny < 0 || ny >= dims[1] || nz >= dims[2]) continue;
+      above[r] = grid.range(grid.cellIndex({std::max(x - 1, 0), ny, nz}), grid.cellIndex({std::min(x + 1, dims[0] - 1), ny, nz}));
+    }
     for (std::uint32_t p = cell.begin; p < cell.end; ++p) {
       const std::uint32_t i = order[p];
-      for (std::uint32_t q = p + 1; q < cell.end; ++q) addPair(s, i, order[q], skin, pairs, boundary);
-    }
-    for (const auto& d : stencil) {
-      const int nx = x + d[0], ny = y + d[1], nz = z + d[2];
-      if (nx < 0 || ny < 0 || nz < 0 || nx >= dims[0] || ny >= dims[1] || nz >= dims[2]) continue;
-      const auto other = grid.range(grid.cellIndex({nx, ny, nz}));
-      for (std::uint32_t p = cell.begin; p < cell.end; ++p)
-        for (std::uint32_t q = other.begin; q < other.end; ++q)
-          addPair(s, order[p], order[q], skin, pairs, boundary);
+      addPairs(s, i, order.data(), p + 1, along, skin, pairs, boundary);
+      for (const auto& row : above) addPairs(s, i, order.data(), row.begin, row.end, skin, pairs, boundary);
     }
   }
 

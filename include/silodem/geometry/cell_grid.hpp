@@ -62,6 +62,18 @@ class CellGrid {
     const std::uint32_t k = slotOfCell_[cell];
     return k == empty ? Range{} : Range{occupiedBegin_[k], occupiedBegin_[k + 1]};
   }
+  // Cells first..last of consecutive indices (part of a row): their particles are one part of order().
+  Range range(std::uint32_t first, std::uint32_t last) const {
+    Range r;
+    bool found = false;
+    for (std::uint32_t cell = first; cell <= last; ++cell)
+      if (const std::uint32_t k = slotOfCell_[cell]; k != empty) {
+        if (!found) r.begin = occupiedBegin_[k];
+        r.end = occupiedBegin_[k + 1];
+        found = true;
+      }
+    return r;
+  }
 
  private:
   std::array<int, 3> dims_{1, 1, 1};
