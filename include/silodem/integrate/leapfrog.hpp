@@ -4,10 +4,13 @@
 // Velocity-dependent forces (damping, tangential slip) at step n+1 see v(n+½) and ω(n+½), the
 // central-difference velocity over the step that produced x(n+1). Stored velocities are v(n): a
 // snapshot's velocity is at the snapshot's time.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 
 #include "silodem/core/vec3.hpp"
+#include "silodem/core/wide.hpp"
 #include "silodem/particles/store.hpp"
 
 namespace silodem::integrate {
@@ -27,6 +30,120 @@ inline void halfKick(particles::ParticleStore& s, std::size_t i, const Vec3& gra
   if constexpr (rotates) s.angularVelocity[i] += half * inverse.inertia * s.torque[i];
 }
 
+#if defined(SILODEM_WIDE)
+namespace wide {
+// Eight particles' Vec3s are three registers of 24 doubles (x0 y0 z0 x1 ...). `spread` gives register k
+// of a per-particle value repeated over each particle's three components; `squaredNorms` the eight
+// |v|², as (x² + y²) + z², the order of Vec3::squaredNorm.
+inline __m512d spread(__m512d perParticle, int k) {
+  static const __m512i index[3] = {_mm512_setr_epi64(0, 0, 0, 1, 1, 1, 2, 2), _mm512_setr_epi64(2, 3, 3, 3, 4, 4, 4, 5),
+                                   _mm512_setr_epi64(5, 5, 6, 6, 6, 7, 7, 7)};
+  return _mm512_permutexvar_pd(index[k], perParticle);
+}
+inline __m512d component(const __m512d v[3], int axis) {
+  static const __m512i first[3] = {_mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0), _mm512_setr_epi64(1, 4, 7, 10, 13, 0, 0, 0),
+                                   _mm512_setr_epi64(2, 5, 8, 11, 14, 0, 0, 0)};
+  static const __m512i second[3] = {_mm512_setr_epi64(0, 1, 2, 3, 4, 5, 10, 13), _mm512_setr_epi64(0, 1, 2, 3, 4, 8, 11, 14),
+                                    _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 15)};
+  return _mm512_permutex2var_pd(_mm512_permutex2var_pd(v[0], first[axis], v[1]), second[axis], v[2]);
+}
+inline __m512d squaredNorms(const __m512d v[3]) {
+  const __m512d x = component(v, 0), y = component(v, 1), z = component(v, 2);
+  return _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(x, x), _mm512_mul_pd(y, y)), _mm512_mul_pd(z, z));
+}
+}  // namespace wide
+
+// Eight particles at a time, the last pass masked (no remainder one by one: the same bits in any lane).
+template <bool rotates>
+DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double dt) {
+  const __m512d half = _mm512_set1_pd(0.5 * dt), step = _mm512_set1_pd(dt);
+  const double pattern[24] = {gravity.x(), gravity.y(), gravity.z(), gravity.x(), gravity.y(), gravity.z(),
+                              gravity.x(), gravity.y(), gravity.z(), gravity.x(), gravity.y(), gravity.z(),
+                              gravity.x(), gravity.y(), gravity.z(), gravity.x(), gravity.y(), gravity.z(),
+                              gravity.x(), gravity.y(), gravity.z(), gravity.x(), gravity.y(), gravity.z()};
+  const __m512d g[3] = {_mm512_loadu_pd(pattern), _mm512_loadu_pd(pattern + 8), _mm512_loadu_pd(pattern + 16)};
+  const __m512d massFactor = _mm512_set1_pd(0.75 / std::numbers::pi);
+  double* const velocity = s.velocity.data()->data();
+  double* const position = s.position.data()->data();
+  double* const spin = s.angularVelocity.data()->data();
+  const double* const force = s.force.data()->data();
+  const double* const torque = s.torque.data()->data();
+  const double* const atRebuild = s.positionAtRebuild.data()->data();
+  const double* const radius = s.radius.data();
+  const std::int32_t* const material = s.material.data();
+  const double* const inverseDensity = s.inverseDensity.data();
+  // Per lane: the largest step (the first NaN, else the first largest) and the particle taking it.
+  __m512d largestStep2 = _mm512_setzero_pd(), largestSinceRebuild2 = _mm512_setzero_pd();
+  __m256i largestParticle = _mm256_setzero_si256();
+  const std::size_t count = s.owned;
+  for (std::size_t i = 0; i < count; i += 8) {
+    const std::size_t left = count - i;
+    const __mmask8 lanes = left >= 8 ? 0xff : static_cast<__mmask8>((1u << left) - 1);
+    const std::uint32_t components = left >= 8 ? 0xffffffu : (1u << (3 * left)) - 1;
+    const __mmask8 part[3] = {static_cast<__mmask8>(components), static_cast<__mmask8>(components >> 8),
+                              static_cast<__mmask8>(components >> 16)};
+    const __m512d r = _mm512_mask_loadu_pd(_mm512_set1_pd(1.0), lanes, radius + i);
+    const __m256i m = _mm256_maskz_loadu_epi32(lanes, material + i);
+    // as sphereInverses
+    const __m512d perRadius = _mm512_div_pd(_mm512_set1_pd(1.0), r);
+    const __m512d perRadius2 = _mm512_mul_pd(perRadius, perRadius);
+    const __m512d mass = _mm512_mul_pd(
+        _mm512_mul_pd(_mm512_mul_pd(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), lanes, m, inverseDensity, 8), massFactor),
+                      perRadius2),
+        perRadius);
+    const __m512d turn = _mm512_mul_pd(half, _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(2.5), mass), perRadius2));
+    const std::size_t at = 3 * i;
+    __m512d moved[3], stepped[3];
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t c = at + 8 * k;
+      const __m512d v = _mm512_fmadd_pd(
+          half, _mm512_fmadd_pd(_mm512_maskz_loadu_pd(part[k], force + c), wide::spread(mass, k), g[k]),
+          _mm512_maskz_loadu_pd(part[k], velocity + c));
+      _mm512_mask_storeu_pd(velocity + c, part[k], v);
+      if constexpr (rotates)
+        _mm512_mask_storeu_pd(spin + c, part[k],
+                              _mm512_fmadd_pd(wide::spread(turn, k), _mm512_maskz_loadu_pd(part[k], torque + c),
+                                              _mm512_maskz_loadu_pd(part[k], spin + c)));
+      stepped[k] = _mm512_mul_pd(step, v);
+      const __m512d x = _mm512_add_pd(_mm512_maskz_loadu_pd(part[k], position + c), stepped[k]);
+      _mm512_mask_storeu_pd(position + c, part[k], x);
+      moved[k] = _mm512_sub_pd(x, _mm512_maskz_loadu_pd(part[k], atRebuild + c));
+    }
+    const __m512d step2 = wide::squaredNorms(stepped), moved2 = wide::squaredNorms(moved);
+    // as one at a time: a NaN counts as the largest step and stays so (nothing compares above a NaN)
+    const __mmask8 larger = _mm512_mask_cmp_pd_mask(lanes, step2, largestStep2, _CMP_NLE_UQ) &
+                            _mm512_cmp_pd_mask(largestStep2, largestStep2, _CMP_EQ_OQ);
+    largestStep2 = _mm512_mask_mov_pd(largestStep2, larger, step2);
+    largestParticle = _mm256_mask_mov_epi32(
+        largestParticle, larger,
+        _mm256_add_epi32(_mm256_set1_epi32(static_cast<std::int32_t>(i)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+    largestSinceRebuild2 = _mm512_mask_max_pd(largestSinceRebuild2, lanes, moved2, largestSinceRebuild2);
+  }
+  alignas(64) double steps[8], since[8];
+  alignas(32) std::uint32_t particles[8];
+  _mm512_store_pd(steps, largestStep2);
+  _mm512_store_pd(since, largestSinceRebuild2);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(particles), largestParticle);
+  // Over the lanes as over the particles: the first NaN, else the largest, of the lowest particle.
+  DriftReport report;
+  bool first = true;
+  for (int lane = 0; lane < 8; ++lane) {
+    report.largestSinceRebuild2 = std::max(report.largestSinceRebuild2, since[lane]);
+    const double step2 = steps[lane];
+    const bool nan = step2 != step2, bestNan = report.largestStep2 != report.largestStep2;
+    const bool better = first || (nan && (!bestNan || particles[lane] < report.largestStepParticle)) ||
+                        (!nan && !bestNan &&
+                         (step2 > report.largestStep2 ||
+                          (step2 == report.largestStep2 && particles[lane] < report.largestStepParticle)));
+    if (better) {
+      report.largestStep2 = step2;
+      report.largestStepParticle = particles[lane];
+      first = false;
+    }
+  }
+  return report;
+}
+#else
 template <bool rotates>
 DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double dt) {
   DriftReport report;
@@ -47,6 +164,6 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
   }
   return report;
 }
-
+#endif
 
 }  // namespace silodem::integrate

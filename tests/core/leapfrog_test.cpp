@@ -1,0 +1,83 @@
+// The kick-drift pass over the store (eight particles at a time on AVX-512, the last pass masked): each
+// particle as the leapfrog's formulas give it, and the report's largest step the first largest of all
+// particles, a NaN counting as the largest, whatever lane or pass a particle falls in.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "silodem/integrate/leapfrog.hpp"
+
+namespace {
+
+using silodem::Vec3;
+using silodem::particles::ParticleStore;
+
+ParticleStore randomStore(std::size_t n, unsigned seed) {
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto vec = [&] { return Vec3(u(random), u(random), u(random)); };
+  ParticleStore s;
+  s.rotates = true;
+  for (std::size_t k = 0; k < n; ++k) {
+    s.add(k, vec(), vec(), vec(), 1e-3 * (1.5 + u(random)), k % 2 ? 2500.0 : 7800.0, static_cast<std::int32_t>(k % 2));
+    s.force[k] = 1e-3 * vec();
+    s.torque[k] = 1e-7 * vec();
+    s.positionAtRebuild[k] = s.position[k] + 1e-3 * vec();
+  }
+  return s;
+}
+
+// Each value within 4 units in the last place of its scale (the pass may fuse other products than a
+// formula written out here).
+void expectNear(const Vec3& actual, const Vec3& expected, const char* what, std::size_t k) {
+  for (int axis = 0; axis < 3; ++axis)
+    EXPECT_NEAR(actual[axis], expected[axis], 4 * std::numeric_limits<double>::epsilon() * (1.0 + std::abs(expected[axis])))
+        << what << " of particle " << k << ", axis " << axis;
+}
+
+TEST(KickDrift, EachParticleAsTheLeapfrogGivesItInEveryLaneAndRemainder) {
+  const Vec3 gravity(0.0, 0.0, -9.81);
+  const double dt = 1e-5;
+  for (std::size_t n : {1u, 7u, 8u, 9u, 19u}) {
+    const ParticleStore before = randomStore(n, 7 + static_cast<unsigned>(n));
+    ParticleStore after = before;
+    const auto report = silodem::integrate::kickDrift<true>(after, gravity, dt);
+    double largestSinceRebuild2 = 0.0, largestStep2 = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto inverse = before.inverses(k);
+      const Vec3 v = before.velocity[k] + 0.5 * dt * (before.force[k] * inverse.mass + gravity);
+      const Vec3 w = before.angularVelocity[k] + 0.5 * dt * inverse.inertia * before.torque[k];
+      const Vec3 x = before.position[k] + dt * v;
+      expectNear(after.velocity[k], v, "velocity", k);
+      expectNear(after.angularVelocity[k], w, "angular velocity", k);
+      expectNear(after.position[k], x, "position", k);
+      largestStep2 = std::max(largestStep2, (dt * v).squaredNorm());
+      largestSinceRebuild2 = std::max(largestSinceRebuild2, (x - before.positionAtRebuild[k]).squaredNorm());
+    }
+    EXPECT_NEAR(report.largestStep2, largestStep2, 1e-12 * largestStep2) << n << " particles";
+    EXPECT_NEAR(report.largestSinceRebuild2, largestSinceRebuild2, 1e-12 * largestSinceRebuild2) << n << " particles";
+  }
+}
+
+TEST(KickDrift, ReportsTheFirstLargestStepAndTheFirstNan) {
+  ParticleStore s = randomStore(19, 3);
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    s.velocity[k] = Vec3(0.1, 0.0, 0.0);
+    s.force[k].setZero();
+  }
+  s.velocity[10] = s.velocity[5] = Vec3(0.0, -2.0, 0.0);  // the same largest step, the later in a lower lane
+  const auto report = silodem::integrate::kickDrift<false>(s, Vec3::Zero(), 1e-3);
+  EXPECT_EQ(report.largestStepParticle, 5u);
+  EXPECT_DOUBLE_EQ(report.largestStep2, 4e-6);
+
+  s.velocity[17] = Vec3(std::nan(""), 0.0, 0.0);
+  s.velocity[13] = Vec3(0.0, 0.0, std::nan(""));
+  const auto withNan = silodem::integrate::kickDrift<false>(s, Vec3::Zero(), 1e-3);
+  EXPECT_EQ(withNan.largestStepParticle, 13u);
+  EXPECT_TRUE(std::isnan(withNan.largestStep2));
+  EXPECT_FALSE(std::isnan(withNan.largestSinceRebuild2));  // the skin's criterion skips it; the step reports it
+}
+
+}  // namespace
