@@ -159,6 +159,7 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
     smallest = std::min(smallest, r);
     largest = std::max(largest, r);
   }
+  pairs.oneRadius = s.size() > 0 && smallest == largest ? largest : 0.0;
   BoundaryPairs boundary;
   std::optional<LevelGrid> levels;
   if (s.size() > 0 && 2.0 * largest + skin > 2.0 * (2.0 * smallest + skin)) {

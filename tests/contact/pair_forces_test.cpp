@@ -21,7 +21,9 @@ using scene::NormalLaw;
 // root of turnedIntoPlane), some nearly along the normal, some beyond the Coulomb cap.
 struct Packing {
   run::Simulation sim;
-  explicit Packing(NormalLaw law, bool friction, bool rolling) : sim(makeScene(law, friction, rolling), context()) {
+  // `radius` > 0: every particle has it; else radii from 0.5 to 1 mm.
+  explicit Packing(NormalLaw law, bool friction, bool rolling, double radius = 0.0)
+      : sim(makeScene(law, friction, rolling, radius), context()) {
     sim.executeStage(0);
     sim.world().rebuild();
     auto& w = sim.world();
@@ -46,7 +48,7 @@ struct Packing {
     static parallel::Context c;
     return c;
   }
-  static scene::Scene makeScene(NormalLaw law, bool friction, bool rolling) {
+  static scene::Scene makeScene(NormalLaw law, bool friction, bool rolling, double radius) {
     auto s = testing::emptyScene(1e-6, Vec3(0, 0, 0), Vec3(0.02, 0.02, 0.02));
     const int m0 = testing::addMaterial(s, "a", 2500, 1e7, 0.3);
     const int m1 = testing::addMaterial(s, "b", 1500, 3e7, 0.25);
@@ -62,7 +64,7 @@ struct Packing {
     for (std::uint64_t i = 0; i < 1200; ++i) {
       const Vec3 x(0.02 * u(i, 0), 0.02 * u(i, 1), 0.02 * u(i, 2));
       const Vec3 v(u(i, 4) - 0.5, u(i, 5) - 0.5, u(i, 6) - 0.5);
-      ps.push_back(testing::particle(x, v, 0.5e-3 + 0.5e-3 * u(i, 3), u(i, 7) < 0.4 ? m1 : m0));
+      ps.push_back(testing::particle(x, v, radius > 0.0 ? radius : 0.5e-3 + 0.5e-3 * u(i, 3), u(i, 7) < 0.4 ? m1 : m0));
     }
     testing::addParticles(s, ps);
     return s;
@@ -96,6 +98,7 @@ void checkLaw(NormalLaw law) {
 #endif
   Packing packing(law, Law::hasHistory, Law::Rolling::active);
   auto& w = packing.sim.world();
+  ASSERT_EQ(w.pairs.oneRadius, 0.0);  // mixed sizes: R* and kn per pair
   contact::clearPairActions<Law>(w.pairs);
   const contact::PairList start = w.pairs;
   const double dt = 1e-6;
@@ -195,6 +198,33 @@ TEST(PairForces, EachSidesTorqueIsItsLeverArmTimesTheFrictionForce) {
     ++checked;
   }
   EXPECT_GT(checked, 500);
+}
+
+// Spheres of one radius: the pass that forms R* and kn once (PairList::oneRadius) gives every pair the
+// bits of the pass that forms them per pair.
+template <class Law>
+void checkOneRadius(NormalLaw law) {
+  Packing packing(law, Law::hasHistory, Law::Rolling::active, 0.8e-3);
+  auto& w = packing.sim.world();
+  ASSERT_EQ(w.pairs.oneRadius, 0.8e-3);
+  contact::clearPairActions<Law>(w.pairs);
+  const contact::PairList start = w.pairs;
+  contact::ForceReport formedOnce, formedPerPair;
+  contact::computePairForces<Law>(w.store, w.pairs, w.params, 1e-6, formedOnce);
+  const auto once = results<Law>(w.pairs);
+  w.pairs = start;
+  w.pairs.oneRadius = 0.0;
+  contact::computePairForces<Law>(w.store, w.pairs, w.params, 1e-6, formedPerPair);
+  ASSERT_GT(formedOnce.pairContacts, 500);
+  EXPECT_EQ(formedOnce.pairContacts, formedPerPair.pairContacts);
+  EXPECT_TRUE(once == results<Law>(w.pairs));
+}
+
+TEST(PairForces, OneRadiusFormedOnceGivesEachPairsOwnBits) {
+  checkOneRadius<contact::Law<contact::HkkNormal, contact::CundallTangential, contact::SpinFrictionRolling>>(
+      NormalLaw::Hkk);
+  checkOneRadius<contact::Law<contact::HertzNormal, contact::NoTangential>>(NormalLaw::Hertz);
+  checkOneRadius<contact::Law<contact::LinearNormal, contact::CundallTangential>>(NormalLaw::Linear);
 }
 
 TEST(PairForces, EightAtOnceMatchesOneByOneHkkFriction) {

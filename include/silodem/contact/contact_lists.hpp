@@ -45,6 +45,8 @@ struct PairList {
   // Pairs [0, interior) join two owned particles; the rest have a ghost, whose fresh state arrives
   // from its owner while the interior pairs are computed.
   std::size_t interior = 0;
+  // The radius of every particle at the last build when they all had one, else 0 (mixed sizes).
+  double oneRadius = 0.0;
   // Distance tests the last build made: its cost, deterministic (what the mixture tests bound).
   std::uint64_t distanceTests = 0;
 

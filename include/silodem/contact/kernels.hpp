@@ -219,10 +219,14 @@ inline WideVec3 gather(const std::vector<Vec3>& field, __m256i index3, __mmask8 
 // the contact law over that list, eight touching pairs at once. Each lane runs the same instructions as
 // every other, so a pair's force does not depend on which pairs share its lanes (there is no one-by-one
 // remainder; the last pass masks its unused lanes): the same bits on any rank count.
-template <class Law>
+// With `oneRadius` every particle has the radius pairs.oneRadius: the distance test reads no radii and
+// the pairs' R* and kn come from one division and square root, the same bits as each pair's own.
+template <class Law, bool oneRadius>
 void computePairForcesWide(const particles::ParticleStore& s, PairList& pairs, const ParamTable& table,
                            double slipDuration, ForceReport& report, std::size_t first, std::size_t count) {
   using namespace wide;
+  const double radius0 = oneRadius ? pairs.oneRadius : 1.0, reducedRadius0 = radius0 * radius0 / (radius0 + radius0);
+  const double rootReducedRadius0 = std::sqrt(reducedRadius0);
   constexpr std::size_t block = 256;
   // The touching pairs of a block: pair, slots, d = x_j − x_i, |d|² and radii (8 lanes of slack, as
   // each pass stores all eight).
@@ -251,7 +255,8 @@ void computePairForcesWide(const particles::ParticleStore& s, PairList& pairs, c
       const WideVec3 d{gather(position, j3, lanes) - gather(position, i3, lanes),
                        gather(position + 1, j3, lanes) - gather(position + 1, i3, lanes),
                        gather(position + 2, j3, lanes) - gather(position + 2, i3, lanes)};
-      const Wide ri = gather(radius, i, lanes), rj = gather(radius, j, lanes);
+      const Wide ri = oneRadius ? Wide(radius0) : gather(radius, i, lanes);
+      const Wide rj = oneRadius ? Wide(radius0) : gather(radius, j, lanes);
       const Wide sumR = ri + rj;
       const Wide dist2 = d.squaredNorm();
       const __m128i before = _mm_maskz_loadu_epi8(lanes, touching + p);
@@ -277,8 +282,10 @@ void computePairForcesWide(const particles::ParticleStore& s, PairList& pairs, c
       _mm512_storeu_pd(dy + at, _mm512_maskz_compress_pd(touch, d.y.v));
       _mm512_storeu_pd(dz + at, _mm512_maskz_compress_pd(touch, d.z.v));
       _mm512_storeu_pd(distance2 + at, _mm512_maskz_compress_pd(touch, dist2.v));
-      _mm512_storeu_pd(radiusA + at, _mm512_maskz_compress_pd(touch, ri.v));
-      _mm512_storeu_pd(radiusB + at, _mm512_maskz_compress_pd(touch, rj.v));
+      if constexpr (!oneRadius) {
+        _mm512_storeu_pd(radiusA + at, _mm512_maskz_compress_pd(touch, ri.v));
+        _mm512_storeu_pd(radiusB + at, _mm512_maskz_compress_pd(touch, rj.v));
+      }
       touchingCount += std::popcount(static_cast<unsigned>(touch));
     }
     for (std::size_t k = 0; k < touchingCount; k += 8) {
@@ -288,7 +295,8 @@ void computePairForcesWide(const particles::ParticleStore& s, PairList& pairs, c
       const __m256i i3 = _mm256_mullo_epi32(i, three), j3 = _mm256_mullo_epi32(j, three);
       const WideVec3 d{_mm512_maskz_loadu_pd(lanes, dx + k), _mm512_maskz_loadu_pd(lanes, dy + k),
                        _mm512_maskz_loadu_pd(lanes, dz + k)};
-      const Wide ri = _mm512_maskz_loadu_pd(lanes, radiusA + k), rj = _mm512_maskz_loadu_pd(lanes, radiusB + k);
+      const Wide ri = oneRadius ? Wide(radius0) : Wide(_mm512_maskz_loadu_pd(lanes, radiusA + k));
+      const Wide rj = oneRadius ? Wide(radius0) : Wide(_mm512_maskz_loadu_pd(lanes, radiusB + k));
       const auto c = pairContact(d, Wide(_mm512_maskz_loadu_pd(lanes, distance2 + k)), ri, rj);
       WideVec3 relative = gather(s.velocity, j3, lanes) - gather(s.velocity, i3, lanes);
       if constexpr (Law::needsRotation)
@@ -314,9 +322,10 @@ void computePairForcesWide(const particles::ParticleStore& s, PairList& pairs, c
       if constexpr (Law::Rolling::onOwnSpin) params.rollingFriction = field(params0->rollingFriction);
       WideVec3 spring = WideVec3::Zero();
       if constexpr (Law::hasHistory) spring = gather(pairs.spring, _mm256_mullo_epi32(pair, three), lanes);
-      const Wide reducedRadius = ri * rj / (ri + rj);
-      const auto f = evaluateContact<Law>(params, Law::Normal::pairStiffness(params, reducedRadius), c.normal,
-                                          c.overlap, relative, slipDuration, &spring);
+      const Wide reducedRadius = oneRadius ? Wide(reducedRadius0) : ri * rj / (ri + rj);
+      const Wide stiffness = oneRadius ? Law::Normal::stiffnessOfRoot(params, Wide(rootReducedRadius0))
+                                       : Law::Normal::pairStiffness(params, reducedRadius);
+      const auto f = evaluateContact<Law>(params, stiffness, c.normal, c.overlap, relative, slipDuration, &spring);
       // Each lane's results to its pair, one by one (AMD's scatters are slow).
       alignas(64) double out[8][8];
       Wide rollingLimit = 0.0;
@@ -362,7 +371,10 @@ void computePairForces(const particles::ParticleStore& s, PairList& pairs, const
   const std::size_t count = std::min(last, pairs.size());
 #if defined(SILODEM_WIDE)
   if constexpr (evaluatesEightAtOnce<Law>) {
-    computePairForcesWide<Law>(s, pairs, table, slipDuration, report, first, count);
+    if (pairs.oneRadius > 0.0)
+      computePairForcesWide<Law, true>(s, pairs, table, slipDuration, report, first, count);
+    else
+      computePairForcesWide<Law, false>(s, pairs, table, slipDuration, report, first, count);
     return;
   }
 #endif

@@ -55,6 +55,7 @@ template <class T>
 concept NormalPart = requires(const PairParams& p, double kn, double overlap, double overlapRate,
                               double reducedRadius) {
   { T::pairStiffness(p, reducedRadius) } -> std::same_as<double>;
+  { T::stiffnessOfRoot(p, reducedRadius) } -> std::same_as<double>;  // given √R* (one for many pairs)
   { T::force(p, kn, overlap, overlapRate) } -> std::same_as<double>;
 };
 
@@ -65,7 +66,11 @@ struct HkkNormal {
   template <class P, class T>
   static T pairStiffness(const P& p, T reducedRadius) {
     using std::sqrt;
-    return p.stiffness * sqrt(reducedRadius);
+    return stiffnessOfRoot(p, T(sqrt(reducedRadius)));
+  }
+  template <class P, class T>
+  static T stiffnessOfRoot(const P& p, T rootReducedRadius) {
+    return p.stiffness * rootReducedRadius;
   }
   template <class P, class T>
   static T force(const P& p, T kn, T overlap, T overlapRate) {
@@ -81,7 +86,11 @@ struct HertzNormal {
   template <class P, class T>
   static T pairStiffness(const P& p, T reducedRadius) {
     using std::sqrt;
-    return p.stiffness * sqrt(reducedRadius);
+    return stiffnessOfRoot(p, T(sqrt(reducedRadius)));
+  }
+  template <class P, class T>
+  static T stiffnessOfRoot(const P& p, T rootReducedRadius) {
+    return p.stiffness * rootReducedRadius;
   }
   template <class P, class T>
   static T force(const P&, T kn, T overlap, T) {
@@ -96,6 +105,10 @@ struct LinearNormal {
   static constexpr const char* name = "linear";
   template <class P, class T>
   static T pairStiffness(const P& p, T) {
+    return p.stiffness;
+  }
+  template <class P, class T>
+  static T stiffnessOfRoot(const P& p, T) {
     return p.stiffness;
   }
   template <class P, class T>
