@@ -1,5 +1,4 @@
 #include "silodem/contact/contact_lists.hpp"
-#include "silodem/core/wide.hpp"
 
 #include <algorithm>
 #include <array>
@@ -8,6 +7,8 @@
 #include <optional>
 #include <span>
 #include <tuple>
+
+#include "silodem/core/wide.hpp"
 
 namespace silodem::contact {
 
@@ -37,8 +38,8 @@ void addPair(const particles::ParticleStore& s, std::uint32_t i, std::uint32_t j
   }
 }
 
-// Particle i against the particles order[from, to), as addPair each (on AVX-512 eight at a time: the
-// distance tests of a dense bed mostly fail, and their branches mispredicted).
+// Particle i against the particles order[from, to), as addPair each; on AVX-512 eight at a time, the
+// found ones compressed (most candidates of a cell's neighbours are not within reach).
 void addPairs(const particles::ParticleStore& s, std::uint32_t i, const std::uint32_t* order, std::uint32_t from,
               std::uint32_t to, double skin, PairList& pairs, BoundaryPairs& boundary) {
 #if defined(SILODEM_WIDE)
