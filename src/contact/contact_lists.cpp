@@ -8,6 +8,7 @@
 #include <span>
 #include <tuple>
 
+#include "silodem/core/refill.hpp"
 #include "silodem/core/wide.hpp"
 
 namespace silodem::contact {
@@ -201,13 +202,13 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
 
   // Per-particle entries sorted by partner id.
   const std::size_t n = s.size();
-  pairs.start.assign(n + 1, 0);
+  refill(pairs.start, n + 1, 0);
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     ++pairs.start[pairs.a[p] + 1];
     ++pairs.start[pairs.b[p] + 1];
   }
   for (std::size_t i = 0; i < n; ++i) pairs.start[i + 1] += pairs.start[i];
-  pairs.entries.resize(pairs.start[n]);
+  refill(pairs.entries, pairs.start[n], {});
   // Each particle's start serves as its cursor (no scratch), then is shifted back.
   for (std::uint32_t p = 0; p < pairs.size(); ++p) {
     pairs.entries[pairs.start[pairs.a[p]]++] = PairSide(p, false);
@@ -220,7 +221,7 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
     std::sort(pairs.entries.begin() + pairs.start[i], pairs.entries.begin() + pairs.start[i + 1],
               [&](PairSide l, PairSide r) { return partner(l) < partner(r); });
 
-  pairs.touching.assign(pairs.size(), 1);  // restored springs of pairs apart are cleared at the first pass
+  refill(pairs.touching, pairs.size(), 1);  // restored springs of pairs apart are cleared at the first pass
 }
 
 void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& grid,
@@ -266,7 +267,7 @@ void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& 
     }
   }
   std::sort(found.begin(), found.end());
-  list.start.assign(n + 1, 0);
+  refill(list.start, n + 1, 0);
   list.wall.resize(found.size());
   for (std::size_t k = 0; k < found.size(); ++k) {
     ++list.start[found[k].first + 1];
@@ -280,7 +281,7 @@ SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pair
   SavedSprings saved;
   // A contact's rolling spring: zero where its list keeps none (laws without rolling history).
   auto rollingOf = [](const std::vector<Vec3>& springs, std::size_t k) {
-    return k < springs.size() ? springs[k] : Vec3(Vec3::Zero());
+    return k < springs.size() ? springs[k] : Vec3::Zero();
   };
   auto kept = [&](const std::vector<Vec3>& springs, const std::vector<Vec3>& rollingSprings, std::size_t k) {
     return k < springs.size() && (!springs[k].isZero(0.0) || !rollingOf(rollingSprings, k).isZero(0.0));
@@ -339,11 +340,11 @@ void sortSprings(SavedSprings& saved) {
 
 void restoreSprings(const particles::ParticleStore& s, const SavedSprings& saved, PairList& pairs, WallList& walls,
                     bool rolling) {
-  pairs.spring.assign(pairs.size(), Vec3::Zero());
-  walls.spring.assign(walls.wall.size(), Vec3::Zero());
+  refill(pairs.spring, pairs.size(), Vec3::Zero());
+  refill(walls.spring, walls.wall.size(), Vec3::Zero());
   if (rolling) {
-    pairs.rollingSpring.assign(pairs.size(), Vec3::Zero());
-    walls.rollingSpring.assign(walls.wall.size(), Vec3::Zero());
+    refill(pairs.rollingSpring, pairs.size(), Vec3::Zero());
+    refill(walls.rollingSpring, walls.wall.size(), Vec3::Zero());
   }
   // Per particle, its saved springs (a range, by partner id) merged with its pairs (by partner id too):
   // one search a particle, not one a pair.

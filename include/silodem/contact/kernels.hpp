@@ -12,6 +12,7 @@
 
 #include "silodem/contact/contact_lists.hpp"
 #include "silodem/core/exact_sum.hpp"
+#include "silodem/core/refill.hpp"
 #include "silodem/core/wide.hpp"
 #include "silodem/contact/evaluate.hpp"
 #include "silodem/contact/laws.hpp"
@@ -128,12 +129,12 @@ inline constexpr bool keepsLever = Law::needsRotation && !Law::hasRollingHistory
 template <class Law>
 void clearPairActions(PairList& pairs) {
   if constexpr (keepsBothTorques<Law>)
-    pairs.action.assign(pairs.size(), {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+    refill(pairs.action, pairs.size(), {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
   else if constexpr (keepsLever<Law>)
-    pairs.lever.assign(pairs.size(), {Vec3::Zero(), 0.0});
+    refill(pairs.lever, pairs.size(), {Vec3::Zero(), 0.0});
   else
-    pairs.force.assign(pairs.size(), Vec3::Zero());
-  if constexpr (Law::Rolling::onOwnSpin) pairs.rollingLimit.assign(pairs.size(), 0.0);
+    refill(pairs.force, pairs.size(), Vec3::Zero());
+  if constexpr (Law::Rolling::onOwnSpin) refill(pairs.rollingLimit, pairs.size(), 0.0);
 }
 
 // Pass 1 one pair at a time (see computePairForces).

@@ -1,0 +1,17 @@
+#pragma once
+// A list rebuilt now and then (the contact lists at each rebuild) filled with n copies of a value.
+// std::vector::assign and resize grow by making the new storage while the old is still held, so a list
+// of millions briefly takes both; here the old storage goes first when it is too small.
+#include <cstddef>
+#include <type_traits>
+#include <vector>
+
+namespace silodem {
+
+template <class T>
+void refill(std::vector<T>& list, std::size_t n, const std::type_identity_t<T>& value) {
+  if (n > list.capacity()) std::vector<T>().swap(list);
+  list.assign(n, value);
+}
+
+}  // namespace silodem
