@@ -21,6 +21,15 @@ struct BoundaryPairs {
   std::vector<std::uint32_t> a, b;
 };
 
+// A candidate found: lower id first, with the boundary pairs when either side is a ghost.
+void keepPair(const particles::ParticleStore& s, std::uint32_t i, std::uint32_t j, PairList& pairs,
+              BoundaryPairs& boundary) {
+  const bool first = s.id[i] < s.id[j];
+  const bool crossing = i >= s.owned || j >= s.owned;
+  (crossing ? boundary.a : pairs.a).push_back(first ? i : j);
+  (crossing ? boundary.b : pairs.b).push_back(first ? j : i);
+}
+
 void addPair(const particles::ParticleStore& s, std::uint32_t i, std::uint32_t j, double skin, PairList& pairs,
              BoundaryPairs& boundary) {
   const bool ghostI = i >= s.owned, ghostJ = j >= s.owned;
@@ -28,15 +37,7 @@ void addPair(const particles::ParticleStore& s, std::uint32_t i, std::uint32_t j
   ++pairs.distanceTests;
   const double reach = s.radius[i] + s.radius[j] + skin;
   if ((s.position[i] - s.position[j]).squaredNorm() >= reach * reach) return;
-  auto& a = ghostI || ghostJ ? boundary.a : pairs.a;
-  auto& b = ghostI || ghostJ ? boundary.b : pairs.b;
-  if (s.id[i] < s.id[j]) {
-    a.push_back(i);
-    b.push_back(j);
-  } else {
-    a.push_back(j);
-    b.push_back(i);
-  }
+  keepPair(s, i, j, pairs, boundary);
 }
 
 // Particle i against the particles order[from, to), as addPair each; on AVX-512 eight at a time, the
@@ -65,13 +66,8 @@ void addPairs(const particles::ParticleStore& s, std::uint32_t i, const std::uin
     const __mmask8 found = (d.squaredNorm() < reach * reach).bits & lanes;
     if (found == 0) continue;
     _mm256_store_si256(reinterpret_cast<__m256i*>(near), _mm256_maskz_compress_epi32(found, j));
-    for (int k = 0, count = std::popcount(static_cast<unsigned>(found)); k < count; ++k) {
-      const std::uint32_t partner = near[k];
-      const bool first = s.id[i] < s.id[partner];
-      const bool crossing = ghostI || partner >= s.owned;
-      (crossing ? boundary.a : pairs.a).push_back(first ? i : partner);
-      (crossing ? boundary.b : pairs.b).push_back(first ? partner : i);
-    }
+    for (int k = 0, count = std::popcount(static_cast<unsigned>(found)); k < count; ++k)
+      keepPair(s, i, near[k], pairs, boundary);
   }
 #else
   for (std::uint32_t q = from; q < to; ++q) addPair(s, i, order[q], skin, pairs, boundary);
@@ -268,7 +264,7 @@ void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& 
   }
   std::sort(found.begin(), found.end());
   refill(list.start, n + 1, 0);
-  list.wall.resize(found.size());
+  refill(list.wall, found.size(), 0);
   for (std::size_t k = 0; k < found.size(); ++k) {
     ++list.start[found[k].first + 1];
     list.wall[k] = found[k].second;
