@@ -65,10 +65,10 @@ void usage() {
 }
 
 // Peak memory of one rank holding every particle in a dense bed, from the sizes of the structures the
-// run allocates: the particle store, the pair lists at a dense bed's candidate pairs per particle, the
-// cell grid, and what the program itself takes. Not counted: the springs saved by id during a rebuild
-// and the lists' capacity kept from their fullest moment, which a long run at small N shows
-// (docs/benchmarks.md).
+// run allocates: the particle store, the contact lists at a dense bed's candidate and touching pairs per
+// particle, the cell grid, and what the program itself takes. The lists peak either between rebuilds
+// (with this step's pair actions) or at a rebuild (the actions freed, the springs saved by id beside the
+// new lists), whichever takes more.
 struct MemoryEstimate {
   double state = 0, pairs = 0, cells = 0, program = 0;  // bytes
   double skin = 0;                                      // m, the run's neighbour skin
@@ -81,6 +81,8 @@ MemoryEstimate estimateMemory(const silodem::scene::Scene& scene, std::int64_t p
   // Candidate pairs (within the default skin, 0.1 d) per particle in box-settle's dense bed, measured
   // (pairs_per_particle in the --timings line: 3.63); a touching lattice has 3.
   constexpr double denseBedPairsPerParticle = 3.6;
+  // Touching pairs per particle there, whose springs a rebuild saves (saveSprings at 100,000 beads: 2.28).
+  constexpr double denseBedContactsPerParticle = 2.3;
   // Open MPI, HDF5 and the program itself on one rank: the peak RSS less the particles' share, measured
   // with /usr/bin/time -v on 250,000 and 1,000,000 beads (docs/benchmarks.md, tools/memory).
   constexpr double programBytes = 21e6;
@@ -91,8 +93,16 @@ MemoryEstimate estimateMemory(const silodem::scene::Scene& scene, std::int64_t p
   MemoryEstimate m;
   // The store, and per particle the starts of its pair and wall lists.
   m.state = n * static_cast<double>(particles::bytesPerParticle(law.friction) + 2 * sizeof(std::uint32_t));
-  m.pairs = n * denseBedPairsPerParticle *
-            static_cast<double>(contact::PairList::bytesPerPair(law.friction, law.friction, rollingHistory, rollingLimit));
+  using contact::PairList;
+  const auto pairBytes =
+      static_cast<double>(PairList::bytesPerPair(law.friction, law.friction, rollingHistory, rollingLimit));
+  const auto actionBytes =
+      static_cast<double>(PairList::actionBytesPerPair(law.friction, rollingHistory, rollingLimit));
+  const double savedBytes = law.friction ? static_cast<double>(sizeof(contact::SavedSprings::PairSpring) +
+                                                               (rollingHistory ? sizeof(Vec3) : 0))
+                                         : 0.0;
+  m.pairs = n * std::max(denseBedPairsPerParticle * pairBytes, denseBedPairsPerParticle * (pairBytes - actionBytes) +
+                                                                   denseBedContactsPerParticle * savedBytes);
   double smallest = std::numeric_limits<double>::infinity(), largest = 0.0;
   scene::forEachParticleKind(scene, [&](const scene::ParticleKind& kind) {
     smallest = std::min(smallest, kind.radiusMin);

@@ -21,13 +21,20 @@ struct BoundaryPairs {
   std::vector<std::uint32_t> a, b;
 };
 
+// Appends, growing by an eighth rather than std::vector's doubling: a list of millions would otherwise
+// take three times its size while it moves, at the rebuild, where a run's memory peaks.
+void append(std::vector<std::uint32_t>& list, std::uint32_t value) {
+  if (list.size() == list.capacity()) list.reserve(list.size() + list.size() / 8 + 1024);
+  list.push_back(value);
+}
+
 // A candidate found: lower id first, with the boundary pairs when either side is a ghost.
 void keepPair(const particles::ParticleStore& s, std::uint32_t i, std::uint32_t j, PairList& pairs,
               BoundaryPairs& boundary) {
   const bool first = s.id[i] < s.id[j];
   const bool crossing = i >= s.owned || j >= s.owned;
-  (crossing ? boundary.a : pairs.a).push_back(first ? i : j);
-  (crossing ? boundary.b : pairs.b).push_back(first ? j : i);
+  append(crossing ? boundary.a : pairs.a, first ? i : j);
+  append(crossing ? boundary.b : pairs.b, first ? j : i);
 }
 
 void addPair(const particles::ParticleStore& s, std::uint32_t i, std::uint32_t j, double skin, PairList& pairs,
@@ -189,6 +196,8 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
 
   // Interior pairs first (see PairList::interior), each group in the order found.
   pairs.interior = pairs.a.size();
+  pairs.a.reserve(pairs.a.size() + boundary.a.size());  // exactly: insert would double
+  pairs.b.reserve(pairs.b.size() + boundary.b.size());
   pairs.a.insert(pairs.a.end(), boundary.a.begin(), boundary.a.end());
   pairs.b.insert(pairs.b.end(), boundary.b.begin(), boundary.b.end());
   if (pairs.a.capacity() > pairs.size() + pairs.size() / 4) {  // grown past the last build's: no slack kept
@@ -272,6 +281,29 @@ void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& 
   for (std::size_t i = 0; i < n; ++i) list.start[i + 1] += list.start[i];
 }
 
+namespace {
+
+template <class T>
+void release(std::vector<T>& list) {
+  std::vector<T>().swap(list);
+}
+
+}  // namespace
+
+void releasePairActions(PairList& pairs) {
+  release(pairs.force);
+  release(pairs.lever);
+  release(pairs.action);
+  release(pairs.rollingLimit);
+}
+
+void releaseSprings(PairList& pairs, WallList& walls) {
+  release(pairs.spring);
+  release(pairs.rollingSpring);
+  release(walls.spring);
+  release(walls.rollingSpring);
+}
+
 SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pairs, const WallList& walls,
                          bool ownedOnly) {
   SavedSprings saved;
@@ -284,6 +316,7 @@ SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pair
   };
   auto pairKept = [&](std::uint32_t p) { return kept(pairs.spring, pairs.rollingSpring, p); };
   auto wallKept = [&](std::uint32_t k) { return kept(walls.spring, walls.rollingSpring, k); };
+  const bool rolling = !pairs.rollingSpring.empty() || !walls.rollingSpring.empty();
   const std::size_t pairParticles = pairs.start.empty() ? 0 : pairs.start.size() - 1;
   const std::size_t wallParticles = walls.start.empty() ? 0 : walls.start.size() - 1;
   std::size_t particles = std::max(pairParticles, wallParticles);
@@ -308,30 +341,64 @@ SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pair
   std::vector<std::pair<ParticleId, std::uint32_t>> withSprings;  // (id, slot)
   for (std::uint32_t i = 0; i < particles; ++i)
     if (hasSpring[i]) withSprings.emplace_back(s.id[i], i);
+  std::vector<std::uint8_t>().swap(hasSpring);
   std::sort(withSprings.begin(), withSprings.end());
   // Counted first: the saved springs live beside the lists through a rebuild, so no growth slack.
   saved.pairs.reserve(pairCount);
   saved.walls.reserve(wallCount);
+  if (rolling) {
+    saved.pairRolling.reserve(pairCount);
+    saved.wallRolling.reserve(wallCount);
+  }
   for (const auto& [id, i] : withSprings) {
     if (i < pairParticles)
       for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1]; ++k)
         if (const PairSide side = pairs.entries[k]; !side.isSecond() && pairKept(side.pair())) {
           const std::uint32_t p = side.pair();
-          saved.pairs.push_back({id, s.id[pairs.b[p]], pairs.spring[p], rollingOf(pairs.rollingSpring, p)});
+          saved.pairs.push_back({id, s.id[pairs.b[p]], pairs.spring[p]});
+          if (rolling) saved.pairRolling.push_back(rollingOf(pairs.rollingSpring, p));
         }
     if (i < wallParticles)
       for (std::uint32_t k = walls.start[i]; k < walls.start[i + 1]; ++k)
-        if (wallKept(k))
-          saved.walls.push_back({id, walls.wall[k], walls.spring[k], rollingOf(walls.rollingSpring, k)});
+        if (wallKept(k)) {
+          saved.walls.push_back({id, walls.wall[k], walls.spring[k]});
+          if (rolling) saved.wallRolling.push_back(rollingOf(walls.rollingSpring, k));
+        }
   }
   return saved;
 }
 
+namespace {
+
+// Sorts records by key, and the rolling springs beside them (if any) along with them.
+template <class Record, class Key>
+void sortBeside(std::vector<Record>& records, std::vector<Vec3>& rolling, Key key) {
+  const auto byKey = [&](const Record& l, const Record& r) { return key(l) < key(r); };
+  if (rolling.empty()) {
+    std::sort(records.begin(), records.end(), byKey);
+    return;
+  }
+  std::vector<std::uint32_t> order(records.size());
+  for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::uint32_t l, std::uint32_t r) { return byKey(records[l], records[r]); });
+  std::vector<Record> sortedRecords;
+  std::vector<Vec3> sortedRolling;
+  sortedRecords.reserve(records.size());
+  sortedRolling.reserve(records.size());
+  for (std::uint32_t k : order) {
+    sortedRecords.push_back(records[k]);
+    sortedRolling.push_back(rolling[k]);
+  }
+  records = std::move(sortedRecords);
+  rolling = std::move(sortedRolling);
+}
+
+}  // namespace
+
 void sortSprings(SavedSprings& saved) {
-  auto pairKey = [](const SavedSprings::PairSpring& x) { return std::tie(x.a, x.b); };
-  auto wallKey = [](const SavedSprings::WallSpring& x) { return std::tie(x.particle, x.wall); };
-  std::sort(saved.pairs.begin(), saved.pairs.end(), [&](auto& l, auto& r) { return pairKey(l) < pairKey(r); });
-  std::sort(saved.walls.begin(), saved.walls.end(), [&](auto& l, auto& r) { return wallKey(l) < wallKey(r); });
+  sortBeside(saved.pairs, saved.pairRolling, [](const SavedSprings::PairSpring& x) { return std::tie(x.a, x.b); });
+  sortBeside(saved.walls, saved.wallRolling,
+             [](const SavedSprings::WallSpring& x) { return std::tie(x.particle, x.wall); });
 }
 
 void restoreSprings(const particles::ParticleStore& s, const SavedSprings& saved, PairList& pairs, WallList& walls,
@@ -360,7 +427,7 @@ void restoreSprings(const particles::ParticleStore& s, const SavedSprings& saved
         while (it != saved.pairs.end() && it->a == ia && it->b < ib) ++it;
         if (it != saved.pairs.end() && it->a == ia && it->b == ib) {
           pairs.spring[p] = it->spring;
-          if (rolling) pairs.rollingSpring[p] = it->rolling;
+          if (rolling) pairs.rollingSpring[p] = saved.pairRolling[it - saved.pairs.begin()];
         }
       }
     }
@@ -375,7 +442,7 @@ void restoreSprings(const particles::ParticleStore& s, const SavedSprings& saved
         if (it == saved.walls.end() || it->particle != id) break;
         if (it->wall == walls.wall[k]) {
           walls.spring[k] = it->spring;
-          if (rolling) walls.rollingSpring[k] = it->rolling;
+          if (rolling) walls.rollingSpring[k] = saved.wallRolling[it - saved.walls.begin()];
         }
       }
     }

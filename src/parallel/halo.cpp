@@ -136,6 +136,7 @@ std::int64_t migrate(particles::ParticleStore& store, contact::SavedSprings& spr
   std::vector<std::vector<std::byte>> out(ranks);
   std::vector<std::vector<contact::SavedSprings::PairSpring>> pairOut(ranks);
   std::vector<std::vector<contact::SavedSprings::WallSpring>> wallOut(ranks);
+  std::vector<std::vector<Vec3>> pairRollingOut(ranks), wallRollingOut(ranks);
   std::unordered_map<ParticleId, int> leaving;
   const auto keep = particles::slotsStaying(store.owned, [&](std::uint32_t i) {
     const int r = domains.rankOf(store.position[i]);
@@ -145,12 +146,18 @@ std::int64_t migrate(particles::ParticleStore& store, contact::SavedSprings& spr
     return false;
   });
   if (!leaving.empty()) {
-    for (const auto& s : springs.pairs) {
-      if (auto it = leaving.find(s.a); it != leaving.end()) pairOut[it->second].push_back(s);
-      if (auto it = leaving.find(s.b); it != leaving.end()) pairOut[it->second].push_back(s);
-    }
-    for (const auto& s : springs.walls)
-      if (auto it = leaving.find(s.particle); it != leaving.end()) wallOut[it->second].push_back(s);
+    const bool rolling = !springs.pairRolling.empty() || !springs.wallRolling.empty();
+    for (std::size_t k = 0; k < springs.pairs.size(); ++k)
+      for (const ParticleId id : {springs.pairs[k].a, springs.pairs[k].b})
+        if (auto it = leaving.find(id); it != leaving.end()) {
+          pairOut[it->second].push_back(springs.pairs[k]);
+          if (rolling) pairRollingOut[it->second].push_back(springs.pairRolling[k]);
+        }
+    for (std::size_t k = 0; k < springs.walls.size(); ++k)
+      if (auto it = leaving.find(springs.walls[k].particle); it != leaving.end()) {
+        wallOut[it->second].push_back(springs.walls[k]);
+        if (rolling) wallRollingOut[it->second].push_back(springs.wallRolling[k]);
+      }
   }
   // Any rank may receive after a repartition: every rank exchanges with every other here (at rebuilds
   // only, never per step).
@@ -165,21 +172,27 @@ std::int64_t migrate(particles::ParticleStore& store, contact::SavedSprings& spr
   auto outRecords = pick(out);
   auto outPairs = pick(pairOut);
   auto outWalls = pick(wallOut);
+  auto outPairRolling = pick(pairRollingOut);
+  auto outWallRolling = pick(wallRollingOut);
   const MPI_Comm comm = communicator(domains.context());
   const auto inRecords = exchange(comm, all, outRecords);
   const auto inPairs = exchange(comm, all, outPairs);
   const auto inWalls = exchange(comm, all, outWalls);
+  const auto inPairRolling = exchange(comm, all, outPairRolling);
+  const auto inWallRolling = exchange(comm, all, outWallRolling);
   if (keep) store.permute(*keep);
   for (const auto& records : inRecords) appendPacked(store, records, true);
   bool added = false;
-  for (const auto& list : inPairs) {
-    springs.pairs.insert(springs.pairs.end(), list.begin(), list.end());
-    added |= !list.empty();
-  }
-  for (const auto& list : inWalls) {
-    springs.walls.insert(springs.walls.end(), list.begin(), list.end());
-    added |= !list.empty();
-  }
+  auto append = [&](auto& springList, const auto& in) {
+    for (const auto& list : in) {
+      springList.insert(springList.end(), list.begin(), list.end());
+      added |= !list.empty();
+    }
+  };
+  append(springs.pairs, inPairs);
+  append(springs.walls, inWalls);
+  append(springs.pairRolling, inPairRolling);
+  append(springs.wallRolling, inWallRolling);
   if (added) contact::sortSprings(springs);
   return static_cast<std::int64_t>(leaving.size());
 }

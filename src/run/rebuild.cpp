@@ -22,8 +22,10 @@ void World::setUpGrid() {
 }
 
 void World::saveSpringsAndDropGhosts() {
-  if (!springsForRebuild_)
+  if (!springsForRebuild_) {
+    contact::releasePairActions(pairs);
     springsForRebuild_ = hasHistory ? contact::saveSprings(store, pairs, wallContacts) : contact::SavedSprings{};
+  }
   store.dropGhosts();
   needsRebuild = true;
   forcesStale = true;
@@ -88,12 +90,14 @@ void World::rebuild(Rebuild mode) {
     motions.placeAsAtRebuild(walls);
   }
   const auto begin = Clock::now();
+  contact::releasePairActions(pairs);
   contact::SavedSprings saved;
   if (springsForRebuild_)
     saved = std::move(*springsForRebuild_);
   else if (hasHistory)
     saved = contact::saveSprings(store, pairs, wallContacts);
   springsForRebuild_.reset();
+  contact::releaseSprings(pairs, wallContacts);
   store.dropGhosts();
 
   // Leaving the domain ends a particle's life; one that leaves faster than the scene can make it was

@@ -68,13 +68,13 @@ void World::save(io::CheckpointWriter& out) const {
     for (const auto& p : springs.pairs) {
       pairIds.insert(pairIds.end(), {p.a, p.b});
       pairSprings.insert(pairSprings.end(), p.spring.data(), p.spring.data() + 3);
-      pairRolling.insert(pairRolling.end(), p.rolling.data(), p.rolling.data() + 3);
     }
+    for (const Vec3& r : springs.pairRolling) pairRolling.insert(pairRolling.end(), r.data(), r.data() + 3);
     for (const auto& w : springs.walls) {
       wallIds.insert(wallIds.end(), {w.particle, w.wall});
       wallSprings.insert(wallSprings.end(), w.spring.data(), w.spring.data() + 3);
-      wallRolling.insert(wallRolling.end(), w.rolling.data(), w.rolling.data() + 3);
     }
+    for (const Vec3& r : springs.wallRolling) wallRolling.insert(wallRolling.end(), r.data(), r.data() + 3);
   }
   out.rows("pair_spring_ids", pairIds, 2);
   out.rows("pair_springs", pairSprings, 3);
@@ -141,15 +141,17 @@ void World::restore(const io::CheckpointReader& in, const std::vector<double>& m
     const auto pairIds = in.unsignedIntegers("pair_spring_ids");
     const auto pairSprings = in.doubles("pair_springs");
     const auto pairRolling = hasRollingHistory ? in.doubles("pair_rolling_springs") : std::vector<double>();
-    for (std::size_t k = 0; 2 * k < pairIds.size(); ++k)
-      springs.pairs.push_back({pairIds[2 * k], pairIds[2 * k + 1], vec(pairSprings, k),
-                               hasRollingHistory ? vec(pairRolling, k) : Vec3(Vec3::Zero())});
+    for (std::size_t k = 0; 2 * k < pairIds.size(); ++k) {
+      springs.pairs.push_back({pairIds[2 * k], pairIds[2 * k + 1], vec(pairSprings, k)});
+      if (hasRollingHistory) springs.pairRolling.push_back(vec(pairRolling, k));
+    }
     const auto wallIds = in.unsignedIntegers("wall_spring_ids");
     const auto wallSprings = in.doubles("wall_springs");
     const auto wallRolling = hasRollingHistory ? in.doubles("wall_rolling_springs") : std::vector<double>();
-    for (std::size_t k = 0; 2 * k < wallIds.size(); ++k)
-      springs.walls.push_back({wallIds[2 * k], static_cast<std::uint32_t>(wallIds[2 * k + 1]), vec(wallSprings, k),
-                               hasRollingHistory ? vec(wallRolling, k) : Vec3(Vec3::Zero())});
+    for (std::size_t k = 0; 2 * k < wallIds.size(); ++k) {
+      springs.walls.push_back({wallIds[2 * k], static_cast<std::uint32_t>(wallIds[2 * k + 1]), vec(wallSprings, k)});
+      if (hasRollingHistory) springs.wallRolling.push_back(vec(wallRolling, k));
+    }
     contact::sortSprings(springs);
   }
   keepSprings(std::move(springs));

@@ -91,12 +91,17 @@ TEST(Migration, EveryParticleEndsWithItsOwnerWithItsSprings) {
   const auto cells = grid();
   const parallel::Decomposition domains(context, cells, blockEdge);
   auto store = misplacedStore(context);
-  // A spring for each pair (k, k + 1) held by the rank of k, and one on wall 3 for each particle.
+  // A spring for each pair (k, k + 1) held by the rank of k, and one on wall 3 for each particle, each
+  // with a rolling spring beside it.
   contact::SavedSprings springs;
   for (std::size_t i = 0; i < store.owned; ++i) {
     const ParticleId k = store.id[i];
-    if (k + 1 < particleCount) springs.pairs.push_back({k, k + 1, Vec3(k, 1, 2)});
+    if (k + 1 < particleCount) {
+      springs.pairs.push_back({k, k + 1, Vec3(k, 1, 2)});
+      springs.pairRolling.push_back(Vec3(k, 3, 4));
+    }
     springs.walls.push_back({k, 3, Vec3(0, k, 0)});
+    springs.wallRolling.push_back(Vec3(k, 5, 6));
   }
   contact::sortSprings(springs);
   const std::int64_t left = parallel::migrate(store, springs, domains);
@@ -119,7 +124,14 @@ TEST(Migration, EveryParticleEndsWithItsOwnerWithItsSprings) {
     EXPECT_EQ(store.material[i], static_cast<std::int32_t>(k % 2));
     EXPECT_NEAR(store.mass(i), sphereMass(2500.0, store.radius[i]), 1e-14 * store.mass(i));
   }
-  // Each particle's springs are where it is: its wall spring, and the pair springs it is part of.
+  // Each particle's springs are where it is: its wall spring, and the pair springs it is part of; each
+  // rolling spring still beside its spring.
+  ASSERT_EQ(springs.pairRolling.size(), springs.pairs.size());
+  ASSERT_EQ(springs.wallRolling.size(), springs.walls.size());
+  for (std::size_t n = 0; n < springs.pairs.size(); ++n)
+    EXPECT_EQ(springs.pairRolling[n], Vec3(springs.pairs[n].a, 3, 4)) << "rolling spring of pair " << n;
+  for (std::size_t n = 0; n < springs.walls.size(); ++n)
+    EXPECT_EQ(springs.wallRolling[n], Vec3(springs.walls[n].particle, 5, 6)) << "rolling spring of wall contact " << n;
   for (const ParticleId k : expected) {
     EXPECT_TRUE(std::any_of(springs.walls.begin(), springs.walls.end(),
                             [&](const auto& s) { return s.particle == k && s.wall == 3 && s.spring == Vec3(0, k, 0); }))

@@ -50,13 +50,17 @@ struct PairList {
   // Distance tests the last build made: its cost, deterministic (what the mixture tests bound).
   std::uint64_t distanceTests = 0;
 
-  // What one pair takes in these lists for a law with these effects (silodem check's memory estimate).
+  // What one pair takes in these lists for a law with these effects (silodem check's memory estimate),
+  // and of it, its action this step (freed over a rebuild).
+  static std::size_t actionBytesPerPair(bool torque, bool rollingHistory, bool rollingLimit) {
+    const std::size_t kept = !torque ? sizeof(Vec3) : rollingHistory ? sizeof(Action) : sizeof(Lever);
+    return kept + (rollingLimit ? sizeof(double) : 0);
+  }
   static std::size_t bytesPerPair(bool torque, bool history, bool rollingHistory, bool rollingLimit) {
-    std::size_t bytes = 2 * sizeof(std::uint32_t) + sizeof(std::uint8_t) + 2 * sizeof(PairSide);
-    bytes += !torque ? sizeof(Vec3) : rollingHistory ? sizeof(Action) : sizeof(Lever);
+    std::size_t bytes = 2 * sizeof(std::uint32_t) + sizeof(std::uint8_t) + 2 * sizeof(PairSide) +
+                        actionBytesPerPair(torque, rollingHistory, rollingLimit);
     if (history) bytes += sizeof(Vec3);
     if (rollingHistory) bytes += 2 * sizeof(Vec3);  // spring and torque
-    if (rollingLimit) bytes += sizeof(double);
     return bytes;
   }
 };
@@ -79,20 +83,30 @@ void buildPairList(const particles::ParticleStore& store, const geometry::CellGr
 void buildWallList(const particles::ParticleStore& store, const geometry::CellGrid& grid,
                    const std::vector<geometry::Wall>& walls, double skin, WallList& list);
 
+// Frees what the lists keep per contact before they are rebuilt, so that the new lists are not built
+// beside the old states (a run's memory peaks at its rebuilds): this step's pair actions, which are
+// cleared after the build anyway (releasePairActions, before the springs are saved), and the springs
+// once saved by id (releaseSprings).
+void releasePairActions(PairList& pairs);
+void releaseSprings(PairList& pairs, WallList& walls);
+
 // Moves tangential springs from the previous lists onto the new ones, matched by ids: the spring
 // belongs to the contact, not to the slots the particles happen to be in.
 struct SavedSprings {
   struct PairSpring {
     ParticleId a, b;
-    Vec3 spring, rolling = Vec3::Zero();
+    Vec3 spring;
   };
   struct WallSpring {
     ParticleId particle;
     std::uint32_t wall;
-    Vec3 spring, rolling = Vec3::Zero();
+    Vec3 spring;
   };
   std::vector<PairSpring> pairs;
   std::vector<WallSpring> walls;
+  // The rolling springs, beside pairs and walls index for index; empty for laws without rolling history
+  // (40 bytes a contact, not 64: the saved springs sit beside the new lists through a rebuild).
+  std::vector<Vec3> pairRolling, wallRolling;
 };
 void sortSprings(SavedSprings& saved);  // by ids, as restoreSprings expects
 // With `ownedOnly`, each spring once over all ranks: pairs whose lower-id particle is owned here, and the
