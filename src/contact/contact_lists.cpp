@@ -7,7 +7,6 @@
 #include <optional>
 #include <span>
 #include <tuple>
-#include <type_traits>
 
 #include "silodem/core/refill.hpp"
 #include "silodem/core/wide.hpp"
@@ -282,12 +281,27 @@ void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& 
   for (std::size_t i = 0; i < n; ++i) list.start[i + 1] += list.start[i];
 }
 
+namespace {
+
+template <class T>
+void release(std::vector<T>& list) {
+  std::vector<T>().swap(list);
+}
+
+}  // namespace
+
 void releasePairActions(PairList& pairs) {
-  auto release = [](auto& list) { std::remove_reference_t<decltype(list)>().swap(list); };
   release(pairs.force);
   release(pairs.lever);
   release(pairs.action);
   release(pairs.rollingLimit);
+}
+
+void releaseSprings(PairList& pairs, WallList& walls) {
+  release(pairs.spring);
+  release(pairs.rollingSpring);
+  release(walls.spring);
+  release(walls.rollingSpring);
 }
 
 SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pairs, const WallList& walls,

@@ -97,6 +97,7 @@ void World::rebuild(Rebuild mode) {
   else if (hasHistory)
     saved = contact::saveSprings(store, pairs, wallContacts);
   springsForRebuild_.reset();
+  contact::releaseSprings(pairs, wallContacts);
   store.dropGhosts();
 
   // Leaving the domain ends a particle's life; one that leaves faster than the scene can make it was

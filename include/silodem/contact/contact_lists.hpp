@@ -83,10 +83,12 @@ void buildPairList(const particles::ParticleStore& store, const geometry::CellGr
 void buildWallList(const particles::ParticleStore& store, const geometry::CellGrid& grid,
                    const std::vector<geometry::Wall>& walls, double skin, WallList& list);
 
-// Frees this step's pair actions before the lists are rebuilt (they are cleared after the build anyway),
-// so that the springs saved by id do not sit beside them: a run's memory peaks at its rebuilds. The
-// springs' own storage stays, to be refilled in place (freed, it would be mapped afresh page by page).
+// Frees what the lists keep per contact before they are rebuilt, so that the new lists are not built
+// beside the old states (a run's memory peaks at its rebuilds): this step's pair actions, which are
+// cleared after the build anyway (releasePairActions, before the springs are saved), and the springs
+// once saved by id (releaseSprings).
 void releasePairActions(PairList& pairs);
+void releaseSprings(PairList& pairs, WallList& walls);
 
 // Moves tangential springs from the previous lists onto the new ones, matched by ids: the spring
 // belongs to the contact, not to the slots the particles happen to be in.
