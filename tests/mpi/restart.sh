@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# usage: restart.sh SILODEM SCENE
+# usage: restart.sh SILODEM SCENE [RUN_ARGUMENT...]   (e.g. --set KEY=VALUE, given to every run)
 # A run stopped by a signal and restarted from its checkpoint must end with the same bits as an
 # uninterrupted run, also on another rank count. Three interruptions: SIGTERM to a 1-rank run while
 # the source pours (stage 2), restarted on 2 ranks; SIGTERM to a 1-rank run while the silo discharges
@@ -7,6 +7,8 @@
 # says where, and the delay is adjusted until it lands in the wanted stage.
 set -euo pipefail
 silodem=$1 scene=$2
+shift 2
+extra=("$@")
 here=$(cd "$(dirname "$0")" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -15,7 +17,7 @@ compare=$here/../../tools/compare-runs
 
 mkdir "$work/whole"
 start=$(date +%s.%N)
-(cd "$work/whole" && "$silodem" run "$here/$scene" --quiet)
+(cd "$work/whole" && "$silodem" run "$here/$scene" --quiet "${extra[@]}")
 whole=$(/usr/bin/python3 -c "import sys; print(float(sys.argv[2]) - float(sys.argv[1]))" "$start" "$(date +%s.%N)")
 echo "uninterrupted run: ${whole} s"
 
@@ -41,7 +43,7 @@ interrupt() {
     local launch=("$silodem")
     (( ranks > 1 )) && launch=(mpiexec -n "$ranks" --oversubscribe "$silodem")
     set +e
-    (cd "$work/$label" && exec "${launch[@]}" run "$here/$scene" --quiet 2> stderr.txt) &
+    (cd "$work/$label" && exec "${launch[@]}" run "$here/$scene" --quiet "${extra[@]}" 2> stderr.txt) &
     local pid=$!
     sleep "$delay"
     kill -"$signal" "$pid" 2>/dev/null
@@ -65,7 +67,7 @@ interrupt() {
     if (( stage > wanted )) || [[ $pouring != "$pour" ]]; then
       fraction=$(/usr/bin/python3 -c "print($fraction * 0.7)"); continue
     fi
-    (cd "$work/$label" && mpiexec -n "$again" --oversubscribe "$silodem" run "$here/$scene" --quiet --restart out.checkpoint.h5)
+    (cd "$work/$label" && mpiexec -n "$again" --oversubscribe "$silodem" run "$here/$scene" --quiet "${extra[@]}" --restart out.checkpoint.h5)
     /usr/bin/python3 "$compare" "$work/whole/out.h5" "$work/$label/out.h5"
     # The XDMF rebuilt from the file on restart describes the same grids.
     cmp "$work/whole/out.xdmf" "$work/$label/out.xdmf" || { echo "$label: the XDMF files differ"; return 1; }

@@ -30,6 +30,17 @@ set_tests_properties(mpi_silo_picture_same_on_1_2_3_ranks PROPERTIES LABELS mpi 
 add_test(NAME mpi_dense_bed_slides_across_the_rank_boundary
          COMMAND ${CMAKE_CURRENT_LIST_DIR}/run-and-compare.sh $<TARGET_FILE:silodem> dense-sliding.toml 2 migrated)
 set_tests_properties(mpi_dense_bed_slides_across_the_rank_boundary PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 600)
+# Rolling resistance between the bodies (epsd) keeps a rolling spring per contact: it must cross the rank
+# boundary and a restart with the tangential spring, the same bits as on 1 rank and uninterrupted.
+set(epsd --set "contact[0].rolling_friction=0.1" --set "contact[0].rolling_model=\"epsd\"")
+add_test(NAME mpi_dense_bed_with_rolling_springs_slides_across_the_rank_boundary
+         COMMAND ${CMAKE_CURRENT_LIST_DIR}/run-and-compare.sh $<TARGET_FILE:silodem> dense-sliding.toml 2 migrated ${epsd}
+                 --set "contact[1].rolling_friction=0.1" --set "contact[1].rolling_model=\"epsd\"")
+set_tests_properties(mpi_dense_bed_with_rolling_springs_slides_across_the_rank_boundary
+                     PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 600)
+add_test(NAME mpi_restart_with_rolling_springs_is_bitwise_the_same
+         COMMAND ${CMAKE_CURRENT_LIST_DIR}/restart.sh $<TARGET_FILE:silodem> restart.toml ${epsd})
+set_tests_properties(mpi_restart_with_rolling_springs_is_bitwise_the_same PROPERTIES LABELS mpi PROCESSORS 3 TIMEOUT 900)
 # Moving walls (a servo lid, a turning paddle, a floor lowered by a table): the same bits on 1, 2 and 3
 # ranks, and after restarts on other rank counts.
 foreach(ranks 2 3)
