@@ -4,6 +4,7 @@
 #include <array>
 #include <bit>
 #include <limits>
+#include <numeric>
 #include <optional>
 #include <span>
 #include <tuple>
@@ -379,7 +380,7 @@ void sortBeside(std::vector<Record>& records, std::vector<Vec3>& rolling, Key ke
     return;
   }
   std::vector<std::uint32_t> order(records.size());
-  for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::iota(order.begin(), order.end(), 0u);
   std::sort(order.begin(), order.end(), [&](std::uint32_t l, std::uint32_t r) { return byKey(records[l], records[r]); });
   std::vector<Record> sortedRecords;
   std::vector<Vec3> sortedRolling;
