@@ -282,15 +282,6 @@ void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& 
   for (std::size_t i = 0; i < n; ++i) list.start[i + 1] += list.start[i];
 }
 
-namespace {
-
-template <class T>
-void release(std::vector<T>& list) {
-  std::vector<T>().swap(list);
-}
-
-}  // namespace
-
 void releasePairActions(PairList& pairs) {
   release(pairs.force);
   release(pairs.lever);
@@ -342,7 +333,7 @@ SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pair
   std::vector<std::pair<ParticleId, std::uint32_t>> withSprings;  // (id, slot)
   for (std::uint32_t i = 0; i < particles; ++i)
     if (hasSpring[i]) withSprings.emplace_back(s.id[i], i);
-  std::vector<std::uint8_t>().swap(hasSpring);
+  release(hasSpring);
   std::sort(withSprings.begin(), withSprings.end());
   // Counted first: the saved springs live beside the lists through a rebuild, so no growth slack.
   saved.pairs.reserve(pairCount);

@@ -8,9 +8,15 @@
 
 namespace silodem {
 
+// Empties a list and gives its storage back (clear() keeps it).
+template <class T>
+void release(std::vector<T>& list) {
+  std::vector<T>().swap(list);
+}
+
 template <class T>
 void refill(std::vector<T>& list, std::size_t n, const std::type_identity_t<T>& value) {
-  if (n > list.capacity()) std::vector<T>().swap(list);
+  if (n > list.capacity()) release(list);
   list.assign(n, value);
 }
 
