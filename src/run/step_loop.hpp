@@ -25,6 +25,7 @@ class StepLoop final : public Stepper {
   void rebuild(World& w, World::Rebuild mode) override {
     w.rebuild(mode);
     contact::clearPairActions<Law>(w.pairs);
+    if (mode == World::Rebuild::Now) schedule_.noteRebuild();  // a restart keeps the checkpoint's shared move
   }
 
   void refreshForces(World& w) override {
@@ -35,11 +36,11 @@ class StepLoop final : public Stepper {
   void advance(World& w, std::int64_t steps) override {
     if (w.forcesStale || w.needsRebuild) refreshForces(w);
     w.reportTrouble();
-    const double halfSkin = 0.5 * w.skin;
     for (std::int64_t n = 0; n < steps; ++n) {
       const auto t0 = Clock::now();
       if (w.sensors.any()) w.sensors.beforeDrift(w.store);
-      const auto drift = integrate::kickDrift<Law::needsRotation>(w.store, w.gravity, w.dt);
+      const Vec3 sharedMove = schedule_.sharedMove();
+      const auto drift = integrate::kickDrift<Law::needsRotation>(w.store, w.gravity, w.dt, sharedMove);
       if (w.sensors.any()) w.sensors.afterDrift(w.store, w.dt);
       ++w.step;
       if (w.motions.any()) w.motions.advance(w.time(), w.dt, w.walls);
@@ -47,16 +48,23 @@ class StepLoop final : public Stepper {
       if (!(drift.largestStep2 <= cell * cell) && !w.trouble)
         w.trouble = w.describeFastParticle(drift.largestStepParticle, std::sqrt(drift.largestStep2));
       const auto t1 = Clock::now();
-      const RebuildSchedule::Decision decision = schedule_.decide(halfSkin);
+      const RebuildSchedule::Decision decision = schedule_.decide(w.skin);
       if (decision.troubleSomewhere) w.reportTrouble();
       const auto t2 = Clock::now();
-      if (decision.rebuild) rebuild(w, World::Rebuild::Now);
-      if (w.motions.any())  // the lists hold while particles and walls each stay within half the skin
-        schedule_.post(decision.rebuild ? 0.0
-                                        : std::max(drift.largestSinceRebuild2, w.motions.largestMoveSinceRebuild2(w.walls)),
-                       std::max(drift.largestStep2, w.motions.largestStep2()), w.trouble.has_value());
-      else
-        schedule_.post(decision.rebuild ? 0.0 : drift.largestSinceRebuild2, drift.largestStep2, w.trouble.has_value());
+      RebuildSchedule::Figures figures;
+      figures.step2 = drift.largestStep2;
+      figures.trouble = w.trouble.has_value();
+      if (w.motions.any()) figures.wallStep2 = w.motions.largestStep2();
+      if (decision.rebuild) {
+        rebuild(w, World::Rebuild::Now);
+      } else {
+        figures.relativeMove2 = drift.largestRelativeMove2;
+        figures.sharedMove = sharedMove.norm();
+        figures.leastMove = drift.leastMove;
+        figures.mostMove = drift.mostMove;
+        if (w.motions.any()) figures.wallMove2 = w.motions.largestMoveSinceRebuild2(w.walls);
+      }
+      schedule_.post(figures);
       const auto t3 = Clock::now();
       forces(w, w.dt, !decision.rebuild, true);
       w.work.pairEvaluations += static_cast<std::int64_t>(w.pairs.size());

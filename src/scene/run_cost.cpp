@@ -116,9 +116,10 @@ RunPrediction predictRun(const Scene& scene, const CostModel& model, int ranks, 
       const double added = pour.rate * filling;
       const double fillSteps = filling / dt;
       sum += 0.5 * added * fillSteps + added * (static_cast<double>(steps) - fillSteps);
-      // A source's particles arrive falling: the lists are rebuilt each time one has moved half the skin.
+      // A source's particles arrive falling: the lists are rebuilt each time one has moved the skin (half
+      // of its move is the move all share, half its approach to a bed at rest; rebuild_schedule.hpp).
       if (skin > 0.0) {
-        const double rebuilds = filling * pour.fallSpeed / (0.5 * skin);
+        const double rebuilds = filling * pour.fallSpeed / skin;
         out.pourRebuilds += rebuilds;
         rebuildParticles += rebuilds * (particles + 0.5 * added);
       }

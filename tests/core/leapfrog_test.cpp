@@ -1,6 +1,7 @@
 // The kick-drift pass over the store (eight particles at a time on AVX-512, the last pass masked): each
 // particle as the leapfrog's formulas give it, and the report's largest step the first largest of all
-// particles, a NaN counting as the largest, whatever lane or pass a particle falls in.
+// particles, a NaN counting as the largest, whatever lane or pass a particle falls in; the moves since the
+// rebuild (less a shared move, and their extremes per axis) as the skin's criterion takes them.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -43,8 +44,10 @@ TEST(KickDrift, EachParticleAsTheLeapfrogGivesItInEveryLaneAndRemainder) {
   for (std::size_t n : {1u, 7u, 8u, 9u, 19u}) {
     const ParticleStore before = randomStore(n, 7 + static_cast<unsigned>(n));
     ParticleStore after = before;
-    const auto report = silodem::integrate::kickDrift<true>(after, gravity, dt);
-    double largestSinceRebuild2 = 0.0, largestStep2 = 0.0;
+    const Vec3 shared(2e-4, -3e-4, 5e-4);  // a move all share, taken off each particle's
+    const auto report = silodem::integrate::kickDrift<true>(after, gravity, dt, shared);
+    double largestRelativeMove2 = 0.0, largestStep2 = 0.0;
+    Vec3 least = Vec3::Constant(1.0), most = Vec3::Constant(-1.0);
     for (std::size_t k = 0; k < n; ++k) {
       const auto inverse = before.inverses(k);
       const Vec3 v = before.velocity[k] + 0.5 * dt * (before.force[k] * inverse.mass + gravity);
@@ -54,10 +57,16 @@ TEST(KickDrift, EachParticleAsTheLeapfrogGivesItInEveryLaneAndRemainder) {
       expectNear(after.angularVelocity[k], w, "angular velocity", k);
       expectNear(after.position[k], x, "position", k);
       largestStep2 = std::max(largestStep2, (dt * v).squaredNorm());
-      largestSinceRebuild2 = std::max(largestSinceRebuild2, (x - before.positionAtRebuild[k]).squaredNorm());
+      const Vec3 moved = x - before.positionAtRebuild[k];
+      largestRelativeMove2 = std::max(largestRelativeMove2, (moved - shared).squaredNorm());
+      least = least.cwiseMin(moved);
+      most = most.cwiseMax(moved);
     }
     EXPECT_NEAR(report.largestStep2, largestStep2, 1e-12 * largestStep2) << n << " particles";
-    EXPECT_NEAR(report.largestSinceRebuild2, largestSinceRebuild2, 1e-12 * largestSinceRebuild2) << n << " particles";
+    EXPECT_NEAR(report.largestRelativeMove2, largestRelativeMove2, 1e-12 * largestRelativeMove2) << n << " particles";
+    // the moves are of order 1e-3 m; each within rounding of the formula's
+    expectNear(1e3 * report.leastMove, 1e3 * least, "least move", n);
+    expectNear(1e3 * report.mostMove, 1e3 * most, "most move", n);
   }
 }
 
@@ -77,7 +86,12 @@ TEST(KickDrift, ReportsTheFirstLargestStepAndTheFirstNan) {
   const auto withNan = silodem::integrate::kickDrift<false>(s, Vec3::Zero(), 1e-3);
   EXPECT_EQ(withNan.largestStepParticle, 13u);
   EXPECT_TRUE(std::isnan(withNan.largestStep2));
-  EXPECT_FALSE(std::isnan(withNan.largestSinceRebuild2));  // the skin's criterion skips it; the step reports it
+  // the skin's criterion skips it; the step reports it
+  EXPECT_FALSE(std::isnan(withNan.largestRelativeMove2));
+  for (int axis = 0; axis < 3; ++axis) {
+    EXPECT_FALSE(std::isnan(withNan.leastMove[axis]));
+    EXPECT_FALSE(std::isnan(withNan.mostMove[axis]));
+  }
 }
 
 }  // namespace

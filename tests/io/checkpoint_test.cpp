@@ -109,7 +109,7 @@ TEST(Checkpoint, RefusesTheLayoutOfAnEarlierSilodem) {
     const std::string message = e.what();
     EXPECT_NE(message.find("old.checkpoint.h5"), std::string::npos) << message;
     EXPECT_NE(message.find("layout version 1"), std::string::npos) << message;
-    EXPECT_NE(message.find("reads version 2"), std::string::npos) << message;
+    EXPECT_NE(message.find("reads version 3"), std::string::npos) << message;
     EXPECT_NE(message.find("earlier silodem"), std::string::npos) << message;
   }
   MPI_Barrier(MPI_COMM_WORLD);

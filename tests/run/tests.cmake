@@ -21,3 +21,7 @@ silodem_test(test_radius LABEL unit
 silodem_test(test_overlap LABEL input MPI
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/overlap_test.cpp
   DEPS silodem_run)
+# The skin's criterion: when the contact lists are rebuilt (RebuildSchedule).
+silodem_test(test_rebuild_schedule LABEL unit MPI
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/rebuild_schedule_test.cpp
+  DEPS silodem_run)

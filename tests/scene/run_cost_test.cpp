@@ -139,10 +139,10 @@ run = { until_settled = 1e-9, max_time = 0.01 }
   // 0.5 x 1000 over the 10,000 pouring steps, then 1000 for 20,000 steps.
   EXPECT_NEAR(p.particleSteps, 0.5 * 1000 * 10000 + 1000.0 * 20000, 1e-6);
   EXPECT_TRUE(p.upperBound);
-  // Arriving at sqrt(2 g h) = 2 m/s, each moves half the skin (1 mm) in 0.5 ms: 20 rebuilds over the
-  // pour, each of the half-poured 500 particles on average.
-  EXPECT_NEAR(p.pourRebuilds, 20.0, 1e-9);
-  const double stepping = p.particleSteps * (0.01 + 0.02 * 6.0) * 1e-6 + 20 * 500 * 0.5e-6;
+  // Arriving at sqrt(2 g h) = 2 m/s, each moves the skin (2 mm) in 1 ms: 10 rebuilds over the pour, each
+  // of the half-poured 500 particles on average.
+  EXPECT_NEAR(p.pourRebuilds, 10.0, 1e-9);
+  const double stepping = p.particleSteps * (0.01 + 0.02 * 6.0) * 1e-6 + 10 * 500 * 0.5e-6;
   EXPECT_NEAR(p.stepping, stepping, 1e-12);
   // 4 snapshots (t = 0, 0.01, 0.02, 0.03) and the checkpoint at the end, of the mean particle count.
   const double mean = p.particleSteps / 30000;

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 
 #include "silodem/core/vec3.hpp"
@@ -18,7 +19,15 @@ namespace silodem::integrate {
 struct DriftReport {
   double largestStep2 = 0.0;  // m², largest squared displacement this step
   std::uint32_t largestStepParticle = 0;
-  double largestSinceRebuild2 = 0.0;  // m², for the neighbour-list skin criterion
+  // m², the largest squared move since the last rebuild less a move all share (kickDrift's `shared`): two
+  // particles come nearer by at most twice its root, so a bed and a stream falling onto it, or a stream
+  // alone, count by how they move apart, not by how fast they fall; a particle's own move is at most its
+  // root plus the shared move's length (the skin's criterion, rebuild_schedule.hpp).
+  double largestRelativeMove2 = 0.0;
+  // m, per axis the least and the most any particle has moved since the last rebuild (none: +∞ and −∞);
+  // their middle serves as the next shared move.
+  Vec3 leastMove = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 mostMove = Vec3::Constant(-std::numeric_limits<double>::infinity());
 };
 
 // Particle i's half-kick by its force and torque over `half` = dt/2. The step's closing one is given by
@@ -55,13 +64,22 @@ inline __m512d squaredNorms(const __m512d v[3]) {
 
 // Eight particles at a time, the last pass masked (no remainder one by one: the same bits in any lane).
 template <bool rotates>
-DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double dt) {
+DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double dt, const Vec3& shared = Vec3::Zero()) {
   const __m512d half = _mm512_set1_pd(0.5 * dt), step = _mm512_set1_pd(dt);
-  const double pattern[24] = {gravity.x(), gravity.y(), gravity.z(), gravity.x(), gravity.y(), gravity.z(),
-                              gravity.x(), gravity.y(), gravity.z(), gravity.x(), gravity.y(), gravity.z(),
-                              gravity.x(), gravity.y(), gravity.z(), gravity.x(), gravity.y(), gravity.z(),
-                              gravity.x(), gravity.y(), gravity.z(), gravity.x(), gravity.y(), gravity.z()};
+  double pattern[24], sharedPattern[24];  // eight particles' components, xyz xyz ...
+  for (int k = 0; k < 24; ++k) {
+    pattern[k] = gravity[k % 3];
+    sharedPattern[k] = shared[k % 3];
+  }
   const __m512d g[3] = {_mm512_loadu_pd(pattern), _mm512_loadu_pd(pattern + 8), _mm512_loadu_pd(pattern + 16)};
+  const __m512d sharedMove[3] = {_mm512_loadu_pd(sharedPattern), _mm512_loadu_pd(sharedPattern + 8),
+                                 _mm512_loadu_pd(sharedPattern + 16)};
+  __m512d least[3], most[3];  // by component register
+  for (int k = 0; k < 3; ++k) {
+    least[k] = _mm512_set1_pd(std::numeric_limits<double>::infinity());
+    most[k] = _mm512_set1_pd(-std::numeric_limits<double>::infinity());
+  }
+  __m512d largestRelative2 = _mm512_setzero_pd();
   const __m512d massFactor = _mm512_set1_pd(0.75 / std::numbers::pi);
   double* const velocity = s.velocity.data()->data();
   double* const position = s.position.data()->data();
@@ -73,7 +91,7 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
   const std::int32_t* const material = s.material.data();
   const double* const inverseDensity = s.inverseDensity.data();
   // Per lane: the largest step (the first NaN, else the first largest) and the particle taking it.
-  __m512d largestStep2 = _mm512_setzero_pd(), largestSinceRebuild2 = _mm512_setzero_pd();
+  __m512d largestStep2 = _mm512_setzero_pd();
   __m256i largestParticle = _mm256_setzero_si256();
   const std::size_t count = s.owned;
   for (std::size_t i = 0; i < count; i += 8) {
@@ -93,7 +111,7 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
         perRadius);
     const __m512d turn = _mm512_mul_pd(half, _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(2.5), mass), perRadius2));
     const std::size_t at = 3 * i;
-    __m512d moved[3], stepped[3];
+    __m512d moved[3], stepped[3], relative[3];
     for (int k = 0; k < 3; ++k) {
       const std::size_t c = at + 8 * k;
       const __m512d v = _mm512_fmadd_pd(
@@ -108,8 +126,12 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
       const __m512d x = _mm512_add_pd(_mm512_maskz_loadu_pd(part[k], position + c), stepped[k]);
       _mm512_mask_storeu_pd(position + c, part[k], x);
       moved[k] = _mm512_sub_pd(x, _mm512_maskz_loadu_pd(part[k], atRebuild + c));
+      relative[k] = _mm512_sub_pd(moved[k], sharedMove[k]);
+      least[k] = _mm512_mask_min_pd(least[k], part[k], moved[k], least[k]);
+      most[k] = _mm512_mask_max_pd(most[k], part[k], moved[k], most[k]);
     }
-    const __m512d step2 = wide::squaredNorms(stepped), moved2 = wide::squaredNorms(moved);
+    const __m512d step2 = wide::squaredNorms(stepped);
+    largestRelative2 = _mm512_mask_max_pd(largestRelative2, lanes, wide::squaredNorms(relative), largestRelative2);
     // as one at a time: a NaN counts as the largest step and stays so (nothing compares above a NaN)
     const __mmask8 larger = _mm512_mask_cmp_pd_mask(lanes, step2, largestStep2, _CMP_NLE_UQ) &
                             _mm512_cmp_pd_mask(largestStep2, largestStep2, _CMP_EQ_OQ);
@@ -117,18 +139,25 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
     largestParticle = _mm256_mask_mov_epi32(
         largestParticle, larger,
         _mm256_add_epi32(_mm256_set1_epi32(static_cast<std::int32_t>(i)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
-    largestSinceRebuild2 = _mm512_mask_max_pd(largestSinceRebuild2, lanes, moved2, largestSinceRebuild2);
   }
-  alignas(64) double steps[8], since[8];
+  alignas(64) double steps[8], relative2[8], leastOf[24], mostOf[24];
   alignas(32) std::uint32_t particles[8];
   _mm512_store_pd(steps, largestStep2);
-  _mm512_store_pd(since, largestSinceRebuild2);
+  _mm512_store_pd(relative2, largestRelative2);
+  for (int k = 0; k < 3; ++k) {
+    _mm512_store_pd(leastOf + 8 * k, least[k]);
+    _mm512_store_pd(mostOf + 8 * k, most[k]);
+  }
   _mm256_store_si256(reinterpret_cast<__m256i*>(particles), largestParticle);
-  // Over the lanes as over the particles: the first NaN, else the largest, of the lowest particle.
   DriftReport report;
+  for (int k = 0; k < 24; ++k) {
+    report.leastMove[k % 3] = std::min(report.leastMove[k % 3], leastOf[k]);
+    report.mostMove[k % 3] = std::max(report.mostMove[k % 3], mostOf[k]);
+  }
+  // Over the lanes as over the particles: the first NaN, else the largest, of the lowest particle.
   bool first = true;
   for (int lane = 0; lane < 8; ++lane) {
-    report.largestSinceRebuild2 = std::max(report.largestSinceRebuild2, since[lane]);
+    report.largestRelativeMove2 = std::max(report.largestRelativeMove2, relative2[lane]);
     const double step2 = steps[lane];
     const bool nan = step2 != step2, bestNan = report.largestStep2 != report.largestStep2;
     const bool better = first || (nan && (!bestNan || particles[lane] < report.largestStepParticle)) ||
@@ -145,7 +174,7 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
 }
 #else
 template <bool rotates>
-DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double dt) {
+DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double dt, const Vec3& shared = Vec3::Zero()) {
   DriftReport report;
   const double half = 0.5 * dt;
   const std::size_t count = s.owned;
@@ -159,8 +188,10 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
       report.largestStep2 = step2;
       report.largestStepParticle = static_cast<std::uint32_t>(i);
     }
-    const double moved2 = (s.position[i] - s.positionAtRebuild[i]).squaredNorm();
-    report.largestSinceRebuild2 = std::max(report.largestSinceRebuild2, moved2);
+    const Vec3 moved = s.position[i] - s.positionAtRebuild[i];
+    report.largestRelativeMove2 = std::max(report.largestRelativeMove2, (moved - shared).squaredNorm());
+    report.leastMove = report.leastMove.cwiseMin(moved);
+    report.mostMove = report.mostMove.cwiseMax(moved);
   }
   return report;
 }
