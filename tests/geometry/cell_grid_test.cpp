@@ -1,9 +1,12 @@
 // CellGrid::bin: each particle listed once, cell by cell in increasing cell index and by increasing
 // index within a cell, every cell's range exactly its particles, the grid reused from one binning to
-// the next (cells emptied, cells newly filled, particles out of cell order, points outside clamped).
+// the next (cells emptied, cells newly filled, particles out of cell order, points outside clamped), and
+// every run of consecutive cells one part of the order.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -38,6 +41,21 @@ void expectBinned(const CellGrid& grid, const std::vector<Vec3>& positions) {
   }
   for (std::uint32_t cell = 0; cell < grid.cellCount(); ++cell)
     if (!cells.count(cell)) EXPECT_EQ(grid.range(cell).end - grid.range(cell).begin, 0u) << "empty cell " << cell;
+  // Runs of one to three consecutive cells (the pair search's rows): one part of order(), from the
+  // first occupied cell's begin, holding their particles; none occupied, an empty part.
+  for (std::uint32_t first = 0; first < grid.cellCount(); ++first)
+    for (std::uint32_t last = first; last < std::min<std::size_t>(first + 3, grid.cellCount()); ++last) {
+      std::size_t count = 0;
+      std::optional<std::uint32_t> begin;
+      for (std::uint32_t cell = first; cell <= last; ++cell)
+        if (const auto it = cells.find(cell); it != cells.end()) {
+          if (!begin) begin = grid.range(cell).begin;
+          count += it->second.size();
+        }
+      const auto run = grid.range(first, last);
+      ASSERT_EQ(run.end - run.begin, count) << "cells " << first << " to " << last;
+      if (begin) ASSERT_EQ(run.begin, *begin) << "cells " << first << " to " << last;
+    }
 }
 
 TEST(CellGrid, BinListsEachParticleOnceCellByCellAndIndexWithinACell) {

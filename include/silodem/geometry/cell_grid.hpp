@@ -2,6 +2,7 @@
 // Link cells: a uniform grid with cell edge >= the neighbour cut-off, so that every pair closer than
 // the cut-off sits in the same or adjacent cells (Allen & Tildesley, Computer Simulation of Liquids,
 // 5.3). A margin layer of cells around the domain holds particles that have just left it.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <span>
@@ -62,17 +63,20 @@ class CellGrid {
     const std::uint32_t k = slotOfCell_[cell];
     return k == empty ? Range{} : Range{occupiedBegin_[k], occupiedBegin_[k + 1]};
   }
-  // Cells first..last of consecutive indices (part of a row): their particles are one part of order().
+  // Cells first..last of consecutive indices (part of a row): their particles are one part of order(),
+  // from the first occupied one's begin to the last's end. Without branches (under a pouring stream
+  // which of the cells are empty cannot be predicted): the least slot, empty being the largest, and the
+  // greatest, empty taken as −1; none occupied gives an empty range.
   Range range(std::uint32_t first, std::uint32_t last) const {
-    Range r;
-    bool found = false;
-    for (std::uint32_t cell = first; cell <= last; ++cell)
-      if (const std::uint32_t k = slotOfCell_[cell]; k != empty) {
-        if (!found) r.begin = occupiedBegin_[k];
-        r.end = occupiedBegin_[k + 1];
-        found = true;
-      }
-    return r;
+    std::uint32_t least = empty;
+    std::int32_t greatest = -1;
+    for (std::uint32_t cell = first; cell <= last; ++cell) {
+      const std::uint32_t k = slotOfCell_[cell];
+      least = std::min(least, k);
+      greatest = std::max(greatest, static_cast<std::int32_t>(k));
+    }
+    least = least == empty ? 0 : least;  // none: [begin of slot 0, begin of slot 0)
+    return {occupiedBegin_[least], occupiedBegin_[static_cast<std::uint32_t>(greatest + 1)]};
   }
 
  private:
