@@ -12,6 +12,7 @@ enum Figure { RelativeMove2, SharedMove, Step2, WallMove2, WallStep2, Trouble, M
 }
 
 RebuildSchedule::Decision RebuildSchedule::decide(double skin) {
+  static_assert(NegatedLeastMove + 3 == figureCount);
   Decision decision;
   if (!decidedAhead_ && !reduction_.running()) return decision;
   std::array<double, figureCount> global;
@@ -37,8 +38,8 @@ RebuildSchedule::Decision RebuildSchedule::decide(double skin) {
 
 void RebuildSchedule::post(const Figures& f) {
   std::array<double, figureCount> local{};
-  local[SharedMove] = f.sharedMove;
   local[RelativeMove2] = f.relativeMove2;
+  local[SharedMove] = f.sharedMove;
   local[Step2] = f.step2;
   local[WallMove2] = f.wallMove2;
   local[WallStep2] = f.wallStep2;
