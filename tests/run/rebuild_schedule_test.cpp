@@ -80,6 +80,18 @@ TEST(RebuildSchedule, CarriesTheNewsOfTrouble) {
   const auto decision = schedule.decide(skin);
   EXPECT_TRUE(decision.troubleSomewhere);
   EXPECT_FALSE(decision.rebuild);
+}
+
+// A rebuild starts the moves afresh: the shared move goes back to zero.
+TEST(RebuildSchedule, ARebuildZeroesTheSharedMove) {
+  const silodem::parallel::Context context;
+  RebuildSchedule schedule(context);
+  RebuildSchedule::Figures figures;
+  figures.leastMove = Vec3(0.1 * skin, 0.0, -0.4 * skin);
+  figures.mostMove = Vec3(0.3 * skin, 0.0, 0.0);
+  EXPECT_FALSE(rebuildAfter(schedule, figures));
+  const Vec3 middle(0.2 * skin, 0.0, -0.2 * skin);  // of the least and the most move, per axis
+  for (int axis = 0; axis < 3; ++axis) EXPECT_NEAR(schedule.sharedMove()[axis], middle[axis], 1e-18) << axis;
   schedule.noteRebuild();
   EXPECT_EQ(schedule.sharedMove(), Vec3::Zero());
 }
