@@ -385,6 +385,39 @@ void sortBeside(std::vector<Record>& records, std::vector<Vec3>& rolling, Key ke
   rolling = std::move(sortedRolling);
 }
 
+// Where each particle's saved springs begin, in records sorted by particle id: a table over the ids'
+// range when it is at most four times the records (one read a particle, where a binary search costs
+// about twenty scattered ones), else a binary search.
+template <class Record>
+class FirstById {
+ public:
+  using Iterator = typename std::vector<Record>::const_iterator;
+  FirstById(const std::vector<Record>& records, ParticleId Record::*id) : records_(records), id_(id) {
+    if (records.empty()) return;
+    lowest_ = records.front().*id;
+    highest_ = records.back().*id;
+    if (highest_ - lowest_ >= 4 * records.size()) return;
+    first_.assign(highest_ - lowest_ + 1, none);
+    for (std::size_t k = records.size(); k-- > 0;) first_[records[k].*id - lowest_] = static_cast<std::uint32_t>(k);
+  }
+  // The first record of `particle`, or the end when it has none.
+  Iterator operator()(ParticleId particle) const {
+    if (records_.empty() || particle < lowest_ || particle > highest_) return records_.end();
+    if (first_.empty())
+      return std::lower_bound(records_.begin(), records_.end(), particle,
+                              [&](const Record& r, ParticleId x) { return r.*id_ < x; });
+    const std::uint32_t k = first_[particle - lowest_];
+    return k == none ? records_.end() : records_.begin() + k;
+  }
+
+ private:
+  static constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  const std::vector<Record>& records_;
+  ParticleId Record::*id_;
+  ParticleId lowest_ = 0, highest_ = 0;
+  std::vector<std::uint32_t> first_;
+};
+
 }  // namespace
 
 void sortSprings(SavedSprings& saved) {
@@ -403,14 +436,14 @@ void restoreSprings(const particles::ParticleStore& s, const SavedSprings& saved
   }
   // Per particle, its saved springs (a range, by partner id) merged with its pairs (by partner id too):
   // one search a particle, not one a pair.
-  const auto byFirst = [](const auto& x, ParticleId id) { return x.a < id; };
-  if (!saved.pairs.empty())
+  if (!saved.pairs.empty()) {
+    const FirstById<SavedSprings::PairSpring> firstSaved(saved.pairs, &SavedSprings::PairSpring::a);
     for (std::size_t i = 0; i + 1 < pairs.start.size(); ++i) {
       std::uint32_t first = pairs.start[i];  // its first pair on the lower id's side: none, no search
       while (first < pairs.start[i + 1] && pairs.entries[first].isSecond()) ++first;
       if (first == pairs.start[i + 1]) continue;
       const ParticleId ia = s.id[i];
-      auto it = std::lower_bound(saved.pairs.begin(), saved.pairs.end(), ia, byFirst);
+      auto it = firstSaved(ia);
       for (std::uint32_t k = first; k < pairs.start[i + 1] && it != saved.pairs.end() && it->a == ia; ++k) {
         const PairSide side = pairs.entries[k];
         if (side.isSecond()) continue;  // the pair's lower id is the partner's: restored from its side
@@ -423,12 +456,13 @@ void restoreSprings(const particles::ParticleStore& s, const SavedSprings& saved
         }
       }
     }
-  const auto byParticle = [](const auto& x, ParticleId id) { return x.particle < id; };
-  if (!saved.walls.empty())
+  }
+  if (!saved.walls.empty()) {
+    const FirstById<SavedSprings::WallSpring> firstSaved(saved.walls, &SavedSprings::WallSpring::particle);
     for (std::size_t i = 0; i + 1 < walls.start.size(); ++i) {
       if (walls.start[i] == walls.start[i + 1]) continue;
       const ParticleId id = s.id[i];
-      auto it = std::lower_bound(saved.walls.begin(), saved.walls.end(), id, byParticle);
+      auto it = firstSaved(id);
       for (std::uint32_t k = walls.start[i]; k < walls.start[i + 1]; ++k) {  // by wall index, as saved
         while (it != saved.walls.end() && it->particle == id && it->wall < walls.wall[k]) ++it;
         if (it == saved.walls.end() || it->particle != id) break;
@@ -438,6 +472,7 @@ void restoreSprings(const particles::ParticleStore& s, const SavedSprings& saved
         }
       }
     }
+  }
 }
 
 }  // namespace silodem::contact

@@ -162,6 +162,21 @@ TEST(Springs, SavedByIdAndRestoredOntoTheSameContactsAfterReordering) {
   for (std::size_t i = 0; i < st.size(); ++i)
     for (std::uint32_t k = w.wallContacts.start[i]; k < w.wallContacts.start[i + 1]; ++k)
       EXPECT_EQ(w.wallContacts.spring[k], wallSpring(st.id[i], w.wallContacts.wall[k])) << "particle " << st.id[i];
+
+  // Ids far apart (as after many removals), in the same order: the saved springs are then found by a
+  // binary search, not a table over the ids' range; the same springs again.
+  constexpr ParticleId spread = 1000;
+  auto sparse = saved;
+  for (auto& spring : sparse.pairs) spring.a *= spread, spring.b *= spread;
+  for (auto& spring : sparse.walls) spring.particle *= spread;
+  for (auto& id : st.id) id *= spread;
+  contact::restoreSprings(st, sparse, w.pairs, w.wallContacts);
+  for (std::size_t p = 0; p < w.pairs.size(); ++p)
+    EXPECT_EQ(w.pairs.spring[p], pairSpring(st.id[w.pairs.a[p]] / spread, st.id[w.pairs.b[p]] / spread)) << "pair " << p;
+  for (std::size_t i = 0; i < st.size(); ++i)
+    for (std::uint32_t k = w.wallContacts.start[i]; k < w.wallContacts.start[i + 1]; ++k)
+      EXPECT_EQ(w.wallContacts.spring[k], wallSpring(st.id[i] / spread, w.wallContacts.wall[k]))
+          << "particle " << st.id[i];
 }
 
 // A frictionless scene stores no tangential history and no rotation state, even with contacts.

@@ -1,7 +1,7 @@
 #pragma once
-// Candidate contacts in contiguous arrays, rebuilt only when some particle has moved more than half
-// the skin since the last build: particle pairs closer than r_a + r_b + skin and particle–wall pairs
-// closer than r + skin.
+// Candidate contacts in contiguous arrays, rebuilt only when two particles, or a particle and a wall,
+// may have come nearer by the skin since the last build (run/rebuild_schedule.hpp): particle pairs
+// closer than r_a + r_b + skin and particle–wall pairs closer than r + skin.
 #include <cstdint>
 #include <span>
 #include <vector>
