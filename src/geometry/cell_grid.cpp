@@ -1,6 +1,7 @@
 #include "silodem/geometry/cell_grid.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 
@@ -20,6 +21,17 @@ CellGrid::CellGrid(const Vec3& domainMin, const Vec3& domainMax, double minimumE
                              " cells: the domain is too large for the particle size");
 }
 
+void CellGrid::sortByBits() {
+  occupiedBits_.resize((cellCount() + 63) / 64, 0);  // all zero between calls
+  for (const std::uint32_t cell : occupiedCell_) occupiedBits_[cell / 64] |= std::uint64_t{1} << (cell % 64);
+  std::size_t k = 0;
+  for (std::size_t w = 0; w < occupiedBits_.size(); ++w) {
+    for (std::uint64_t bits = occupiedBits_[w]; bits != 0; bits &= bits - 1)
+      occupiedCell_[k++] = static_cast<std::uint32_t>(64 * w + static_cast<std::size_t>(std::countr_zero(bits)));
+    occupiedBits_[w] = 0;
+  }
+}
+
 void CellGrid::bin(std::span<const Vec3> positions) {
   const std::size_t n = positions.size();
   if (slotOfCell_.size() != cellCount()) slotOfCell_.assign(cellCount(), empty);
@@ -35,9 +47,15 @@ void CellGrid::bin(std::span<const Vec3> positions) {
       occupiedCell_.push_back(cell);
     }
   }
-  // Particles sorted at the last rebuild mostly come in cell order already.
-  if (!std::is_sorted(occupiedCell_.begin(), occupiedCell_.end()))
-    std::sort(occupiedCell_.begin(), occupiedCell_.end());
+  // Particles sorted at the last rebuild mostly come in cell order already. Otherwise a bit a cell,
+  // read in order, sorts the cells in O(cells / 64) when that is less than sorting them would take.
+  if (!std::is_sorted(occupiedCell_.begin(), occupiedCell_.end())) {
+    const std::size_t words = (cellCount() + 63) / 64;
+    if (words < 8 * occupiedCell_.size())
+      sortByBits();
+    else
+      std::sort(occupiedCell_.begin(), occupiedCell_.end());
+  }
   const std::size_t cells = occupiedCell_.size();
   for (std::size_t k = 0; k < cells; ++k) slotOfCell_[occupiedCell_[k]] = static_cast<std::uint32_t>(k);
   occupiedBegin_.assign(cells + 1, 0);

@@ -82,5 +82,22 @@ TEST(CellGrid, BinListsEachParticleOnceCellByCellAndIndexWithinACell) {
   expectBinned(grid, {});
 }
 
+// Out of cell order the occupied cells are sorted by a bit a cell when the grid has fewer than 512 cells
+// an occupied one (above), else by comparison: a sparse grid of a million cells holding a hundred.
+TEST(CellGrid, BinsASparseGridOutOfOrder) {
+  CellGrid grid(Vec3(0, 0, 0), Vec3(1, 1, 1), 0.01);
+  ASSERT_GE(grid.cellCount(), 1'000'000u);
+  std::mt19937_64 random(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Vec3> positions(100);
+  for (auto& x : positions) x = Vec3(u(random), u(random), u(random));
+  grid.bin(positions);
+  expectBinned(grid, positions);
+  positions.resize(3000);  // now the bits: the same grid reused
+  for (auto& x : positions) x = Vec3(u(random), u(random), u(random));
+  grid.bin(positions);
+  expectBinned(grid, positions);
+}
+
 }  // namespace
 }  // namespace silodem::geometry

@@ -44,7 +44,8 @@ class CellGrid {
   // Sorts the positions by cell (by index within a cell): afterwards order() lists particle indices
   // cell by cell, occupied(k) is the k-th non-empty cell in increasing cell index, and range(c) cell c's
   // part of order(). A counting sort over the occupied cells only, without scratch: the work is O(N)
-  // (O(N log N) when the particles are not in cell order), never O(cells), so sparse domains stay cheap.
+  // when the particles come in cell order; otherwise the occupied cells are sorted in the lesser of
+  // O(N log N) and O(cells / 64), so sparse domains stay cheap.
   void bin(std::span<const Vec3> positions);
   const std::vector<std::uint32_t>& order() const { return order_; }
   struct Occupied {
@@ -53,9 +54,9 @@ class CellGrid {
   std::size_t occupiedCount() const { return occupiedCell_.size(); }
   Occupied occupied(std::size_t k) const { return {occupiedCell_[k], occupiedBegin_[k], occupiedBegin_[k + 1]}; }
   // What binning keeps: per particle its slot in order() and at most one occupied cell (its index and
-  // where its part of order() begins); per cell its slot (silodem check's memory estimate).
+  // where its part of order() begins); per cell its slot and a bit (silodem check's memory estimate).
   static constexpr std::size_t bytesPerParticle = 3 * sizeof(std::uint32_t);
-  static constexpr std::size_t bytesPerCell = sizeof(std::uint32_t);
+  static constexpr double bytesPerCell = sizeof(std::uint32_t) + 1.0 / 8;
   struct Range {
     std::uint32_t begin = 0, end = 0;
   };
@@ -89,6 +90,9 @@ class CellGrid {
   std::vector<std::uint32_t> occupiedCell_;   // the non-empty cells, increasing
   std::vector<std::uint32_t> occupiedBegin_;  // where each one's part of order_ begins; one more at the end
   std::vector<std::uint32_t> slotOfCell_;     // index into occupiedCell_, or empty
+  std::vector<std::uint64_t> occupiedBits_;   // a bit a cell, all zero but within sortByBits
+  // Sorts occupiedCell_ by setting their bits and reading them back in order.
+  void sortByBits();
 };
 
 }  // namespace silodem::geometry
