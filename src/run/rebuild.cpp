@@ -112,7 +112,7 @@ void World::rebuild(Rebuild mode) {
   };
   if (const auto inside = particles::slotsStaying(store.owned, staysInside)) {  // freed before the lists
     noteRemoved(*inside);
-    store.permute(*inside);
+    store.permute(*inside, restoring);
   }
 
   const auto communicationBegin = Clock::now();
@@ -122,7 +122,7 @@ void World::rebuild(Rebuild mode) {
 
   // Sorting by cell puts neighbours next to each other in memory.
   grid.bin(std::span<const Vec3>(store.position.data(), store.owned));
-  store.permute(grid.order());
+  store.permute(grid.order(), restoring);  // what a particle does not carry is set afresh below and by the force pass
   halo.build(store, *domains);
   grid.bin(store.position);
   if (!restoring) store.positionAtRebuild = store.position;

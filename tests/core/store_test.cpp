@@ -29,10 +29,11 @@ ParticleStore numberedStore(std::size_t n) {
   return s;
 }
 
-void expectPermutedAsACopy(const std::vector<std::uint32_t>& order) {
+// Without the recomputed fields (a rebuild's sort) those stay in their slots.
+void expectPermutedAsACopy(const std::vector<std::uint32_t>& order, bool withRecomputed) {
   const ParticleStore before = numberedStore(1000);
   ParticleStore after = before;
-  after.permute(order);
+  after.permute(order, withRecomputed);
   ASSERT_EQ(after.size(), order.size());
   EXPECT_EQ(after.owned, order.size());
   for (std::size_t k = 0; k < order.size(); ++k) {
@@ -42,11 +43,16 @@ void expectPermutedAsACopy(const std::vector<std::uint32_t>& order) {
     EXPECT_EQ(after.velocity[k], before.velocity[from]);
     EXPECT_EQ(after.radius[k], before.radius[from]);
     EXPECT_EQ(after.material[k], before.material[from]);
-    EXPECT_EQ(after.force[k], before.force[from]);
-    EXPECT_EQ(after.positionAtRebuild[k], before.positionAtRebuild[from]);
     EXPECT_EQ(after.angularVelocity[k], before.angularVelocity[from]);
-    EXPECT_EQ(after.torque[k], before.torque[from]);
+    const std::size_t recomputedFrom = withRecomputed ? from : k;
+    EXPECT_EQ(after.force[k], before.force[recomputedFrom]);
+    EXPECT_EQ(after.positionAtRebuild[k], before.positionAtRebuild[recomputedFrom]);
+    EXPECT_EQ(after.torque[k], before.torque[recomputedFrom]);
   }
+}
+void expectPermutedAsACopy(const std::vector<std::uint32_t>& order) {
+  expectPermutedAsACopy(order, true);
+  expectPermutedAsACopy(order, false);
 }
 
 TEST(ParticleStore, PermutationInPlaceMovesEveryField) {

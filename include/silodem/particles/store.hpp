@@ -68,8 +68,11 @@ struct ParticleStore {
   }
   // Applies a permutation of the owned particles (ghosts must have been dropped): new slot k takes the
   // particle that was in slot order[k]; slots not listed are dropped. Used for removal, migration and
-  // the spatial sort at rebuild.
-  void permute(const std::vector<std::uint32_t>& order);
+  // the spatial sort at rebuild. Without `withRecomputed` the fields that do not travel (Travel::Never:
+  // the force, the torque, the reference position), which a rebuild and the force pass after it set
+  // afresh, are left in their slots, holding no particle's values until then (72 of 164 bytes a
+  // particle not moved).
+  void permute(const std::vector<std::uint32_t>& order, bool withRecomputed = true);
   void dropGhosts() { resize(owned); }
 
   // A particle's fields that travel with it (Travel::WithParticle and EveryStep), as bytes: what a ghost
@@ -217,13 +220,15 @@ inline void ParticleStore::add(ParticleId newId, const Vec3& x, const Vec3& v, c
 // In place where it can be (a rebuild's spatial sort is a permutation, a removal keeps slots in order),
 // so that a rebuild holds no second copy of a column: at a million particles that copy, freed and taken
 // again column by column, is what the peak memory of a rebuilding run would add.
-inline void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
+inline void ParticleStore::permute(const std::vector<std::uint32_t>& order, bool withRecomputed) {
   const std::size_t n = order.size();
+  auto moved = [&](const auto& field) { return withRecomputed || field.travel != Travel::Never; };
   bool increasing = true;
   for (std::size_t k = 1; k < n && increasing; ++k) increasing = order[k - 1] < order[k];
   if (increasing) {  // order[k] >= k: a forward pass reads each slot before it is written
-    forEachField([&](const auto&, auto& column) {
-      for (std::size_t k = 0; k < n; ++k) column[k] = column[order[k]];
+    forEachField([&](const auto& field, auto& column) {
+      if (moved(field))
+        for (std::size_t k = 0; k < n; ++k) column[k] = column[order[k]];
     });
     resize(n);
   } else if (n == size()) {  // a permutation: follow its cycles, each column with one value aside
@@ -234,7 +239,8 @@ inline void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
       leaders.push_back(s);
       for (std::uint32_t j = s; !seen[j]; j = order[j]) seen[j] = true;
     }
-    forEachField([&](const auto&, auto& column) {
+    forEachField([&](const auto& field, auto& column) {
+      if (!moved(field)) return;
       for (const std::uint32_t s : leaders) {
         const auto first = column[s];
         std::uint32_t j = s;
@@ -243,7 +249,8 @@ inline void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
       }
     });
   } else {
-    forEachField([&](const auto&, auto& column) {
+    forEachField([&](const auto& field, auto& column) {
+      if (!moved(field)) return column.resize(n);
       std::remove_reference_t<decltype(column)> next(n);
       for (std::size_t k = 0; k < n; ++k) next[k] = column[order[k]];
       column.swap(next);
