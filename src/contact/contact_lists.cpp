@@ -296,6 +296,44 @@ void releaseSprings(PairList& pairs, WallList& walls) {
   release(walls.rollingSpring);
 }
 
+namespace {
+
+// Whether a table over the ids' range beats searching or sorting `count` of them: when that range is at
+// most four times their number (ids are dense in most runs; 4 B an id).
+bool tabulateIds(ParticleId lowest, ParticleId highest, std::size_t count) { return highest - lowest < 4 * count; }
+
+// The slots i with chosen[i], in increasing id: read off a table by id, else sorted.
+std::vector<std::uint32_t> slotsById(const particles::ParticleStore& s, const std::vector<std::uint8_t>& chosen) {
+  ParticleId lowest = std::numeric_limits<ParticleId>::max(), highest = 0;
+  std::size_t count = 0;
+  for (std::uint32_t i = 0; i < chosen.size(); ++i)
+    if (chosen[i]) {
+      lowest = std::min(lowest, s.id[i]);
+      highest = std::max(highest, s.id[i]);
+      ++count;
+    }
+  std::vector<std::uint32_t> slots;
+  slots.reserve(count);
+  if (count > 0 && tabulateIds(lowest, highest, count)) {
+    constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+    std::vector<std::uint32_t> slotOfId(highest - lowest + 1, none);
+    for (std::uint32_t i = 0; i < chosen.size(); ++i)
+      if (chosen[i]) slotOfId[s.id[i] - lowest] = i;
+    for (const std::uint32_t i : slotOfId)
+      if (i != none) slots.push_back(i);
+    return slots;
+  }
+  std::vector<std::pair<ParticleId, std::uint32_t>> byId;  // (id, slot)
+  byId.reserve(count);
+  for (std::uint32_t i = 0; i < chosen.size(); ++i)
+    if (chosen[i]) byId.emplace_back(s.id[i], i);
+  std::sort(byId.begin(), byId.end());
+  for (const auto& entry : byId) slots.push_back(entry.second);
+  return slots;
+}
+
+}  // namespace
+
 SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pairs, const WallList& walls,
                          bool ownedOnly) {
   SavedSprings saved;
@@ -330,11 +368,8 @@ SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pair
       }
   // Each particle's springs come in its entries' order, by partner id (and its walls by index): taking
   // the particles by id gives the springs sorted as restoreSprings reads them, without sorting them.
-  std::vector<std::pair<ParticleId, std::uint32_t>> withSprings;  // (id, slot)
-  for (std::uint32_t i = 0; i < particles; ++i)
-    if (hasSpring[i]) withSprings.emplace_back(s.id[i], i);
+  const std::vector<std::uint32_t> withSprings = slotsById(s, hasSpring);
   release(hasSpring);
-  std::sort(withSprings.begin(), withSprings.end());
   // Counted first: the saved springs live beside the lists through a rebuild, so no growth slack.
   saved.pairs.reserve(pairCount);
   saved.walls.reserve(wallCount);
@@ -342,7 +377,8 @@ SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pair
     saved.pairRolling.reserve(pairCount);
     saved.wallRolling.reserve(wallCount);
   }
-  for (const auto& [id, i] : withSprings) {
+  for (const std::uint32_t i : withSprings) {
+    const ParticleId id = s.id[i];
     if (i < pairParticles)
       for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1]; ++k)
         if (const PairSide side = pairs.entries[k]; !side.isSecond() && pairKept(side.pair())) {
@@ -385,9 +421,8 @@ void sortBeside(std::vector<Record>& records, std::vector<Vec3>& rolling, Key ke
   rolling = std::move(sortedRolling);
 }
 
-// Where each particle's saved springs begin, in records sorted by particle id: a table over the ids'
-// range when it is at most four times the records (one read a particle, where a binary search costs
-// about twenty scattered ones), else a binary search.
+// Where each particle's saved springs begin, in records sorted by particle id: a table by id (one read a
+// particle, where a binary search costs about twenty scattered ones), else a binary search.
 template <class Record>
 class FirstById {
  public:
@@ -396,7 +431,7 @@ class FirstById {
     if (records.empty()) return;
     lowest_ = records.front().*id;
     highest_ = records.back().*id;
-    if (highest_ - lowest_ >= 4 * records.size()) return;
+    if (!tabulateIds(lowest_, highest_, records.size())) return;
     first_.assign(highest_ - lowest_ + 1, none);
     for (std::size_t k = records.size(); k-- > 0;) first_[records[k].*id - lowest_] = static_cast<std::uint32_t>(k);
   }

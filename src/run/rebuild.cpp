@@ -38,6 +38,7 @@ void World::balanceBeforeCreating(std::span<const std::int64_t> incoming) {
 }
 
 void World::rebalanceIfNeeded(std::span<const std::int64_t> incoming) {
+  if (domains->ranks() == 1) return;  // balanced as it stands (imbalance and its peak stay 1)
   // Work per block: each particle and each of its candidate pairs from the last build, and each
   // particle about to be created.
   std::vector<std::int64_t> work(domains->blockCount(), 0);
@@ -124,7 +125,10 @@ void World::rebuild(Rebuild mode) {
   grid.bin(std::span<const Vec3>(store.position.data(), store.owned));
   store.permute(grid.order(), restoring);  // what a particle does not carry is set afresh below and by the force pass
   halo.build(store, *domains);
-  grid.bin(store.position);
+  if (store.size() == store.owned)
+    grid.renumberInOrder();  // no ghosts came
+  else
+    grid.bin(store.position);
   if (!restoring) store.positionAtRebuild = store.position;
 
   contact::buildPairList(store, grid, skin, pairs);

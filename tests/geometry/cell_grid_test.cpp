@@ -82,6 +82,21 @@ TEST(CellGrid, BinListsEachParticleOnceCellByCellAndIndexWithinACell) {
   expectBinned(grid, {});
 }
 
+// Binned, the positions put in order(), then renumbered: as if they had been binned in that order.
+TEST(CellGrid, RenumberedInOrderIsBinningTheSortedPositions) {
+  CellGrid grid(Vec3(0, 0, 0), Vec3(1, 0.5, 0.3), 0.1);
+  std::mt19937_64 random(5);
+  std::uniform_real_distribution<double> u(-0.05, 1.05);
+  std::vector<Vec3> positions(2000);
+  for (auto& x : positions) x = Vec3(u(random), 0.5 * u(random), 0.3 * u(random));
+  grid.bin(positions);
+  std::vector<Vec3> sorted;
+  for (std::uint32_t i : grid.order()) sorted.push_back(positions[i]);
+  ASSERT_FALSE(std::is_sorted(grid.order().begin(), grid.order().end()));
+  grid.renumberInOrder();
+  expectBinned(grid, sorted);
+}
+
 // Out of cell order the occupied cells are sorted by a bit a cell when the grid has fewer than 512 cells
 // an occupied one (above), else by comparison: a sparse grid of a million cells holding a hundred.
 TEST(CellGrid, BinsASparseGridOutOfOrder) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <numeric>
 #include <span>
 #include <vector>
 
@@ -48,6 +49,9 @@ class CellGrid {
   // O(N log N) and O(cells / 64), so sparse domains stay cheap.
   void bin(std::span<const Vec3> positions);
   const std::vector<std::uint32_t>& order() const { return order_; }
+  // Once the particles binned have been put in order() (ParticleStore::permute), what bin() of them
+  // would give, without binning: the cells as they are, order() the identity.
+  void renumberInOrder() { std::iota(order_.begin(), order_.end(), 0u); }
   struct Occupied {
     std::uint32_t cell, begin, end;
   };
