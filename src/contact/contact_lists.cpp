@@ -53,7 +53,10 @@ void addPair(const particles::ParticleStore& s, std::uint32_t i, std::uint32_t j
 void addPairs(const particles::ParticleStore& s, std::uint32_t i, const std::uint32_t* order, std::uint32_t from,
               std::uint32_t to, double skin, PairList& pairs, BoundaryPairs& boundary) {
 #if defined(SILODEM_WIDE)
-  if (from >= to) return;
+  if (to - from <= 2) {  // as under a stream: masked gathers for one or two cost more than they save
+    for (std::uint32_t q = from; q < to; ++q) addPair(s, i, order[q], skin, pairs, boundary);
+    return;
+  }
   const double* const position = s.position.data()->data();
   const Vec3& xi = s.position[i];
   const Wide x{xi.x()}, y{xi.y()}, z{xi.z()}, ri{s.radius[i]};
