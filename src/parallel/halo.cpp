@@ -133,6 +133,7 @@ void Halo::finish(particles::ParticleStore& store) {
 
 std::int64_t migrate(particles::ParticleStore& store, contact::SavedSprings& springs, const Decomposition& domains) {
   const int ranks = domains.ranks(), me = domains.rank();
+  if (ranks == 1) return 0;  // nowhere to go
   std::vector<std::vector<std::byte>> out(ranks);
   std::vector<std::vector<contact::SavedSprings::PairSpring>> pairOut(ranks);
   std::vector<std::vector<contact::SavedSprings::WallSpring>> wallOut(ranks);
