@@ -13,58 +13,73 @@ Placement::Placement(const World& world, const parallel::Context& context, const
     : world_(world), context_(context) {
   const double rmax = std::max(largestNewRadius, world.largestRadius);
   grid_ = geometry::CellGrid(box.min, box.max, 2.0 * rmax);
-  existing_.resize(grid_.cellCount());
-  acceptedCells_.resize(grid_.cellCount());
+  lastAcceptedInCell_.assign(grid_.cellCount(), none);
   const auto& st = world.store;
+  std::vector<Vec3> positions;
   for (std::uint32_t i = 0; i < st.owned; ++i) {
     // Only particles that can reach into the box matter.
     const Vec3& x = st.position[i];
     if (((x.array() < box.min.array() - 2.0 * rmax) || (x.array() > box.max.array() + 2.0 * rmax)).any()) continue;
-    existing_[grid_.cellOf(x)].push_back(i);
+    nearby_.push_back(i);
+    positions.push_back(x);
   }
+  grid_.bin(positions);
 }
 
-template <class Position, class Radius, class Hit>
-bool Placement::visitOverlaps(const Candidate& c, const Cells& cells, Position position, Radius radius, Hit hit) const {
+template <class InCell, class Position, class Radius, class Hit>
+bool Placement::visitOverlaps(const Candidate& c, InCell inCell, Position position, Radius radius, Hit hit) const {
   const auto centre = grid_.cellCoordinates(c.x);
-  bool any = false;
-  for (int dz = -1; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
+  bool any = false, more = true;
+  for (int dz = -1; dz <= 1 && more; ++dz)
+    for (int dy = -1; dy <= 1 && more; ++dy)
+      for (int dx = -1; dx <= 1 && more; ++dx) {
         const std::array<int, 3> cell{centre[0] + dx, centre[1] + dy, centre[2] + dz};
         if (cell[0] < 0 || cell[1] < 0 || cell[2] < 0 || cell[0] >= grid_.dims()[0] || cell[1] >= grid_.dims()[1] ||
             cell[2] >= grid_.dims()[2])
           continue;
-        for (std::uint32_t k : cells[grid_.cellIndex(cell)]) {
-          if (spheresOverlap(position(k), radius(k), c.x, c.r)) {
+        inCell(grid_.cellIndex(cell), [&](std::uint32_t k) {
+          if (more && spheresOverlap(position(k), radius(k), c.x, c.r)) {
             any = true;
-            if (!hit(k)) return true;
+            more = hit(k);
           }
-        }
+        });
       }
   return any;
 }
 
-template <class Position, class Radius>
-bool Placement::overlapsIn(const Candidate& c, const Cells& cells, Position position, Radius radius) const {
-  return visitOverlaps(c, cells, position, radius, [](std::uint32_t) { return false; });
+template <class Hit>
+bool Placement::visitExisting(const Candidate& c, Hit hit) const {
+  const auto& st = world_.store;
+  return visitOverlaps(
+      c,
+      [&](std::uint32_t cell, auto&& visit) {
+        const auto range = grid_.range(cell);
+        for (std::uint32_t k = range.begin; k < range.end; ++k) visit(nearby_[grid_.order()[k]]);
+      },
+      [&](std::uint32_t i) { return st.position[i]; }, [&](std::uint32_t i) { return st.radius[i]; }, hit);
+}
+
+bool Placement::overlapsAccepted(const Candidate& c) const {
+  return visitOverlaps(
+      c,
+      [&](std::uint32_t cell, auto&& visit) {
+        for (std::uint32_t k = lastAcceptedInCell_[cell]; k != none; k = previousAccepted_[k]) visit(k);
+      },
+      [&](std::uint32_t k) { return accepted_[k].x; }, [&](std::uint32_t k) { return accepted_[k].r; },
+      [](std::uint32_t) { return false; });
 }
 
 std::vector<std::uint32_t> Placement::overlapping(const Candidate& c) const {
   std::vector<std::uint32_t> out;
-  const auto& st = world_.store;
-  visitOverlaps(
-      c, existing_, [&](std::uint32_t i) { return st.position[i]; }, [&](std::uint32_t i) { return st.radius[i]; },
-      [&](std::uint32_t i) {
-        out.push_back(i);
-        return true;
-      });
+  visitExisting(c, [&](std::uint32_t i) {
+    out.push_back(i);
+    return true;
+  });
   return out;
 }
 
 void Placement::place(std::int64_t attempts, const std::function<Candidate(std::int64_t)>& draw,
                       const std::function<bool(const Candidate&)>& take) {
-  const auto& st = world_.store;
   const std::int64_t batch = 4096;
   std::vector<Candidate> candidates;
   std::vector<std::int64_t> blocked;
@@ -76,8 +91,7 @@ void Placement::place(std::int64_t attempts, const std::function<Candidate(std::
     for (std::int64_t k = 0; k < count; ++k) {
       const Candidate c = draw(first + k);
       candidates.push_back(c);
-      bool hit = overlapsIn(
-          c, existing_, [&](std::uint32_t i) { return st.position[i]; }, [&](std::uint32_t i) { return st.radius[i]; });
+      bool hit = visitExisting(c, [](std::uint32_t) { return false; });
       for (const auto& wall : world_.walls)
         if (!hit && wall.active()) {
           const auto closest = wall.closestPoint(c.x);
@@ -88,12 +102,10 @@ void Placement::place(std::int64_t attempts, const std::function<Candidate(std::
     context_.sumInPlace(blocked);
     for (std::int64_t k = 0; k < count && wanted; ++k) {
       const Candidate& c = candidates[static_cast<std::size_t>(k)];
-      if (blocked[static_cast<std::size_t>(k)] ||
-          overlapsIn(
-              c, acceptedCells_, [&](std::uint32_t i) { return accepted_[i].x; },
-              [&](std::uint32_t i) { return accepted_[i].r; }))
-        continue;
-      acceptedCells_[grid_.cellOf(c.x)].push_back(static_cast<std::uint32_t>(accepted_.size()));
+      if (blocked[static_cast<std::size_t>(k)] || overlapsAccepted(c)) continue;
+      const std::uint32_t cell = grid_.cellOf(c.x);
+      previousAccepted_.push_back(lastAcceptedInCell_[cell]);
+      lastAcceptedInCell_[cell] = static_cast<std::uint32_t>(accepted_.size());
       accepted_.push_back(c);
       wanted = take(c);
     }

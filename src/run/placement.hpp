@@ -37,20 +37,25 @@ class Placement {
   std::vector<std::uint32_t> overlapping(const Candidate& c) const;
 
  private:
-  using Cells = std::vector<std::vector<std::uint32_t>>;
-  // Calls hit(k) for each particle k in `cells` that `c` overlaps until it returns false; returns
-  // whether one did.
-  template <class Position, class Radius, class Hit>
-  bool visitOverlaps(const Candidate& c, const Cells& cells, Position position, Radius radius, Hit hit) const;
-  template <class Position, class Radius>
-  bool overlapsIn(const Candidate& c, const Cells& cells, Position position, Radius radius) const;
+  // Calls hit(k) for each k that `inCell(cell, visit)` visits in the cells around `c` and that `c`
+  // overlaps, until hit returns false; returns whether one did.
+  template <class InCell, class Position, class Radius, class Hit>
+  bool visitOverlaps(const Candidate& c, InCell inCell, Position position, Radius radius, Hit hit) const;
+  template <class Hit>
+  bool visitExisting(const Candidate& c, Hit hit) const;  // this rank's particles
+  bool overlapsAccepted(const Candidate& c) const;
 
   const World& world_;
   const parallel::Context& context_;
+  // This rank's particles that can reach into the box (store slots), binned in grid_ (a cell a slot's
+  // worth of memory, not a list a cell: a source's region may have a hundred thousand cells and is
+  // binned at every insertion).
   geometry::CellGrid grid_;
-  Cells existing_;  // this rank's particles by cell
+  std::vector<std::uint32_t> nearby_;
   std::vector<Candidate> accepted_;
-  Cells acceptedCells_;
+  // The accepted candidates by cell: each cell's last one, and each one's predecessor in its cell.
+  static constexpr std::uint32_t none = ~std::uint32_t{0};
+  std::vector<std::uint32_t> lastAcceptedInCell_, previousAccepted_;
 };
 
 // A radius from the distribution; `uniform(k)` is the k-th uniform draw in [0, 1) for this particle.
