@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cmath>
 #include <limits>
 #include <numeric>
 #include <optional>
@@ -251,30 +252,71 @@ void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& 
         found.emplace_back(i, w);
     }
   };
+  // Only the cells whose box comes within reach of a wall's plane (a slab across a tilted wall's box):
+  // their centres' height above it within ±slab. The border cells hold whatever lies beyond them, so
+  // all of those.
+  const auto& dims = grid.dims();
+  const Vec3& edge = grid.edge();
+  auto heightOfCentre = [&](const geometry::Wall& wall, int x, int y, int z) {
+    return wall.heightAbove(grid.origin() + Vec3(x + 0.5, y + 0.5, z + 0.5).cwiseProduct(edge));
+  };
+  struct Reach {
+    std::uint32_t wall;
+    std::array<int, 3> lo, hi;
+    double slab;
+  };
+  std::vector<Reach> overOccupied;  // walls whose box spans more cells than are occupied
   for (std::uint32_t w = 0; w < walls.size(); ++w) {
     const auto& wall = walls[w];
     if (!wall.active()) continue;
     const Vec3 reach = Vec3::Constant(maxRadius + skin);
     const auto lo = grid.cellCoordinates(wall.boundsMin() - reach);
     const auto hi = grid.cellCoordinates(wall.boundsMax() + reach);
+    const double slab = maxRadius + skin + 0.5 * wall.normal().cwiseAbs().dot(edge);
     const std::size_t boxCells =
         static_cast<std::size_t>(hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1);
-    if (boxCells <= grid.occupiedCount()) {
-      for (int z = lo[2]; z <= hi[2]; ++z)
-        for (int y = lo[1]; y <= hi[1]; ++y)
-          for (int x = lo[0]; x <= hi[0]; ++x) {
-            const auto r = grid.range(grid.cellIndex({x, y, z}));
-            consider(r.begin, r.end, w);
-          }
-    } else {  // a wall spanning more cells than are occupied: visit the occupied ones inside its box
-      for (std::size_t k = 0; k < grid.occupiedCount(); ++k) {
-        const auto cell = grid.occupied(k);
-        const auto [x, y, z] = grid.coordinatesOfCell(cell.cell);
-        if (x >= lo[0] && x <= hi[0] && y >= lo[1] && y <= hi[1] && z >= lo[2] && z <= hi[2])
-          consider(cell.begin, cell.end, w);
-      }
+    if (boxCells > grid.occupiedCount()) {
+      overOccupied.push_back({w, lo, hi, slab});
+      continue;
     }
+    // The box's rows along x, each from the first to the last cell within the slab.
+    auto visit = [&](int x, int y, int z) {
+      const auto r = grid.range(grid.cellIndex({x, y, z}));
+      consider(r.begin, r.end, w);
+    };
+    constexpr double infinity = std::numeric_limits<double>::infinity();
+    for (int z = lo[2]; z <= hi[2]; ++z)
+      for (int y = lo[1]; y <= hi[1]; ++y) {
+        int first = lo[0], last = hi[0];
+        if (y != 0 && y != dims[1] - 1 && z != 0 && z != dims[2] - 1) {
+          const double h0 = heightOfCentre(wall, 0, y, z), step = wall.normal().x() * edge.x();  // h0 + step x
+          double from = -infinity, to = infinity;
+          if (step != 0.0) {
+            from = std::floor(std::min((-slab - h0) / step, (slab - h0) / step));
+            to = std::ceil(std::max((-slab - h0) / step, (slab - h0) / step));
+          } else if (!(std::abs(h0) < slab)) {
+            from = infinity, to = -infinity;
+          }
+          const int inFirst = static_cast<int>(std::clamp(from, double(first), last + 1.0));
+          const int inLast = static_cast<int>(std::clamp(to, first - 1.0, double(last)));
+          if (first == 0 && inFirst > 0) visit(0, y, z);
+          if (last == dims[0] - 1 && inLast < last) visit(last, y, z);
+          first = inFirst;
+          last = inLast;
+        }
+        for (int x = first; x <= last; ++x) visit(x, y, z);
+      }
   }
+  if (!overOccupied.empty())  // the occupied cells, once for all those walls
+    for (std::size_t k = 0; k < grid.occupiedCount(); ++k) {
+      const auto cell = grid.occupied(k);
+      const auto [x, y, z] = grid.coordinatesOfCell(cell.cell);
+      const bool border = x == 0 || y == 0 || z == 0 || x == dims[0] - 1 || y == dims[1] - 1 || z == dims[2] - 1;
+      for (const Reach& r : overOccupied)
+        if (x >= r.lo[0] && x <= r.hi[0] && y >= r.lo[1] && y <= r.hi[1] && z >= r.lo[2] && z <= r.hi[2] &&
+            (border || std::abs(heightOfCentre(walls[r.wall], x, y, z)) < r.slab))
+          consider(cell.begin, cell.end, r.wall);
+    }
   std::sort(found.begin(), found.end());
   refill(list.start, n + 1, 0);
   refill(list.wall, found.size(), 0);

@@ -207,6 +207,65 @@ TEST(OnlyWhatTheSceneCallsFor, FrictionlessSceneAllocatesNoHistoryOrRotation) {
 
 // A sphere pressed onto the shared vertex of a pyramid's apex region gets one contact; one pressed
 // on a concave corner (floor and side wall) gets two.
+// The wall candidates against every particle and wall tested alike (centre less than r + skin from the
+// wall, not farther behind its plane than the skin): tilted walls (the cells visited are a slab across
+// each wall's box), walls along the axes, particles beyond the grid (in its border cells), and both
+// ways of visiting a wall's cells (its box's cells, or the occupied cells when there are fewer).
+TEST(WallContacts, CandidatesMatchBruteForce) {
+  const Vec3 low(0, 0, 0), high(0.1, 0.08, 0.12);
+  const double skin = 0.4e-3;
+  std::vector<geometry::Wall> walls;
+  walls.emplace_back(std::vector<Vec3>{{0, 0, 0}, {0.1, 0, 0}, {0.1, 0.08, 0}, {0, 0.08, 0}}, 0, true);  // floor
+  walls.emplace_back(std::vector<Vec3>{{0, 0, 0}, {0, 0.08, 0}, {0, 0.08, 0.12}, {0, 0, 0.12}}, 0, true);  // x = 0
+  walls.emplace_back(std::vector<Vec3>{{0, 0.01, 0.02}, {0.1, 0.01, 0.02}, {0.1, 0.07, 0.1}}, 0, true);  // n_x = 0
+  walls.emplace_back(std::vector<Vec3>{{0.01, 0, 0.11}, {0.09, 0.08, 0.01}, {0.02, 0.07, 0.09}}, 0, true);
+  walls.emplace_back(std::vector<Vec3>{{0.1, 0, 0}, {0, 0.08, 0.05}, {0.1, 0.08, 0.12}, {0.1, 0, 0.12}}, 0, true);
+  walls.emplace_back(std::vector<Vec3>{{0.03, 0.03, 0.03}, {0.06, 0.03, 0.03}, {0.06, 0.06, 0.06}}, 0, true);
+  for (const std::size_t count : {60u, 100000u}) {
+    particles::ParticleStore st;
+    st.setDensity(0, 2500.0);
+    for (std::uint64_t k = 0; k < count; ++k) {
+      auto u = [&](std::uint64_t d) { return randomUniform(9, RandomPurpose::RandomFill, k, d); };
+      Vec3 x(-0.003 + 0.106 * u(0), -0.003 + 0.086 * u(1), -0.003 + 0.126 * u(2));  // a few beyond the grid
+      if (k % 20 == 0) x = Vec3(-0.03 + 0.16 * u(0), -0.03 + 0.14 * u(1), -0.03 + 0.18 * u(2));
+      if (k % 5 >= 2) {  // most near a wall: a point of it, moved off its plane by up to 4 mm either way
+        const auto& v = walls[k % walls.size()].vertices();
+        const double a = u(4), b = u(5) * (1.0 - a);
+        x = v[0] + a * (v[1] - v[0]) + b * (v[2] - v[0]) + (8e-3 * u(6) - 4e-3) * walls[k % walls.size()].normal();
+      }
+      st.add(k, x, Vec3::Zero(), Vec3::Zero(), 1e-3 + 1e-3 * u(3), 2500.0, 0);
+    }
+    geometry::CellGrid grid(low, high, 4e-3 + skin);
+    grid.bin(st.position);
+    // As buildWallList chooses: a wall's box of cells, or the occupied cells when fewer.
+    std::size_t byBox = 0;
+    for (const auto& wall : walls) {
+      const Vec3 reach = Vec3::Constant(2e-3 + skin);
+      const auto lo = grid.cellCoordinates(wall.boundsMin() - reach), hi = grid.cellCoordinates(wall.boundsMax() + reach);
+      byBox += std::size_t(hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1) <= grid.occupiedCount();
+    }
+    if (count > 1000)
+      EXPECT_TRUE(byBox > 0 && byBox < walls.size()) << byBox << " of the walls by their boxes";
+    else
+      EXPECT_EQ(byBox, 0u);
+    contact::WallList list;
+    contact::buildWallList(st, grid, walls, skin, list);
+    std::set<std::pair<std::uint32_t, std::uint32_t>> expected, found;
+    for (std::uint32_t i = 0; i < st.size(); ++i) {
+      for (std::uint32_t w = 0; w < walls.size(); ++w) {
+        const auto closest = walls[w].closestPoint(st.position[i]);
+        const double limit = st.radius[i] + skin;
+        if (closest.signedHeight > -skin && (closest.point - st.position[i]).squaredNorm() < limit * limit)
+          expected.insert({i, w});
+      }
+      for (std::uint32_t k = list.start[i]; k < list.start[i + 1]; ++k) found.insert({i, list.wall[k]});
+    }
+    EXPECT_EQ(found, expected) << count << " particles";
+    EXPECT_EQ(found.size(), list.wall.size()) << "no candidate twice";
+    EXPECT_GT(expected.size(), count / 20) << "walls within reach of some particles";
+  }
+}
+
 TEST(WallContacts, SharedFeaturesGiveOneContactCornersTwo) {
   auto s = testing::emptyScene(1e-6, Vec3(-1, -1, -1), Vec3(1, 1, 1));
   const int m = testing::addMaterial(s, "m", 2500, 1e7, 0.3);
