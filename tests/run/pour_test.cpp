@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -160,6 +161,43 @@ TEST(SourcePour, SameParticlesWhenRunAgain) {
       ASSERT_TRUE(first.count(id)) << "id " << id;
       EXPECT_EQ(first[id].x, p.x) << "id " << id;  // bit for bit
       EXPECT_EQ(first[id].r, p.r) << "id " << id;
+    }
+  }
+}
+
+// The skin decides only which pairs and walls are candidates, and when the lists are rebuilt, not the
+// forces: grains poured into a box with friction and rolling resistance end bit for bit the same with a
+// skin a tenth of the default, the default (0.4 mm) and five times it (more apart candidates, grains in
+// flight with candidates or without, rebuilds at other steps). Nothing leaves the domain, which would go
+// at a rebuild.
+TEST(SourcePour, TheSkinChangesNoBits) {
+  std::map<ParticleId, std::array<Vec3, 3>> first;
+  for (const double skin : {0.04e-3, 0.4e-3, 2e-3}) {
+    auto s = testing::emptyScene(2e-5, Vec3(-0.01, -0.01, -0.01), Vec3(0.05, 0.05, 0.2), Vec3(0, 0, -9.81));
+    s.simulation.skin = skin;
+    const int m = testing::addMaterial(s, "m", kDensity, 1e7, 0.3);
+    auto& c = testing::addContact(s, m, m, scene::NormalLaw::Hkk, 2.0);
+    testing::addFriction(c, 1000.0, 0.0, 0.4);
+    c.rollingFriction = 0.1;
+    testing::addBox(s, m, Vec3(0, 0, 0), Vec3(0.04, 0.04, 0.19));
+    addStage(s, source(Vec3(0.003, 0.003, 0.1), Vec3(0.037, 0.037, 0.15), 3000.0, 300, fixedRadius(0.002)));
+    addStage(s, runFor(0.5));
+    parallel::Context context;
+    run::Simulation sim(s, context, {.quiet = true});
+    for (std::size_t k = 0; k < s.stages.size(); ++k) sim.executeStage(k);
+    const auto& st = sim.world().store;
+    ASSERT_EQ(st.owned, 300u);
+    ASSERT_GT(sim.world().pairContactCount, 300) << "a bed";
+    for (std::size_t i = 0; i < st.owned; ++i) {
+      const std::array<Vec3, 3> state{st.position[i], st.velocity[i], st.angularVelocity[i]};
+      if (skin == 0.04e-3) {
+        first[st.id[i]] = state;
+        continue;
+      }
+      ASSERT_TRUE(first.count(st.id[i]));
+      EXPECT_EQ(first[st.id[i]][0], state[0]) << "skin " << skin << ", id " << st.id[i];
+      EXPECT_EQ(first[st.id[i]][1], state[1]) << "skin " << skin << ", id " << st.id[i];
+      EXPECT_EQ(first[st.id[i]][2], state[2]) << "skin " << skin << ", id " << st.id[i];
     }
   }
 }

@@ -521,6 +521,13 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
   const std::size_t count = s.owned;  // ghosts' forces are their owners' business
   const std::uint32_t* const partnerOf[2] = {pairs.b.data(), pairs.a.data()};  // by side: the first's is b
   for (std::size_t i = 0; i < count; ++i) {
+    if (pairs.start[i] == pairs.start[i + 1] && walls.start[i] == walls.start[i + 1]) {
+      // No candidates (a grain in flight): the zeros the sums below would give, and the half-kick.
+      s.force[i].setZero();
+      if constexpr (Law::needsRotation) s.torque[i].setZero();
+      if (kickGravity) integrate::halfKick<Law::needsRotation>(s, i, *kickGravity, 0.5 * dt);
+      continue;
+    }
     Vec3 f = Vec3::Zero();
     Vec3 torque = Vec3::Zero();
     double rollingCapacity = 0.0;
