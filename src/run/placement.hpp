@@ -47,9 +47,8 @@ class Placement {
 
   const World& world_;
   const parallel::Context& context_;
-  // This rank's particles that can reach into the box (store slots), binned in grid_ (a cell a slot's
-  // worth of memory, not a list a cell: a source's region may have a hundred thousand cells and is
-  // binned at every insertion).
+  // This rank's particles that can reach into the box (store slots), binned in grid_: 4 B a cell, not a
+  // list a cell (a source's region may have a hundred thousand cells, binned at every insertion).
   geometry::CellGrid grid_;
   std::vector<std::uint32_t> nearby_;
   std::vector<Candidate> accepted_;
