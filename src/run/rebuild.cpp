@@ -1,5 +1,6 @@
 // Rebuilding the contact lists: removal of particles that left the domain, migration and rebalancing,
 // the spatial sort, the ghosts, the link cells and the candidate lists, the springs carried over.
+#include <algorithm>
 #include <chrono>
 
 #include "silodem/run/world.hpp"
@@ -84,10 +85,16 @@ void World::rebalanceIfNeeded(std::span<const std::int64_t> incoming) {
 
 void World::rebuild(Rebuild mode) {
   const bool restoring = mode == Rebuild::AsAtCheckpoint;
-  // A restored World's lists are built at the positions of its last rebuild (the same candidates, the
-  // same ghosts), without removing anyone or moving the reference positions.
+  // A restored World's lists are built at the reference positions of its last rebuild, without removing
+  // anyone or moving the references; its particles go back to where they are afterwards, by id.
+  std::vector<std::pair<ParticleId, Vec3>> positionNow;
   if (restoring) {
-    std::swap(store.position, store.positionAtRebuild);
+    positionNow.reserve(store.owned);
+    for (std::size_t i = 0; i < store.owned; ++i) {
+      positionNow.emplace_back(store.id[i], store.position[i]);
+      store.position[i] = store.positionAtRebuild[i].cast<double>();
+    }
+    std::sort(positionNow.begin(), positionNow.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
     motions.placeAsAtRebuild(walls);
   }
   const auto begin = Clock::now();
@@ -129,7 +136,8 @@ void World::rebuild(Rebuild mode) {
     grid.renumberInOrder();  // no ghosts came
   else
     grid.bin(store.position);
-  if (!restoring) store.positionAtRebuild = store.position;
+  if (!restoring)
+    for (std::size_t i = 0; i < store.size(); ++i) store.positionAtRebuild[i] = store.position[i].cast<float>();
 
   contact::buildPairList(store, grid, skin, pairs);
   contact::buildWallList(store, grid, walls, skin, wallContacts);
@@ -144,7 +152,10 @@ void World::rebuild(Rebuild mode) {
   times.communication += communication;
   times.neighbour += std::chrono::duration<double>(Clock::now() - begin).count() - communication;
   if (restoring) {
-    std::swap(store.position, store.positionAtRebuild);
+    for (std::size_t i = 0; i < store.owned; ++i)
+      store.position[i] = std::lower_bound(positionNow.begin(), positionNow.end(), store.id[i],
+                                           [](const auto& entry, ParticleId id) { return entry.first < id; })
+                              ->second;
     // The ghosts were copied at the old positions; the forces came with the checkpoint.
     halo.start(store);
     halo.finish(store);

@@ -71,13 +71,16 @@ void Simulation::writeSnapshot(bool withContacts) {
   std::apply(
       [&](const auto&... field) {
         auto add = [&](const auto& f) {
-          if (!f.inSnapshots) return;
           const auto& column = s.*f.column;
-          const bool present = !f.rotational || s.rotates;
-          io::ParticleColumn c = io::ParticleColumn::of(f.name, std::span(column.data(), present ? n : 0));
-          c.rows = n;
-          if (!present) c.data = nullptr;
-          rows.columns.push_back(std::move(c));
+          // snapshots hold no single-precision field (the reference positions are the skin criterion's)
+          if constexpr (!std::is_same_v<particles::detail::ValueOf<decltype(column)>, Vec3f>) {
+            if (!f.inSnapshots) return;
+            const bool present = !f.rotational || s.rotates;
+            io::ParticleColumn c = io::ParticleColumn::of(f.name, std::span(column.data(), present ? n : 0));
+            c.rows = n;
+            if (!present) c.data = nullptr;
+            rows.columns.push_back(std::move(c));
+          }
         };
         (add(field), ...);
       },

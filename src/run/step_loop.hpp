@@ -48,7 +48,7 @@ class StepLoop final : public Stepper {
       if (!(drift.largestStep2 <= cell * cell) && !w.trouble)
         w.trouble = w.describeFastParticle(drift.largestStepParticle, std::sqrt(drift.largestStep2));
       const auto t1 = Clock::now();
-      const RebuildSchedule::Decision decision = schedule_.decide(w.skin);
+      const RebuildSchedule::Decision decision = schedule_.decide(w.scheduledSkin());
       if (decision.troubleSomewhere) w.reportTrouble();
       const auto t2 = Clock::now();
       RebuildSchedule::Figures figures;

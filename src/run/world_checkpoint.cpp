@@ -17,16 +17,23 @@ constexpr std::size_t particleChunk = 65536;
 void writeColumn(io::CheckpointWriter& out, const char* name, const std::vector<Vec3>& column, std::size_t n) {
   out.rows(name, n ? std::span<const double>(column.data()->data(), 3 * n) : std::span<const double>(), 3);
 }
+void writeColumn(io::CheckpointWriter& out, const char* name, const std::vector<Vec3f>& column, std::size_t n) {
+  std::vector<double> flat;  // as doubles, exactly
+  flat.reserve(3 * n);
+  for (std::size_t i = 0; i < n; ++i) flat.insert(flat.end(), column[i].data(), column[i].data() + 3);
+  out.rows(name, flat, 3);
+}
 template <class T>
 void writeColumn(io::CheckpointWriter& out, const char* name, const std::vector<T>& column, std::size_t n) {
   out.rows(name, std::span<const T>(column.data(), n), 1);
 }
 template <class T>
 std::vector<T> readColumn(const io::CheckpointReader& in, const char* name, std::uint64_t first, std::uint64_t count) {
-  if constexpr (std::is_same_v<T, Vec3>) {
+  if constexpr (std::is_same_v<T, Vec3> || std::is_same_v<T, Vec3f>) {
     const auto flat = in.doubles(name, first, count);
-    std::vector<Vec3> values(flat.size() / 3);
-    for (std::size_t i = 0; i < values.size(); ++i) values[i] = Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
+    std::vector<T> values(flat.size() / 3);
+    for (std::size_t i = 0; i < values.size(); ++i)
+      values[i] = Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]).cast<typename T::Scalar>();
     return values;
   } else if constexpr (std::is_same_v<T, double>) {
     return in.doubles(name, first, count);
@@ -117,11 +124,11 @@ void World::restore(const io::CheckpointReader& in, const std::vector<double>& m
   const std::uint64_t total = in.rowCount("id");
   for (std::uint64_t first = 0; first < total; first += particleChunk) {
     const auto id = in.unsignedIntegers("id", first, particleChunk);
-    const auto reference = readColumn<Vec3>(in, "position_at_rebuild", first, particleChunk);
+    const auto reference = readColumn<Vec3f>(in, "position_at_rebuild", first, particleChunk);
     const auto material = in.smallIntegers("material", first, particleChunk);
     std::vector<std::size_t> mine;
     for (std::size_t i = 0; i < id.size(); ++i) {
-      if (!owns(reference[i])) continue;
+      if (!owns(reference[i].cast<double>())) continue;
       if (material[i] < 0 || static_cast<std::size_t>(material[i]) >= materialDensity.size())
         throw CheckpointMismatch("particle " + std::to_string(id[i]) + " has material " + std::to_string(material[i]));
       mine.push_back(i);

@@ -25,7 +25,7 @@ ParticleStore randomStore(std::size_t n, unsigned seed) {
     s.add(k, vec(), vec(), vec(), 1e-3 * (1.5 + u(random)), k % 2 ? 2500.0 : 7800.0, static_cast<std::int32_t>(k % 2));
     s.force[k] = 1e-3 * vec();
     s.torque[k] = 1e-7 * vec();
-    s.positionAtRebuild[k] = s.position[k] + 1e-3 * vec();
+    s.positionAtRebuild[k] = (s.position[k] + 1e-3 * vec()).cast<float>();
   }
   return s;
 }
@@ -57,7 +57,7 @@ TEST(KickDrift, EachParticleAsTheLeapfrogGivesItInEveryLaneAndRemainder) {
       expectNear(after.angularVelocity[k], w, "angular velocity", k);
       expectNear(after.position[k], x, "position", k);
       largestStep2 = std::max(largestStep2, (dt * v).squaredNorm());
-      const Vec3 moved = x - before.positionAtRebuild[k];
+      const Vec3 moved = x - before.positionAtRebuild[k].cast<double>();
       largestRelativeMove2 = std::max(largestRelativeMove2, (moved - shared).squaredNorm());
       least = least.cwiseMin(moved);
       most = most.cwiseMax(moved);

@@ -24,7 +24,7 @@ ParticleStore numberedStore(std::size_t n) {
           static_cast<std::int32_t>(k % 3));
     s.force[k] = Vec3(x, x, -x);
     s.torque[k] = Vec3(5 * x, 0, 0);
-    s.positionAtRebuild[k] = Vec3(x, -x, x);
+    s.positionAtRebuild[k] = Vec3(x, -x, x).cast<float>();
   }
   return s;
 }
@@ -111,3 +111,27 @@ TEST(ParticleStore, GrowsByAnEighthAndReservesExactly) {
 }
 
 }  // namespace
+
+// The skin criterion takes a reference position in single precision as at most referenceRounding off the
+// position it stands for: checked at coordinates across the range, half of them just above the largest
+// power of two within it (where a float's rounding is widest for its size); and the bound is not loose
+// by more than a factor of ten.
+TEST(ParticleStore, ReferenceRoundingBoundsTheSinglePrecisionReference) {
+  std::mt19937_64 random(3);
+  for (const double extent : {1e-3, 0.7, 1.0, 3.5, 1e3}) {
+    std::uniform_real_distribution<double> u(-extent, extent);
+    double power = std::ldexp(1.0, std::ilogb(extent));
+    if (power * (1.0 + 1e-6) > extent) power /= 2;
+    const double bound = silodem::particles::referenceRounding(extent);
+    double worst = 0.0;
+    for (int k = 0; k < 200000; ++k) {
+      Vec3 x(u(random), u(random), u(random));
+      if (k % 2)
+        for (int axis = 0; axis < 3; ++axis) x[axis] = std::copysign(power * (1.0 + 1e-6 * std::abs(x[axis]) / extent), x[axis]);
+      ASSERT_LE(x.cwiseAbs().maxCoeff(), extent);
+      worst = std::max(worst, (x - x.cast<float>().cast<double>()).norm());
+    }
+    EXPECT_LE(worst, bound) << "extent " << extent;
+    EXPECT_GT(worst, 0.1 * bound) << "extent " << extent;
+  }
+}

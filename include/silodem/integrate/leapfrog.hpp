@@ -86,7 +86,7 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
   double* const spin = s.angularVelocity.data()->data();
   const double* const force = s.force.data()->data();
   const double* const torque = s.torque.data()->data();
-  const double* const atRebuild = s.positionAtRebuild.data()->data();
+  const float* const atRebuild = s.positionAtRebuild.data()->data();
   const double* const radius = s.radius.data();
   const std::int32_t* const material = s.material.data();
   const double* const inverseDensity = s.inverseDensity.data();
@@ -125,7 +125,7 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
       stepped[k] = _mm512_mul_pd(step, v);
       const __m512d x = _mm512_add_pd(_mm512_maskz_loadu_pd(part[k], position + c), stepped[k]);
       _mm512_mask_storeu_pd(position + c, part[k], x);
-      moved[k] = _mm512_sub_pd(x, _mm512_maskz_loadu_pd(part[k], atRebuild + c));
+      moved[k] = _mm512_sub_pd(x, _mm512_cvtps_pd(_mm256_maskz_loadu_ps(part[k], atRebuild + c)));
       relative[k] = _mm512_sub_pd(moved[k], sharedMove[k]);
       least[k] = _mm512_mask_min_pd(least[k], part[k], moved[k], least[k]);
       most[k] = _mm512_mask_max_pd(most[k], part[k], moved[k], most[k]);
@@ -188,7 +188,7 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
       report.largestStep2 = step2;
       report.largestStepParticle = static_cast<std::uint32_t>(i);
     }
-    const Vec3 moved = s.position[i] - s.positionAtRebuild[i];
+    const Vec3 moved = s.position[i] - s.positionAtRebuild[i].cast<double>();
     report.largestRelativeMove2 = std::max(report.largestRelativeMove2, (moved - shared).squaredNorm());
     report.leastMove = report.leastMove.cwiseMin(moved);
     report.mostMove = report.mostMove.cwiseMax(moved);

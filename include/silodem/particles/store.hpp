@@ -4,6 +4,7 @@
 // rank receives it and what keeps it; the store, the halo, migration, checkpoints and snapshots loop
 // over that table (as mesa_pd's field declarations with their sync modes), so a new field is one line
 // there plus its physics.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -24,7 +25,9 @@ struct ParticleStore {
   std::vector<double> radius;       // m
   std::vector<std::int32_t> material;
   std::vector<Vec3> force;              // N, sum of contact forces (gravity added by the integrator)
-  std::vector<Vec3> positionAtRebuild;  // for the skin criterion of the neighbour list
+  // For the skin criterion of the neighbour list, in single precision: what it decides needs no more, and
+  // a million particles keep 12 MB less and the drift reads 12 B less a particle (referenceRounding).
+  std::vector<Vec3f> positionAtRebuild;
   // Rotation fields stay empty in scenes whose contact law exerts no torque.
   std::vector<Vec3> angularVelocity;  // rad/s
   std::vector<Vec3> torque;           // N m
@@ -70,7 +73,7 @@ struct ParticleStore {
   // particle that was in slot order[k]; slots not listed are dropped. Used for removal, migration and
   // the spatial sort at rebuild. Without `withRecomputed` the fields that do not travel (Travel::Never:
   // the force, the torque, the reference position), which a rebuild and the force pass after it set
-  // afresh, are left in their slots, holding no particle's values until then (72 of 164 bytes a
+  // afresh, are left in their slots, holding no particle's values until then (60 of 152 bytes a
   // particle not moved).
   void permute(const std::vector<std::uint32_t>& order, bool withRecomputed = true);
   void dropGhosts() { resize(owned); }
@@ -139,10 +142,14 @@ inline const auto particleFields = std::make_tuple(
   Field<double>      {.name = "radius",              .column = &ParticleStore::radius,            .travel = Travel::WithParticle,                       .inSnapshots = true},
   Field<std::int32_t>{.name = "material",            .column = &ParticleStore::material,          .travel = Travel::WithParticle,                       .inSnapshots = true},
   Field<Vec3>        {.name = "force",               .column = &ParticleStore::force},
-  Field<Vec3>        {.name = "position_at_rebuild", .column = &ParticleStore::positionAtRebuild},
+  Field<Vec3f>       {.name = "position_at_rebuild", .column = &ParticleStore::positionAtRebuild},
   Field<Vec3>        {.name = "angular_velocity",    .column = &ParticleStore::angularVelocity,   .travel = Travel::EveryStep,    .rotational = true,   .inSnapshots = true},
   Field<Vec3>        {.name = "torque",              .column = &ParticleStore::torque,                                            .rotational = true});
 // clang-format on
+
+// How far a reference position kept in single precision may lie from the position it stands for, when no
+// coordinate exceeds `extent` in size (half a float's unit in the last place per axis, at most).
+inline double referenceRounding(double extent) { return std::sqrt(3.0) * std::ldexp(extent, -24); }
 
 // Bytes per particle of the store's columns (the rotational ones only in a store that rotates).
 template <class T>
@@ -158,29 +165,32 @@ inline std::size_t bytesPerParticle(bool rotates) {
 namespace detail {
 // A field's value as bytes (Eigen vectors by their coefficients) and a zero of its type.
 template <class T>
+constexpr bool isVector = std::is_same_v<T, Vec3> || std::is_same_v<T, Vec3f>;
+template <class T>
 void toBytes(const T& value, std::byte* out) {
-  if constexpr (std::is_same_v<T, Vec3>)
-    std::memcpy(out, value.data(), sizeof(double) * 3);
+  if constexpr (isVector<T>)
+    std::memcpy(out, value.data(), sizeof(typename T::Scalar) * 3);
   else
     std::memcpy(out, &value, sizeof value);
 }
 template <class T>
 void fromBytes(const std::byte* in, T& value) {
-  if constexpr (std::is_same_v<T, Vec3>)
-    std::memcpy(value.data(), in, sizeof(double) * 3);
+  if constexpr (isVector<T>)
+    std::memcpy(value.data(), in, sizeof(typename T::Scalar) * 3);
   else
     std::memcpy(&value, in, sizeof value);
 }
 template <class T>
 T zero() {
-  if constexpr (std::is_same_v<T, Vec3>)
-    return Vec3::Zero();
+  if constexpr (isVector<T>)
+    return T::Zero();
   else
     return T{};
 }
 template <class Column>
 using ValueOf = typename std::remove_cvref_t<Column>::value_type;
-static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 travels as its three coefficients");
+static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Vec3f) == 3 * sizeof(float),
+              "vectors travel as their three coefficients");
 }  // namespace detail
 
 template <class Visit>
@@ -212,7 +222,7 @@ inline void ParticleStore::add(ParticleId newId, const Vec3& x, const Vec3& v, c
   velocity[k] = v;
   radius[k] = r;
   material[k] = mat;
-  positionAtRebuild[k] = x;
+  positionAtRebuild[k] = x.cast<float>();
   if (rotates) angularVelocity[k] = omega;
   setDensity(mat, density);
 }

@@ -93,6 +93,12 @@ struct World {
   static double skinFor(double sceneSkin, double smallestRadius, double largestRadius) {
     return sceneSkin >= 0.0 ? sceneSkin : std::min(0.2 * largestRadius, 2.0 * smallestRadius);
   }
+  // The skin the rebuild schedule lets particles move through: less twice what a reference position,
+  // kept in single precision, may be off by (a rebuild keeps only particles inside the domain).
+  double scheduledSkin() const {
+    const double extent = std::max(domainMin.cwiseAbs().maxCoeff(), domainMax.cwiseAbs().maxCoeff());
+    return skin - 2.0 * particles::referenceRounding(extent);
+  }
   // Sets up the global cell grid and the domains once the radii are known.
   void setUpGrid();
   // Everything from the scene but the particles (world_setup.cpp).
