@@ -443,17 +443,36 @@ SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pair
 
 namespace {
 
-// Sorts records by key, and the rolling springs beside them (if any) along with them.
+// Merges the sorted records [sorted, size) into the sorted ones before them, in place and from the back:
+// only the tail is set aside (after a migration: the few that came in), each record before it moved once
+// at most, and no second copy of the many (the saved springs of a million grains are 40 MB).
+template <class Record, class Less>
+void mergeTail(std::vector<Record>& records, std::size_t sorted, Less less) {
+  const std::vector<Record> tail(records.begin() + static_cast<std::ptrdiff_t>(sorted), records.end());
+  std::size_t head = sorted, left = tail.size(), to = records.size();
+  while (left > 0) {
+    if (head > 0 && less(tail[left - 1], records[head - 1]))
+      records[--to] = records[--head];
+    else
+      records[--to] = tail[--left];
+  }
+}
+
+// Sorts records by key, and the rolling springs beside them (if any) along with them; the first `sorted`
+// are in order already.
 template <class Record, class Key>
-void sortBeside(std::vector<Record>& records, std::vector<Vec3>& rolling, Key key) {
+void sortBeside(std::vector<Record>& records, std::vector<Vec3>& rolling, std::size_t sorted, Key key) {
   const auto byKey = [&](const Record& l, const Record& r) { return key(l) < key(r); };
   if (rolling.empty()) {
-    std::sort(records.begin(), records.end(), byKey);
+    std::sort(records.begin() + static_cast<std::ptrdiff_t>(sorted), records.end(), byKey);
+    mergeTail(records, sorted, byKey);
     return;
   }
   std::vector<std::uint32_t> order(records.size());
   std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t l, std::uint32_t r) { return byKey(records[l], records[r]); });
+  const auto byIndex = [&](std::uint32_t l, std::uint32_t r) { return byKey(records[l], records[r]); };
+  std::sort(order.begin() + static_cast<std::ptrdiff_t>(sorted), order.end(), byIndex);
+  mergeTail(order, sorted, byIndex);
   std::vector<Record> sortedRecords;
   std::vector<Vec3> sortedRolling;
   sortedRecords.reserve(records.size());
@@ -500,9 +519,10 @@ class FirstById {
 
 }  // namespace
 
-void sortSprings(SavedSprings& saved) {
-  sortBeside(saved.pairs, saved.pairRolling, [](const SavedSprings::PairSpring& x) { return std::tie(x.a, x.b); });
-  sortBeside(saved.walls, saved.wallRolling,
+void sortSprings(SavedSprings& saved, std::size_t sortedPairs, std::size_t sortedWalls) {
+  sortBeside(saved.pairs, saved.pairRolling, sortedPairs,
+             [](const SavedSprings::PairSpring& x) { return std::tie(x.a, x.b); });
+  sortBeside(saved.walls, saved.wallRolling, sortedWalls,
              [](const SavedSprings::WallSpring& x) { return std::tie(x.particle, x.wall); });
 }
 

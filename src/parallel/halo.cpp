@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <limits>
 #include <unordered_map>
 
 namespace silodem::parallel {
@@ -147,15 +148,34 @@ std::int64_t migrate(particles::ParticleStore& store, contact::SavedSprings& spr
     return false;
   });
   if (!leaving.empty()) {
+    // The springs are many and the leavers few: a byte an id over the leavers' range says which may leave
+    // before the map is asked (a table at most a byte a spring).
+    ParticleId lowest = std::numeric_limits<ParticleId>::max(), highest = 0;
+    for (const auto& [id, rank] : leaving) {
+      lowest = std::min(lowest, id);
+      highest = std::max(highest, id);
+    }
+    std::vector<std::uint8_t> mayLeave;
+    if (highest - lowest < springs.pairs.size() + springs.walls.size()) {
+      mayLeave.assign(highest - lowest + 1, 0);
+      for (const auto& [id, rank] : leaving) mayLeave[id - lowest] = 1;
+    }
+    auto leaves = [&](ParticleId id) {
+      return id >= lowest && id <= highest && (mayLeave.empty() || mayLeave[id - lowest]);
+    };
     const bool rolling = !springs.pairRolling.empty() || !springs.wallRolling.empty();
     for (std::size_t k = 0; k < springs.pairs.size(); ++k)
       for (const ParticleId id : {springs.pairs[k].a, springs.pairs[k].b})
-        if (auto it = leaving.find(id); it != leaving.end()) {
+        if (!leaves(id)) {
+          continue;
+        } else if (auto it = leaving.find(id); it != leaving.end()) {
           pairOut[it->second].push_back(springs.pairs[k]);
           if (rolling) pairRollingOut[it->second].push_back(springs.pairRolling[k]);
         }
     for (std::size_t k = 0; k < springs.walls.size(); ++k)
-      if (auto it = leaving.find(springs.walls[k].particle); it != leaving.end()) {
+      if (!leaves(springs.walls[k].particle)) {
+        continue;
+      } else if (auto it = leaving.find(springs.walls[k].particle); it != leaving.end()) {
         wallOut[it->second].push_back(springs.walls[k]);
         if (rolling) wallRollingOut[it->second].push_back(springs.wallRolling[k]);
       }
@@ -183,6 +203,7 @@ std::int64_t migrate(particles::ParticleStore& store, contact::SavedSprings& spr
   const auto inWallRolling = exchange(comm, all, outWallRolling);
   if (keep) store.permute(*keep);
   for (const auto& records : inRecords) appendPacked(store, records, true);
+  const std::size_t sortedPairs = springs.pairs.size(), sortedWalls = springs.walls.size();  // saved in order
   bool added = false;
   auto append = [&](auto& springList, const auto& in) {
     for (const auto& list : in) {
@@ -194,7 +215,7 @@ std::int64_t migrate(particles::ParticleStore& store, contact::SavedSprings& spr
   append(springs.walls, inWalls);
   append(springs.pairRolling, inPairRolling);
   append(springs.wallRolling, inWallRolling);
-  if (added) contact::sortSprings(springs);
+  if (added) contact::sortSprings(springs, sortedPairs, sortedWalls);
   return static_cast<std::int64_t>(leaving.size());
 }
 

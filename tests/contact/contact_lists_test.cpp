@@ -179,6 +179,55 @@ TEST(Springs, SavedByIdAndRestoredOntoTheSameContactsAfterReordering) {
           << "particle " << st.id[i];
 }
 
+// Springs that migrated in are appended after a rank's own, which are in order: sorting with that
+// head merges the tail in, and gives what sorting them all gives, with and without rolling springs
+// beside them (heads of none, some and all; ties between head and tail included).
+TEST(Springs, SortedWithASortedHeadAsSortedWhole) {
+  for (const bool rolling : {false, true})
+    for (const std::size_t head : {0u, 1u, 300u, 999u, 1000u}) {
+      contact::SavedSprings saved;
+      for (std::uint64_t k = 0; k < 1000; ++k) {
+        auto u = [&](std::uint64_t d) { return static_cast<ParticleId>(200 * randomUniform(5, RandomPurpose::RandomFill, k, d)); };
+        const ParticleId a = u(0), b = a + 1 + u(1);
+        saved.pairs.push_back({a, b, Vec3(double(k), 0, 0)});
+        saved.walls.push_back({a, static_cast<std::uint32_t>(u(2) % 6), Vec3(0, double(k), 0)});
+        if (rolling) {
+          saved.pairRolling.push_back(Vec3(double(k), 1, 0));
+          saved.wallRolling.push_back(Vec3(double(k), 2, 0));
+        }
+      }
+      contact::SavedSprings whole = saved;
+      contact::sortSprings(whole);
+      contact::SavedSprings headFirst = saved;
+      // the head sorted on its own, as a rank's saved springs are
+      contact::SavedSprings ownHead;
+      ownHead.pairs.assign(saved.pairs.begin(), saved.pairs.begin() + head);
+      ownHead.walls.assign(saved.walls.begin(), saved.walls.begin() + head);
+      if (rolling) {
+        ownHead.pairRolling.assign(saved.pairRolling.begin(), saved.pairRolling.begin() + head);
+        ownHead.wallRolling.assign(saved.wallRolling.begin(), saved.wallRolling.begin() + head);
+      }
+      contact::sortSprings(ownHead);
+      std::copy(ownHead.pairs.begin(), ownHead.pairs.end(), headFirst.pairs.begin());
+      std::copy(ownHead.walls.begin(), ownHead.walls.end(), headFirst.walls.begin());
+      std::copy(ownHead.pairRolling.begin(), ownHead.pairRolling.end(), headFirst.pairRolling.begin());
+      std::copy(ownHead.wallRolling.begin(), ownHead.wallRolling.end(), headFirst.wallRolling.begin());
+      contact::sortSprings(headFirst, head, head);
+      ASSERT_EQ(headFirst.pairs.size(), whole.pairs.size());
+      for (std::size_t k = 0; k < whole.pairs.size(); ++k) {
+        EXPECT_EQ(std::tie(headFirst.pairs[k].a, headFirst.pairs[k].b), std::tie(whole.pairs[k].a, whole.pairs[k].b))
+            << "head " << head << ", pair " << k;
+        EXPECT_EQ(std::tie(headFirst.walls[k].particle, headFirst.walls[k].wall),
+                  std::tie(whole.walls[k].particle, whole.walls[k].wall))
+            << "head " << head << ", wall spring " << k;
+        if (rolling) {  // each rolling spring beside its own spring (k in its first coefficient)
+          EXPECT_EQ(headFirst.pairRolling[k][0], headFirst.pairs[k].spring[0]);
+          EXPECT_EQ(headFirst.wallRolling[k][0], headFirst.walls[k].spring[1]);
+        }
+      }
+    }
+}
+
 // A frictionless scene stores no tangential history and no rotation state, even with contacts.
 TEST(OnlyWhatTheSceneCallsFor, FrictionlessSceneAllocatesNoHistoryOrRotation) {
   auto s = testing::emptyScene(1e-5, Vec3(-0.05, -0.05, -0.01), Vec3(0.05, 0.05, 0.1), Vec3(0, 0, -9.81));

@@ -108,7 +108,9 @@ struct SavedSprings {
   // (40 bytes a contact, not 64: the saved springs sit beside the new lists through a rebuild).
   std::vector<Vec3> pairRolling, wallRolling;
 };
-void sortSprings(SavedSprings& saved);  // by ids, as restoreSprings expects
+// By ids, as restoreSprings expects; the first `sortedPairs` pairs and `sortedWalls` wall springs are in
+// order already (those a migration appended come after them).
+void sortSprings(SavedSprings& saved, std::size_t sortedPairs = 0, std::size_t sortedWalls = 0);
 // With `ownedOnly`, each spring once over all ranks: pairs whose lower-id particle is owned here, and the
 // owned particles' wall contacts.
 SavedSprings saveSprings(const particles::ParticleStore& store, const PairList& pairs, const WallList& walls,
