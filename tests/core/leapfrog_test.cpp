@@ -4,6 +4,7 @@
 // rebuild (less a shared move, and their extremes per axis) as the skin's criterion takes them.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -92,6 +93,35 @@ TEST(KickDrift, ReportsTheFirstLargestStepAndTheFirstNan) {
     EXPECT_FALSE(std::isnan(withNan.leastMove[axis]));
     EXPECT_FALSE(std::isnan(withNan.mostMove[axis]));
   }
+}
+
+// Grains in flight get their zeros and half-kick eight at a time: bit for bit what halfKick gives each
+// with a zero force and torque, over runs of every length and offset, a spin of -0 included.
+TEST(KickInFlight, BitForBitAsHalfKickWithNothingActing) {
+  const Vec3 gravity(0.3, -0.2, -9.81);
+  const double half = 0.5e-5;
+  for (std::size_t begin : {0u, 1u, 5u})
+    for (std::size_t length : {1u, 7u, 8u, 9u, 17u}) {
+      ParticleStore before = randomStore(begin + length + 3, 11 + static_cast<unsigned>(begin + length));
+      before.angularVelocity[begin][1] = -0.0;
+      // velocities as small as a half-kick, so that a kick rounded twice (not fused) would show
+      for (auto& v : before.velocity) v *= 1e-5;
+      ParticleStore expected = before, actual = before;
+      for (std::size_t k = begin; k < begin + length; ++k) {
+        expected.force[k].setZero();
+        expected.torque[k].setZero();
+        silodem::integrate::halfKick<true>(expected, k, gravity, half);
+      }
+      silodem::integrate::kickInFlight<true>(actual, begin, begin + length, &gravity, half);
+      for (std::size_t k = 0; k < before.size(); ++k)
+        for (int axis = 0; axis < 3; ++axis) {
+          auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
+          EXPECT_EQ(bits(actual.velocity[k][axis]), bits(expected.velocity[k][axis])) << "particle " << k;
+          EXPECT_EQ(bits(actual.angularVelocity[k][axis]), bits(expected.angularVelocity[k][axis])) << "particle " << k;
+          EXPECT_EQ(bits(actual.force[k][axis]), bits(expected.force[k][axis])) << "particle " << k;
+          EXPECT_EQ(bits(actual.torque[k][axis]), bits(expected.torque[k][axis])) << "particle " << k;
+        }
+    }
 }
 
 }  // namespace

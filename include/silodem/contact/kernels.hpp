@@ -521,11 +521,14 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
   const std::size_t count = s.owned;  // ghosts' forces are their owners' business
   const std::uint32_t* const partnerOf[2] = {pairs.b.data(), pairs.a.data()};  // by side: the first's is b
   for (std::size_t i = 0; i < count; ++i) {
-    if (pairs.start[i] == pairs.start[i + 1] && walls.start[i] == walls.start[i + 1]) {
-      // No candidates (a grain in flight): the zeros the sums below would give, and the half-kick.
-      s.force[i].setZero();
-      if constexpr (Law::needsRotation) s.torque[i].setZero();
-      if (kickGravity) integrate::halfKick<Law::needsRotation>(s, i, *kickGravity, 0.5 * dt);
+    auto inFlight = [&](std::size_t k) { return pairs.start[k] == pairs.start[k + 1] && walls.start[k] == walls.start[k + 1]; };
+    if (inFlight(i)) {
+      // A run of grains without candidates (in flight: a stream's grains lie side by side in cell order):
+      // the zeros the sums below would give, and the half-kick.
+      std::size_t end = i + 1;
+      while (end < count && inFlight(end)) ++end;
+      integrate::kickInFlight<Law::needsRotation>(s, i, end, kickGravity, 0.5 * dt);
+      i = end - 1;
       continue;
     }
     Vec3 f = Vec3::Zero();

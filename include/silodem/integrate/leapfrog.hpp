@@ -39,6 +39,38 @@ inline void halfKick(particles::ParticleStore& s, std::size_t i, const Vec3& gra
   if constexpr (rotates) s.angularVelocity[i] += half * inverse.inertia * s.torque[i];
 }
 
+// Slots [begin, end) hold grains with no contact candidates (in flight): their forces and torques are
+// zero, and with `gravity` each gets the closing half-kick over `half`, bit for bit what halfKick gives
+// them (v + half g, fused, as halfKick's v + half (0 m + g); a spin plus nothing), eight at a time.
+template <bool rotates>
+inline void kickInFlight(particles::ParticleStore& s, std::size_t begin, std::size_t end, const Vec3* gravity,
+                         double half) {
+  std::fill(s.force.begin() + begin, s.force.begin() + end, Vec3::Zero());
+  if constexpr (rotates) std::fill(s.torque.begin() + begin, s.torque.begin() + end, Vec3::Zero());
+  if (!gravity) return;
+#if defined(SILODEM_WIDE)
+  double pattern[24];
+  for (int k = 0; k < 24; ++k) pattern[k] = (*gravity)[k % 3];
+  const __m512d g[3] = {_mm512_loadu_pd(pattern), _mm512_loadu_pd(pattern + 8), _mm512_loadu_pd(pattern + 16)};
+  const __m512d h = _mm512_set1_pd(half), zero = _mm512_setzero_pd();
+  double* const velocity = s.velocity.data()->data();
+  double* const spin = s.angularVelocity.data()->data();
+  for (std::size_t i = begin; i < end; i += 8) {
+    const std::size_t left = end - i;
+    const std::uint32_t components = left >= 8 ? 0xffffffu : (1u << (3 * left)) - 1;
+    for (int k = 0; k < 3; ++k) {
+      const __mmask8 part = static_cast<__mmask8>(components >> (8 * k));
+      const std::size_t c = 3 * i + 8 * k;
+      _mm512_mask_storeu_pd(velocity + c, part, _mm512_fmadd_pd(h, g[k], _mm512_maskz_loadu_pd(part, velocity + c)));
+      if constexpr (rotates)
+        _mm512_mask_storeu_pd(spin + c, part, _mm512_add_pd(_mm512_maskz_loadu_pd(part, spin + c), zero));
+    }
+  }
+#else
+  for (std::size_t i = begin; i < end; ++i) halfKick<rotates>(s, i, *gravity, half);
+#endif
+}
+
 #if defined(SILODEM_WIDE)
 namespace wide {
 // Eight particles' Vec3s are three registers of 24 doubles (x0 y0 z0 x1 ...). `spread` gives register k
