@@ -16,7 +16,8 @@ namespace {
 
 constexpr const char* kFormat = "silodem-checkpoint";
 // 2: the run's parts under named datasets (sources as columns, not ten integers by position).
-// 3: the rebuild schedule's figures ("decided_ahead") lead with the shared move and hold twelve.
+// 3: the rebuild schedule's figures ("decided_ahead") lead with the shared move and hold twelve (now the
+//    shared move alone: a restart reads the first three).
 constexpr std::int64_t kFormatVersion = 3;
 
 template <class T>

@@ -82,31 +82,4 @@ std::optional<std::string> Context::firstMessage(const std::optional<std::string
   return message;
 }
 
-struct BackgroundMax::Request {
-  MPI_Request handle = MPI_REQUEST_NULL;
-};
-
-BackgroundMax::BackgroundMax(const Context& context) : context_(context), request_(std::make_unique<Request>()) {}
-
-BackgroundMax::~BackgroundMax() {
-  if (running_) MPI_Wait(&request_->handle, MPI_STATUS_IGNORE);
-}
-
-void BackgroundMax::start(std::span<const double> values) {
-  send_.assign(values.begin(), values.end());
-  result_.resize(send_.size());
-  if (context_.size() > 1)
-    MPI_Iallreduce(send_.data(), result_.data(), static_cast<int>(send_.size()), MPI_DOUBLE, MPI_MAX,
-                   communicator(context_), &request_->handle);
-  else
-    result_ = send_;
-  running_ = true;
-}
-
-std::span<const double> BackgroundMax::finish() {
-  if (running_ && context_.size() > 1) MPI_Wait(&request_->handle, MPI_STATUS_IGNORE);
-  running_ = false;
-  return result_;
-}
-
 }  // namespace silodem::parallel

@@ -45,7 +45,6 @@ void Simulation::checkpointIfDue() {
 void Simulation::writeCheckpoint() {
   // The lists and forces must be current, as the next step would make them (the same state either way).
   refreshForces();
-  stepper_->schedule().settle();
   if (output_) output_->flush();
   io::CheckpointWriter out(context_, checkpointPath_);
   out.text("scene_text", scene_.text);

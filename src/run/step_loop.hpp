@@ -48,23 +48,17 @@ class StepLoop final : public Stepper {
       if (!(drift.largestStep2 <= cell * cell) && !w.trouble)
         w.trouble = w.describeFastParticle(drift.largestStepParticle, std::sqrt(drift.largestStep2));
       const auto t1 = Clock::now();
-      const RebuildSchedule::Decision decision = schedule_.decide(w.scheduledSkin());
+      RebuildSchedule::Figures figures;
+      figures.trouble = w.trouble.has_value();
+      figures.relativeMove2 = drift.largestRelativeMove2;
+      figures.sharedMove = sharedMove.norm();
+      figures.leastMove = drift.leastMove;
+      figures.mostMove = drift.mostMove;
+      if (w.motions.any()) figures.wallMove2 = w.motions.largestMoveSinceRebuild2(w.walls);
+      const RebuildSchedule::Decision decision = schedule_.decide(figures, w.scheduledSkin());
       if (decision.troubleSomewhere) w.reportTrouble();
       const auto t2 = Clock::now();
-      RebuildSchedule::Figures figures;
-      figures.step2 = drift.largestStep2;
-      figures.trouble = w.trouble.has_value();
-      if (w.motions.any()) figures.wallStep2 = w.motions.largestStep2();
-      if (decision.rebuild) {
-        rebuild(w, World::Rebuild::Now);
-      } else {
-        figures.relativeMove2 = drift.largestRelativeMove2;
-        figures.sharedMove = sharedMove.norm();
-        figures.leastMove = drift.leastMove;
-        figures.mostMove = drift.mostMove;
-        if (w.motions.any()) figures.wallMove2 = w.motions.largestMoveSinceRebuild2(w.walls);
-      }
-      schedule_.post(figures);
+      if (decision.rebuild) rebuild(w, World::Rebuild::Now);
       const auto t3 = Clock::now();
       forces(w, w.dt, !decision.rebuild, true);
       w.work.pairEvaluations += static_cast<std::int64_t>(w.pairs.size());

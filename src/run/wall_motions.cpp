@@ -116,7 +116,6 @@ void WallMotions::place(double time, double dt, std::vector<geometry::Wall>& wal
 
 void WallMotions::placeWalls(double time, double dt, std::vector<geometry::Wall>& walls) {
   const double middle = time - 0.5 * dt;
-  largestStep2_ = 0.0;
   std::vector<int>& order = orderScratch_;
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const auto& mine = motionsOfWall_[w];
@@ -139,8 +138,6 @@ void WallMotions::placeWalls(double time, double dt, std::vector<geometry::Wall>
     std::vector<Vec3>& vertices = verticesScratch_;
     vertices.clear();
     for (const auto& v : initialVertices_[w]) vertices.push_back(pose.apply(v));
-    for (std::size_t k = 0; k < vertices.size(); ++k)
-      largestStep2_ = std::max(largestStep2_, (vertices[k] - walls[w].vertices()[k]).squaredNorm());
     walls[w].moveTo(vertices);
     velocities_[w] = velocity;
   }

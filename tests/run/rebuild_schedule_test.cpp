@@ -1,6 +1,6 @@
 // The skin's criterion (rebuild_schedule.hpp): two particles come nearer by at most twice their largest
-// move less the move all share, a particle and a wall by both their moves; the decision carries a margin
-// of two of the last step's largest steps. Figures in units of the skin.
+// move less the move all share, a particle and a wall by both their moves; decided from the step's own
+// figures, without a margin. Figures in units of the skin.
 #include <gtest/gtest.h>
 
 #include "silodem/run/rebuild_schedule.hpp"
@@ -12,16 +12,14 @@ using silodem::run::RebuildSchedule;
 
 constexpr double skin = 1e-3;  // m
 
-// The decision of the step after these figures were posted.
 bool rebuildAfter(RebuildSchedule& schedule, const RebuildSchedule::Figures& figures) {
-  schedule.post(figures);
-  return schedule.decide(skin).rebuild;
+  return schedule.decide(figures, skin).rebuild;
 }
 
-TEST(RebuildSchedule, NoFiguresNoRebuild) {
+TEST(RebuildSchedule, NothingMovedNoRebuild) {
   const silodem::parallel::Context context;
   RebuildSchedule schedule(context);
-  EXPECT_FALSE(schedule.decide(skin).rebuild);
+  EXPECT_FALSE(rebuildAfter(schedule, RebuildSchedule::Figures{}));
   EXPECT_EQ(schedule.sharedMove(), Vec3::Zero());
 }
 
@@ -39,35 +37,34 @@ TEST(RebuildSchedule, ParticlesMovingAsOneRebuildForTheWallsOnly) {
   EXPECT_TRUE(rebuildAfter(schedule, figures));
 }
 
-// A stream falling onto a bed at rest: the bed has not moved, the stream 0.8 skin, so the shared move is
-// 0.4 skin down and each moves 0.4 skin from it. The two come nearer by at most 0.8 skin: no rebuild
-// (half the skin of the largest move, the rule of LIGGGHTS and LAMMPS, would have rebuilt), until the
-// margin of the steps makes it more than the skin.
+// A stream falling onto a bed at rest: the bed has not moved, the stream 0.98 skin, so the shared move
+// is 0.49 skin down and each moves 0.49 skin from it. The two come nearer by at most 0.98 skin: no
+// rebuild (half the skin of the largest move, the rule of LIGGGHTS and LAMMPS, would have rebuilt at
+// 0.5), until the stream has fallen more than the skin.
 TEST(RebuildSchedule, AStreamOntoABedRebuildsWhenItHasFallenTheSkin) {
   const silodem::parallel::Context context;
   RebuildSchedule schedule(context);
   RebuildSchedule::Figures figures;
-  figures.leastMove = Vec3(0.0, 0.0, -0.8 * skin);
+  figures.leastMove = Vec3(0.0, 0.0, -0.98 * skin);
   figures.mostMove = Vec3::Zero();
-  figures.relativeMove2 = (0.4 * skin) * (0.4 * skin);
-  figures.sharedMove = 0.4 * skin;
-  figures.step2 = (0.04 * skin) * (0.04 * skin);  // 2 (0.4 + 2 × 0.04) = 0.96 skin
+  figures.relativeMove2 = (0.49 * skin) * (0.49 * skin);
+  figures.sharedMove = 0.49 * skin;
   EXPECT_FALSE(rebuildAfter(schedule, figures));
-  EXPECT_NEAR(schedule.sharedMove().z(), -0.4 * skin, 1e-18);
-  figures.step2 = (0.06 * skin) * (0.06 * skin);  // 2 (0.4 + 2 × 0.06) = 1.04 skin
+  EXPECT_NEAR(schedule.sharedMove().z(), -0.49 * skin, 1e-18);
+  figures.relativeMove2 = (0.51 * skin) * (0.51 * skin);
   EXPECT_TRUE(rebuildAfter(schedule, figures));
 }
 
-// A moving wall and a particle come nearer by both their moves and steps.
+// A moving wall and a particle come nearer by both their moves.
 TEST(RebuildSchedule, AParticleAndAMovingWallByBothTheirMoves) {
   const silodem::parallel::Context context;
   RebuildSchedule schedule(context);
   RebuildSchedule::Figures figures;
   figures.sharedMove = 0.5 * skin;
   figures.leastMove = figures.mostMove = Vec3(0.5 * skin, 0.0, 0.0);
-  figures.wallMove2 = (0.45 * skin) * (0.45 * skin);
+  figures.wallMove2 = (0.49 * skin) * (0.49 * skin);
   EXPECT_FALSE(rebuildAfter(schedule, figures));
-  figures.wallStep2 = (0.03 * skin) * (0.03 * skin);  // 0.5 + 0.45 + 2 × 0.03 = 1.01 skin
+  figures.wallMove2 = (0.51 * skin) * (0.51 * skin);  // 0.5 + 0.51 = 1.01 skin
   EXPECT_TRUE(rebuildAfter(schedule, figures));
 }
 
@@ -76,8 +73,7 @@ TEST(RebuildSchedule, CarriesTheNewsOfTrouble) {
   RebuildSchedule schedule(context);
   RebuildSchedule::Figures figures;
   figures.trouble = true;
-  schedule.post(figures);
-  const auto decision = schedule.decide(skin);
+  const auto decision = schedule.decide(figures, skin);
   EXPECT_TRUE(decision.troubleSomewhere);
   EXPECT_FALSE(decision.rebuild);
 }

@@ -3,7 +3,6 @@
 // a run needs. parallel/ and io/ reach the communicator itself through mpi_communicator.hpp.
 #include <algorithm>
 #include <cstdint>
-#include <memory>
 #include <optional>
 #include <vector>
 #include <span>
@@ -64,23 +63,6 @@ class Context {
   int communicator_ = 0;
   int rank_ = 0;
   int size_ = 1;
-};
-
-// A maximum over ranks that runs in the background: start() posts it, finish() waits for it.
-class BackgroundMax {
- public:
-  explicit BackgroundMax(const Context& context);
-  ~BackgroundMax();
-  void start(std::span<const double> values);
-  std::span<const double> finish();
-  bool running() const { return running_; }
-
- private:
-  struct Request;
-  const Context& context_;
-  std::unique_ptr<Request> request_;
-  std::vector<double> send_, result_;
-  bool running_ = false;
 };
 
 }  // namespace silodem::parallel

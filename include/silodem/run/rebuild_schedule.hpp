@@ -3,12 +3,11 @@
 // a particle and a wall, since the last rebuild. Two particles come nearer by at most twice the largest
 // move less a move all share (the middle of all the moves: a stream falling onto a bed, or alone, counts
 // by how its grains move apart, not by how fast they fall); a particle and a wall by the two moves. The
-// decision is made a step ahead, for every rank alike (the same steps on any rank count), by a maximum
-// over the ranks that runs in the background while the forces are computed; it carries the news of
-// numerical trouble as well. The margin of two of the largest steps covers the step between posting and
-// deciding.
+// decision is taken each step from that step's moves, by a maximum over the ranks (the same steps on any
+// rank count), and needs no margin; it carries the news of numerical trouble as well. (Deciding a step
+// ahead, the maximum travelling while the forces are computed, needed a margin of the steps in between:
+// under a pouring stream that margin took a third of the skin, for a reduction that costs microseconds.)
 #include <array>
-#include <optional>
 
 #include "silodem/core/vec3.hpp"
 #include "silodem/io/checkpoint.hpp"
@@ -18,38 +17,33 @@ namespace silodem::run {
 
 class RebuildSchedule {
  public:
-  explicit RebuildSchedule(const parallel::Context& context) : reduction_(context) {}
+  explicit RebuildSchedule(const parallel::Context& context) : context_(context) {}
 
   struct Decision {
     bool rebuild = false;
     bool troubleSomewhere = false;  // some rank has seen numerical trouble: report it now
   };
-  // This step's figures for the next step's decision (all 0 after a rebuild this step), m and m²: the
-  // particles' largest squared move since the last rebuild less the shared move the drift took, that
-  // move's length, the least and the most move per axis, this step's largest squared move; the walls'
-  // largest squared move and step.
+  // This rank's figures after this step's drift, m and m²: the particles' largest squared move since the
+  // last rebuild less the shared move the drift took, that move's length, the least and the most move
+  // per axis; the walls' largest squared move since the last rebuild.
   struct Figures {
-    double relativeMove2 = 0.0, sharedMove = 0.0, step2 = 0.0;
+    double relativeMove2 = 0.0, sharedMove = 0.0;
     Vec3 leastMove = Vec3::Zero(), mostMove = Vec3::Zero();
-    double wallMove2 = 0.0, wallStep2 = 0.0;
+    double wallMove2 = 0.0;
     bool trouble = false;
   };
-  // This step's decision, from the figures posted a step ago (none before the first post: no rebuild).
-  Decision decide(double skin);
-  void post(const Figures& figures);
+  // This step's decision, from every rank's figures of this step.
+  Decision decide(const Figures& figures, double skin);
   // m, the move the next drift's relative moves are taken against: the middle of the least and the most
   // move of the figures decided last, zero after a rebuild.
   const Vec3& sharedMove() const { return sharedMove_; }
   void noteRebuild() { sharedMove_.setZero(); }
-  // Waits for the figures in flight and keeps them for the next decision (a checkpoint holds them).
-  void settle();
   void save(io::CheckpointWriter& out) const;
   void restore(const io::CheckpointReader& in);
 
  private:
-  static constexpr std::size_t figureCount = 12;
-  parallel::BackgroundMax reduction_;
-  std::optional<std::array<double, figureCount>> decidedAhead_;  // settled figures, used by the next decision
+  static constexpr std::size_t figureCount = 10;
+  const parallel::Context& context_;
   Vec3 sharedMove_ = Vec3::Zero();
 };
 

@@ -34,9 +34,8 @@ class WallMotions {
   // After the forces at `time`: each servo's load and its speed over the next step, from the global
   // force on each wall (summed over the ranks by the caller).
   void steer(double time, double dt, const std::vector<Vec3>& globalWallForce);
-  // m², the largest squared move of a wall point since the last rebuild and in the last step.
+  // m², the largest squared move of a wall point since the last rebuild.
   double largestMoveSinceRebuild2(const std::vector<geometry::Wall>& walls) const;
-  double largestStep2() const { return largestStep2_; }
   void noteRebuild(const std::vector<geometry::Wall>& walls);
   // The walls as they were at the last rebuild (a restart builds its lists there), and back.
   void placeAsAtRebuild(std::vector<geometry::Wall>& walls) const;
@@ -80,7 +79,6 @@ class WallMotions {
   std::vector<int> servoWalls_;
   std::vector<int> orderScratch_;          // placeWalls' buffers, kept so that a step allocates nothing
   std::vector<Vec3> verticesScratch_;
-  double largestStep2_ = 0.0;
 };
 
 }  // namespace silodem::run
