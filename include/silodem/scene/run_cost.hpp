@@ -68,7 +68,7 @@ struct RunPrediction {
 // Particles are counted as the timeline makes them (a source at its rate up to its count or mass) and
 // never as leaving (a discharge is priced full), each with the dense bed's contacts. While a source
 // pours, its particles arrive at their start speed plus a fall through the source's region, and the
-// lists are rebuilt each time they have moved half the skin (m): the rebuilds that make pouring cost.
+// lists are rebuilt each time they have fallen the skin (m): the rebuilds that make pouring cost.
 RunPrediction predictRun(const Scene& scene, const CostModel& model, int ranks, double skin);
 
 }  // namespace silodem::scene
