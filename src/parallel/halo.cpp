@@ -160,24 +160,22 @@ std::int64_t migrate(particles::ParticleStore& store, contact::SavedSprings& spr
       mayLeave.assign(highest - lowest + 1, 0);
       for (const auto& [id, rank] : leaving) mayLeave[id - lowest] = 1;
     }
-    auto leaves = [&](ParticleId id) {
-      return id >= lowest && id <= highest && (mayLeave.empty() || mayLeave[id - lowest]);
+    auto destination = [&](ParticleId id) {  // the rank a leaver goes to, else -1
+      if (id < lowest || id > highest || (!mayLeave.empty() && !mayLeave[id - lowest])) return -1;
+      const auto it = leaving.find(id);
+      return it == leaving.end() ? -1 : it->second;
     };
     const bool rolling = !springs.pairRolling.empty() || !springs.wallRolling.empty();
     for (std::size_t k = 0; k < springs.pairs.size(); ++k)
       for (const ParticleId id : {springs.pairs[k].a, springs.pairs[k].b})
-        if (!leaves(id)) {
-          continue;
-        } else if (auto it = leaving.find(id); it != leaving.end()) {
-          pairOut[it->second].push_back(springs.pairs[k]);
-          if (rolling) pairRollingOut[it->second].push_back(springs.pairRolling[k]);
+        if (const int r = destination(id); r >= 0) {
+          pairOut[r].push_back(springs.pairs[k]);
+          if (rolling) pairRollingOut[r].push_back(springs.pairRolling[k]);
         }
     for (std::size_t k = 0; k < springs.walls.size(); ++k)
-      if (!leaves(springs.walls[k].particle)) {
-        continue;
-      } else if (auto it = leaving.find(springs.walls[k].particle); it != leaving.end()) {
-        wallOut[it->second].push_back(springs.walls[k]);
-        if (rolling) wallRollingOut[it->second].push_back(springs.wallRolling[k]);
+      if (const int r = destination(springs.walls[k].particle); r >= 0) {
+        wallOut[r].push_back(springs.walls[k]);
+        if (rolling) wallRollingOut[r].push_back(springs.wallRolling[k]);
       }
   }
   // Any rank may receive after a repartition: every rank exchanges with every other here (at rebuilds

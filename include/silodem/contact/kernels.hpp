@@ -520,8 +520,8 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
   for (auto& w : wallForce) w = {};
   const std::size_t count = s.owned;  // ghosts' forces are their owners' business
   const std::uint32_t* const partnerOf[2] = {pairs.b.data(), pairs.a.data()};  // by side: the first's is b
+  auto inFlight = [&](std::size_t k) { return pairs.start[k] == pairs.start[k + 1] && walls.start[k] == walls.start[k + 1]; };
   for (std::size_t i = 0; i < count; ++i) {
-    auto inFlight = [&](std::size_t k) { return pairs.start[k] == pairs.start[k + 1] && walls.start[k] == walls.start[k + 1]; };
     if (inFlight(i)) {
       // A run of grains without candidates (in flight: a stream's grains lie side by side in cell order):
       // the zeros the sums below would give, and the half-kick.

@@ -6,7 +6,7 @@
 // decision is taken each step from that step's moves, by a maximum over the ranks (the same steps on any
 // rank count), and needs no margin; it carries the news of numerical trouble as well. (Deciding a step
 // ahead, the maximum travelling while the forces are computed, needed a margin of the steps in between:
-// under a pouring stream that margin took a third of the skin, for a reduction that costs microseconds.)
+// under silo-1m's pouring stream nearly 30 % of the skin, for a reduction that costs microseconds.)
 #include <array>
 
 #include "silodem/core/vec3.hpp"
