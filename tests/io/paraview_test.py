@@ -21,6 +21,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 
 here = os.path.dirname(os.path.abspath(__file__))
 
@@ -187,14 +188,17 @@ def main(silodem):
     with tempfile.TemporaryDirectory() as work:
         subprocess.run([os.path.abspath(silodem), "run", os.path.join(here, "..", "mpi", "moving.toml"), "--quiet"],
                        cwd=work, check=True)
-        # ParaView on our own X server; a second time on a new server only if the first could not be
-        # reached (seen twice in a loaded full suite: "bad X server connection"), never after a failed check.
-        for attempt in (1, 2):
+        # ParaView on our own X server; again on a new server only if it could not be reached ("bad X
+        # server connection": seen in loaded full suites, once on two servers in a row), never after a
+        # failed check.
+        attempts = 3
+        for attempt in range(1, attempts + 1):
             code, output = render_inside(pvpython, xvfb, work)
             sys.stdout.write(output)
-            if code == 0 or "bad X server connection" not in output or attempt == 2:
+            if code == 0 or "bad X server connection" not in output or attempt == attempts:
                 return code
             print("paraview_test: the X server could not be reached; once more on a new one")
+            time.sleep(1.0)
 
 
 def render_inside(pvpython, xvfb, work):
