@@ -24,7 +24,9 @@ class StepLoop final : public Stepper {
 
   void rebuild(World& w, World::Rebuild mode) override {
     w.rebuild(mode);
+    const auto begin = Clock::now();  // the lists' fresh actions are the rebuild's too
     contact::clearPairActions<Law>(w.pairs);
+    w.times.neighbour += seconds(begin, Clock::now());
     if (mode == World::Rebuild::Now) schedule_.noteRebuild();  // a restart keeps the checkpoint's shared move
   }
 
