@@ -1,6 +1,6 @@
 // Large arrays on transparent huge pages. A rebuild frees its lists and allocates them afresh; blocks that
-// large glibc maps from the kernel, which fills them a 4 KiB page at a time, one fault each: at a million
-// particles that took as long as the rest of a rebuild (docs/benchmarks.md, "Rebuilds on huge pages").
+// large glibc maps from the kernel, which fills them a 4 KiB page at a time, one fault each: in a pour of
+// 270,000 grains that added half again to every rebuild (docs/benchmarks.md, "Rebuilds on huge pages").
 // Marked for huge pages before they are touched, such blocks fault once every 2 MiB. Linked into the
 // silodem program only; the kernel decides (/sys/kernel/mm/transparent_hugepage: "always" or "madvise").
 #include <sys/mman.h>

@@ -3,6 +3,7 @@
 // them; a small one does not.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <fstream>
 #include <sstream>
 #include <string>
