@@ -83,7 +83,7 @@ target_include_directories(silodem_io PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(silodem_io PRIVATE ${HDF5_C_DEFINITIONS})
 silodem_module(run DEPS silodem_contact silodem_io silodem_parallel silodem_render)
 
-add_executable(silodem src/app/main.cpp src/app/huge_pages.cpp)
+add_executable(silodem src/app/main.cpp src/app/allocation.cpp)
 target_compile_options(silodem PRIVATE ${SILODEM_WARNINGS} ${SILODEM_ARCH})
 target_link_libraries(silodem PRIVATE silodem_run)
 target_compile_definitions(silodem PRIVATE SILODEM_SHARE_DIR="${CMAKE_SOURCE_DIR}/share")  # the shipped cost model and study findings

@@ -93,27 +93,27 @@ MemoryEstimate estimateMemory(const silodem::scene::Scene& scene, std::int64_t p
   MemoryEstimate m;
   // The store, and per particle the starts of its pair and wall lists.
   m.state = n * static_cast<double>(particles::bytesPerParticle(law.friction) + 2 * sizeof(std::uint32_t));
-  using contact::PairList;
-  const auto pairBytes =
-      static_cast<double>(PairList::bytesPerPair(law.friction, law.friction, rollingHistory, rollingLimit));
-  const auto actionBytes =
-      static_cast<double>(PairList::actionBytesPerPair(law.friction, rollingHistory, rollingLimit));
-  const double savedBytes = law.friction ? static_cast<double>(sizeof(contact::SavedSprings::PairSpring) +
-                                                               (rollingHistory ? sizeof(Vec3) : 0))
-                                         : 0.0;
-  m.pairs = n * std::max(denseBedPairsPerParticle * pairBytes, denseBedPairsPerParticle * (pairBytes - actionBytes) +
-                                                                   denseBedContactsPerParticle * savedBytes);
   double smallest = std::numeric_limits<double>::infinity(), largest = 0.0;
   scene::forEachParticleKind(scene, [&](const scene::ParticleKind& kind) {
     smallest = std::min(smallest, kind.radiusMin);
     largest = std::max(largest, kind.radiusMax);
   });
+  using contact::PairList;
+  const bool forceAlone = smallest == largest && denseBedPairsPerParticle * n >= static_cast<double>(PairList::forceAloneByDefaultFrom);
+  const auto pairBytes =
+      static_cast<double>(PairList::bytesPerPair(law.friction, law.friction, rollingHistory, rollingLimit, forceAlone));
+  const auto actionBytes =
+      static_cast<double>(PairList::actionBytesPerPair(law.friction, rollingHistory, rollingLimit, forceAlone));
+  const double savedBytes = law.friction ? static_cast<double>(sizeof(contact::SavedSprings::PairSpring) +
+                                                               (rollingHistory ? sizeof(Vec3) : 0))
+                                         : 0.0;
+  m.pairs = n * std::max(denseBedPairsPerParticle * pairBytes, denseBedPairsPerParticle * (pairBytes - actionBytes) +
+                                                                   denseBedContactsPerParticle * savedBytes);
   if (largest > 0.0) {
     m.skin = run::World::skinFor(scene.simulation.skin, smallest, largest);
     const double edge = 2.0 * largest + m.skin;
     const geometry::CellGrid grid(scene.simulation.domain.min, scene.simulation.domain.max, edge);
-    m.cells = n * geometry::CellGrid::bytesPerParticle +
-              static_cast<double>(grid.cellCount()) * geometry::CellGrid::bytesPerCell;
+    m.cells = static_cast<double>(grid.cellCount()) * geometry::CellGrid::bytesPerCell;
   }
   m.program = programBytes;
   return m;

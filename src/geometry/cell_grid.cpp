@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "silodem/core/refill.hpp"
+
 namespace silodem::geometry {
 
 CellGrid::CellGrid(const Vec3& domainMin, const Vec3& domainMax, double minimumEdge) {
@@ -32,11 +34,20 @@ void CellGrid::sortByBits() {
   }
 }
 
+void CellGrid::releaseParticles() {
+  for (const std::uint32_t cell : occupiedCell_) slotOfCell_[cell] = empty;
+  release(order_);
+  release(occupiedCell_);
+  release(occupiedBegin_);
+  occupiedBegin_.assign(1, 0);  // no cells: range() reads the begin of slot 0
+}
+
 void CellGrid::bin(std::span<const Vec3> positions) {
   const std::size_t n = positions.size();
   if (slotOfCell_.size() != cellCount()) slotOfCell_.assign(cellCount(), empty);
   for (const std::uint32_t cell : occupiedCell_) slotOfCell_[cell] = empty;
   occupiedCell_.clear();
+  occupiedCell_.reserve(n);  // at most one a particle, without doubling
   // The non-empty cells, each once; meanwhile order_ holds each particle's cell.
   order_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {

@@ -141,6 +141,7 @@ void World::rebuild(Rebuild mode) {
 
   contact::buildPairList(store, grid, skin, pairs);
   contact::buildWallList(store, grid, walls, skin, wallContacts);
+  grid.releaseParticles();
   if (hasHistory) contact::restoreSprings(store, saved, pairs, wallContacts, hasRollingHistory);
   if (restoring)
     motions.place(time(), dt, walls);

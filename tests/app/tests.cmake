@@ -3,6 +3,6 @@ silodem_test(test_cli LABEL input SOURCES ${CMAKE_CURRENT_LIST_DIR}/cli_test.cpp
 target_include_directories(test_cli PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(test_cli PRIVATE SILODEM_BINARY="$<TARGET_FILE:silodem>" ${HDF5_C_DEFINITIONS})
 add_dependencies(test_cli silodem)
-# The program's allocation of large arrays (src/app/huge_pages.cpp, linked into silodem alone).
-silodem_test(test_huge_pages LABEL unit SOURCES ${CMAKE_CURRENT_LIST_DIR}/huge_pages_test.cpp
-             ${CMAKE_SOURCE_DIR}/src/app/huge_pages.cpp)
+# The program's allocation of large arrays (src/app/allocation.cpp, linked into silodem alone).
+silodem_test(test_allocation LABEL unit SOURCES ${CMAKE_CURRENT_LIST_DIR}/allocation_test.cpp
+             ${CMAKE_SOURCE_DIR}/src/app/allocation.cpp)

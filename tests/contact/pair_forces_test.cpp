@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 
@@ -77,7 +78,7 @@ std::vector<double> results(const contact::PairList& pairs) {
   std::vector<double> out;
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     if constexpr (contact::keepsLever<Law>) {
-      const auto& l = pairs.lever[p];
+      const auto l = pairs.leversKept() ? pairs.lever[p] : contact::PairList::Lever{pairs.force[p], 0.0};
       out.insert(out.end(), {l.force.x(), l.force.y(), l.force.z(), l.lopsided});
     } else {
       out.insert(out.end(), {pairs.force[p].x(), pairs.force[p].y(), pairs.force[p].z()});
@@ -104,7 +105,7 @@ void checkLaw(NormalLaw law) {
   const double dt = 1e-6;
 
   contact::ForceReport oneByOneReport;
-  contact::computePairForcesOneByOne<Law>(w.store, w.pairs, w.params, dt, oneByOneReport, 0, w.pairs.size());
+  contact::computePairForcesOneByOne<Law, true>(w.store, w.pairs, w.params, dt, oneByOneReport, 0, w.pairs.size());
   const auto oneByOne = results<Law>(w.pairs);
   if constexpr (Law::hasHistory) {
     // The packing has the cases the comparison is meant to cover. Slip over dt adds at most about 1.5e-6 m
@@ -200,24 +201,51 @@ TEST(PairForces, EachSidesTorqueIsItsLeverArmTimesTheFrictionForce) {
   EXPECT_GT(checked, 500);
 }
 
+// Each particle's force and torque from the pairs' actions (the per-particle sum), bit for bit.
+template <class Law>
+std::vector<double> sums(run::World& w, double dt) {
+  contact::ForceReport report;
+  contact::gatherForces<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.params, dt, dt, w.wallForceSums, report);
+  std::vector<double> out;
+  for (std::size_t i = 0; i < w.store.owned; ++i) {
+    out.insert(out.end(), w.store.force[i].data(), w.store.force[i].data() + 3);
+    if constexpr (Law::needsRotation) out.insert(out.end(), w.store.torque[i].data(), w.store.torque[i].data() + 3);
+  }
+  return out;
+}
+
 // Spheres of one radius: the pass that forms R* and kn once (PairList::oneRadius) gives every pair the
-// bits of the pass that forms them per pair.
+// bits of the pass that forms them per pair; laws with levers keep the force alone there in a large
+// list (here any size), and the sum gives each particle the bits it gives from levers of lopsidedness 0.
 template <class Law>
 void checkOneRadius(NormalLaw law) {
   Packing packing(law, Law::hasHistory, Law::Rolling::active, 0.8e-3);
   auto& w = packing.sim.world();
   ASSERT_EQ(w.pairs.oneRadius, 0.8e-3);
+  EXPECT_TRUE(w.pairs.leversKept()) << "a list this small keeps levers";
+  w.pairs.forceAloneFrom = 0;
   contact::clearPairActions<Law>(w.pairs);
+  if constexpr (contact::keepsLever<Law>) {
+    EXPECT_EQ(w.pairs.lever.capacity(), 0u);
+    EXPECT_EQ(w.pairs.force.size(), w.pairs.size());
+  }
   const contact::PairList start = w.pairs;
+  const double dt = 1e-6;
   contact::ForceReport formedOnce, formedPerPair;
-  contact::computePairForces<Law>(w.store, w.pairs, w.params, 1e-6, formedOnce);
+  contact::computePairForces<Law>(w.store, w.pairs, w.params, dt, formedOnce);
   const auto once = results<Law>(w.pairs);
+  const auto summedOnce = sums<Law>(w, dt);
   w.pairs = start;
   w.pairs.oneRadius = 0.0;
-  contact::computePairForces<Law>(w.store, w.pairs, w.params, 1e-6, formedPerPair);
+  contact::clearPairActions<Law>(w.pairs);
+  contact::computePairForces<Law>(w.store, w.pairs, w.params, dt, formedPerPair);
   ASSERT_GT(formedOnce.pairContacts, 500);
   EXPECT_EQ(formedOnce.pairContacts, formedPerPair.pairContacts);
   EXPECT_TRUE(once == results<Law>(w.pairs));
+  const auto summedPerPair = sums<Law>(w, dt);
+  ASSERT_EQ(summedOnce.size(), summedPerPair.size());
+  for (std::size_t k = 0; k < summedOnce.size(); ++k)
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(summedOnce[k]), std::bit_cast<std::uint64_t>(summedPerPair[k])) << k;
 }
 
 TEST(PairForces, OneRadiusFormedOnceGivesEachPairsOwnBits) {

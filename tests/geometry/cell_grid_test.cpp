@@ -82,6 +82,24 @@ TEST(CellGrid, BinListsEachParticleOnceCellByCellAndIndexWithinACell) {
   expectBinned(grid, {});
 }
 
+// Released between rebuilds (CellGrid::releaseParticles): nothing kept per particle, every cell empty,
+// and the next binning as on a grid that never binned.
+TEST(CellGrid, ReleasedHoldsNoParticlesAndBinsAfresh) {
+  CellGrid grid(Vec3(0, 0, 0), Vec3(1, 0.5, 0.3), 0.1);
+  std::mt19937_64 random(3);
+  std::uniform_real_distribution<double> u(-0.05, 1.05);
+  std::vector<Vec3> positions(2000);
+  for (auto& x : positions) x = Vec3(u(random), 0.5 * u(random), 0.3 * u(random));
+  grid.bin(positions);
+  grid.releaseParticles();
+  EXPECT_EQ(grid.order().capacity(), 0u);
+  EXPECT_EQ(grid.occupiedCount(), 0u);
+  expectBinned(grid, {});
+  positions.resize(700);
+  grid.bin(positions);
+  expectBinned(grid, positions);
+}
+
 // Binned, the positions put in order(), then renumbered: as if they had been binned in that order.
 TEST(CellGrid, RenumberedInOrderIsBinningTheSortedPositions) {
   CellGrid grid(Vec3(0, 0, 0), Vec3(1, 0.5, 0.3), 0.1);

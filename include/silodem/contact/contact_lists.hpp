@@ -26,7 +26,8 @@ struct PairList {
   std::vector<Vec3> force;   // on a, this step (b gets the opposite); laws without torque
   // Laws with torque keep what the per-particle sum reads side by side (one read instead of three).
   // Friction alone: the force and the pair's lopsidedness s = (r_a − r_b)/|d|; the sum forms each side's
-  // torque from them and the centres (pairTorque): 32 bytes, not the 72 of both torques.
+  // torque from them and the centres (pairTorque): 32 bytes, not the 72 of both torques. With one radius
+  // (oneRadius) s is 0, and large lists keep the force alone, in `force`: 24 bytes (leversKept).
   struct Lever {
     Vec3 force;
     double lopsided;
@@ -47,18 +48,25 @@ struct PairList {
   std::size_t interior = 0;
   // The radius of every particle at the last build when they all had one, else 0 (mixed sizes).
   double oneRadius = 0.0;
+  // Whether a law with levers keeps them (`lever`) or the force alone (`force`): one radius, and at least
+  // forceAloneFrom pairs. Smaller lists keep levers: with the force alone (the same bits) box-settle's
+  // force passes ran 4-7 % slower at 20,000 beads and 18 % at 100,000 (docs/benchmarks.md, "The force
+  // alone in large lists"); at a million the bytes decide the peak memory.
+  static constexpr std::size_t forceAloneByDefaultFrom = std::size_t{1} << 21;
+  std::size_t forceAloneFrom = forceAloneByDefaultFrom;
+  bool leversKept() const { return oneRadius == 0.0 || size() < forceAloneFrom; }
   // Distance tests the last build made: its cost, deterministic (what the mixture tests bound).
   std::uint64_t distanceTests = 0;
 
   // What one pair takes in these lists for a law with these effects (silodem check's memory estimate),
-  // and of it, its action this step (freed over a rebuild).
-  static std::size_t actionBytesPerPair(bool torque, bool rollingHistory, bool rollingLimit) {
-    const std::size_t kept = !torque ? sizeof(Vec3) : rollingHistory ? sizeof(Action) : sizeof(Lever);
+  // and of it, its action this step (freed over a rebuild); `forceAlone`: as leversKept() false.
+  static std::size_t actionBytesPerPair(bool torque, bool rollingHistory, bool rollingLimit, bool forceAlone) {
+    const std::size_t kept = rollingHistory ? sizeof(Action) : torque && !forceAlone ? sizeof(Lever) : sizeof(Vec3);
     return kept + (rollingLimit ? sizeof(double) : 0);
   }
-  static std::size_t bytesPerPair(bool torque, bool history, bool rollingHistory, bool rollingLimit) {
+  static std::size_t bytesPerPair(bool torque, bool history, bool rollingHistory, bool rollingLimit, bool forceAlone) {
     std::size_t bytes = 2 * sizeof(std::uint32_t) + sizeof(std::uint8_t) + 2 * sizeof(PairSide) +
-                        actionBytesPerPair(torque, rollingHistory, rollingLimit);
+                        actionBytesPerPair(torque, rollingHistory, rollingLimit, forceAlone);
     if (history) bytes += sizeof(Vec3);
     if (rollingHistory) bytes += 2 * sizeof(Vec3);  // spring and torque
     return bytes;

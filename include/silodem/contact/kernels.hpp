@@ -124,21 +124,31 @@ template <class Law>
 inline constexpr bool keepsBothTorques = Law::hasRollingHistory;
 template <class Law>
 inline constexpr bool keepsLever = Law::needsRotation && !Law::hasRollingHistory;
+// Of those, the lists that keep levers (PairList::leversKept), not the force alone.
+template <class Law, bool leversKept>
+inline constexpr bool keepsLeverIn = keepsLever<Law> && leversKept;
 
 // Every candidate pair's action zeroed, when the list is built.
 template <class Law>
 void clearPairActions(PairList& pairs) {
-  if constexpr (keepsBothTorques<Law>)
+  if constexpr (keepsBothTorques<Law>) {
     refill(pairs.action, pairs.size(), {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
-  else if constexpr (keepsLever<Law>)
-    refill(pairs.lever, pairs.size(), {Vec3::Zero(), 0.0});
-  else
+  } else if constexpr (keepsLever<Law>) {
+    if (pairs.leversKept()) {
+      release(pairs.force);
+      refill(pairs.lever, pairs.size(), {Vec3::Zero(), 0.0});
+    } else {
+      release(pairs.lever);
+      refill(pairs.force, pairs.size(), Vec3::Zero());
+    }
+  } else {
     refill(pairs.force, pairs.size(), Vec3::Zero());
+  }
   if constexpr (Law::Rolling::onOwnSpin) refill(pairs.rollingLimit, pairs.size(), 0.0);
 }
 
-// Pass 1 one pair at a time (see computePairForces).
-template <class Law>
+// Pass 1 one pair at a time (see computePairForces); `leversKept` as pairs.leversKept().
+template <class Law, bool leversKept>
 void computePairForcesOneByOne(const particles::ParticleStore& s, PairList& pairs, const ParamTable& table,
                                double slipDuration, ForceReport& report, std::size_t first, std::size_t count) {
   std::int64_t contacts = 0;
@@ -152,7 +162,7 @@ void computePairForcesOneByOne(const particles::ParticleStore& s, PairList& pair
       if (pairs.touching[p]) {
         if constexpr (keepsBothTorques<Law>)
           pairs.action[p] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-        else if constexpr (keepsLever<Law>)
+        else if constexpr (keepsLeverIn<Law, leversKept>)
           pairs.lever[p] = {Vec3::Zero(), 0.0};
         else
           pairs.force[p].setZero();
@@ -176,12 +186,13 @@ void computePairForcesOneByOne(const particles::ParticleStore& s, PairList& pair
                                                 Law::Normal::tangentStiffness(kn, c.overlap), reducedRadius, f.normal,
                                                 inertia, slipDuration, pairs.rollingSpring[p]);
       pairs.action[p] = {f.onA, c.armA * f.turning + rolling, c.armB * f.turning - rolling};
-    } else if constexpr (keepsLever<Law>) {
-      pairs.lever[p] = {f.onA, c.lopsided};
+    } else {
+      if constexpr (keepsLeverIn<Law, leversKept>)
+        pairs.lever[p] = {f.onA, c.lopsided};
+      else
+        pairs.force[p] = f.onA;
       if constexpr (Law::Rolling::onOwnSpin)
         pairs.rollingLimit[p] = Law::Rolling::capacity(params, reducedRadius, f.normal);
-    } else {
-      pairs.force[p] = f.onA;
     }
     contacts += i < s.owned;  // a pair across ranks is counted by the owner of its lower id
     if (c.overlap > std::min(ri, rj)) [[unlikely]]
@@ -221,8 +232,9 @@ inline WideVec3 gather(const std::vector<Vec3>& field, __m256i index3, __mmask8 
 // every other, so a pair's force does not depend on which pairs share its lanes (there is no one-by-one
 // remainder; the last pass masks its unused lanes): the same bits on any rank count.
 // With `oneRadius` every particle has the radius pairs.oneRadius: the distance test reads no radii and
-// the pairs' R* and kn come from one division and square root, the same bits as each pair's own.
-template <class Law, bool oneRadius>
+// the pairs' R* and kn come from one division and square root, the same bits as each pair's own;
+// `leversKept` as pairs.leversKept().
+template <class Law, bool oneRadius, bool leversKept>
 void computePairForcesWide(const particles::ParticleStore& s, PairList& pairs, const ParamTable& table,
                            double slipDuration, ForceReport& report, std::size_t first, std::size_t count) {
   using namespace wide;
@@ -267,7 +279,7 @@ void computePairForcesWide(const particles::ParticleStore& s, PairList& pairs, c
       _mm_mask_storeu_epi8(touching + p, lanes, _mm_maskz_mov_epi8(touch, _mm_set1_epi8(1)));
       for (unsigned ended = wasTouching & ~touch & 0xffu; ended != 0; ended &= ended - 1) {
         const std::size_t q = p + std::countr_zero(ended);  // the contact ended: zero it, drop its spring
-        if constexpr (keepsLever<Law>)
+        if constexpr (keepsLeverIn<Law, leversKept>)
           pairs.lever[q] = {Vec3::Zero(), 0.0};
         else
           pairs.force[q].setZero();
@@ -337,7 +349,7 @@ void computePairForcesWide(const particles::ParticleStore& s, PairList& pairs, c
       for (unsigned m = lanes; m != 0; m &= m - 1) {
         const int lane = std::countr_zero(m);
         const std::uint32_t q = touchingPair[k + lane];
-        if constexpr (keepsLever<Law>)
+        if constexpr (keepsLeverIn<Law, leversKept>)
           pairs.lever[q] = {{out[0][lane], out[1][lane], out[2][lane]}, out[3][lane]};
         else
           pairs.force[q] = {out[0][lane], out[1][lane], out[2][lane]};
@@ -372,14 +384,19 @@ void computePairForces(const particles::ParticleStore& s, PairList& pairs, const
   const std::size_t count = std::min(last, pairs.size());
 #if defined(SILODEM_WIDE)
   if constexpr (evaluatesEightAtOnce<Law>) {
-    if (pairs.oneRadius > 0.0)
-      computePairForcesWide<Law, true>(s, pairs, table, slipDuration, report, first, count);
+    if (pairs.oneRadius == 0.0)
+      computePairForcesWide<Law, false, true>(s, pairs, table, slipDuration, report, first, count);
+    else if (pairs.leversKept())
+      computePairForcesWide<Law, true, true>(s, pairs, table, slipDuration, report, first, count);
     else
-      computePairForcesWide<Law, false>(s, pairs, table, slipDuration, report, first, count);
+      computePairForcesWide<Law, true, false>(s, pairs, table, slipDuration, report, first, count);
     return;
   }
 #endif
-  computePairForcesOneByOne<Law>(s, pairs, table, slipDuration, report, first, count);
+  if (pairs.leversKept())
+    computePairForcesOneByOne<Law, true>(s, pairs, table, slipDuration, report, first, count);
+  else
+    computePairForcesOneByOne<Law, false>(s, pairs, table, slipDuration, report, first, count);
 }
 
 // A particle's wall contacts: the candidates [begin, end) it touches, less the duplicates, so that a
@@ -469,8 +486,9 @@ inline int findWallTouches(const Vec3& x, double r, const WallList& walls, std::
 // The pair part of a particle's sum for a law that keeps levers, one entry per 256-bit register: the
 // lever (force and lopsidedness) is one load, the partner's centre a masked one, the cross product three
 // permutes; the sums run in the same order as one component at a time. With `rolling`, the pairs'
-// rolling limits are summed into `rollingCapacity` too.
-template <bool rolling>
+// rolling limits are summed into `rollingCapacity` too. With `forceAlone` the pairs keep the force alone
+// (PairList::leversKept: one radius) and each share is 1/2, the same bits as a lopsidedness of 0.
+template <bool rolling, bool forceAlone>
 inline void sumLeversWide(const PairList& pairs, std::uint32_t begin, std::uint32_t end, const Vec3& centre,
                           const std::uint32_t* const partnerOf[2], const double* position, Vec3& force,
                           Vec3& torque, double& rollingCapacity) {
@@ -481,7 +499,9 @@ inline void sumLeversWide(const PairList& pairs, std::uint32_t begin, std::uint3
     const PairSide side = pairs.entries[k];
     const std::uint32_t p = side.pair();
     if constexpr (rolling) rollingCapacity += pairs.rollingLimit[p];
-    const __m256d onThis = _mm256_mul_pd(_mm256_set1_pd(side.sign()), _mm256_loadu_pd(pairs.lever[p].force.data()));
+    const __m256d kept = forceAlone ? _mm256_maskz_loadu_pd(0x7, pairs.force[p].data())
+                                   : _mm256_loadu_pd(pairs.lever[p].force.data());
+    const __m256d onThis = _mm256_mul_pd(_mm256_set1_pd(side.sign()), kept);
     f = _mm256_add_pd(f, onThis);  // lane 3 gathers ± lopsidedness, unread
     const __m256d toPartner =
         _mm256_sub_pd(_mm256_maskz_loadu_pd(0x7, position + 3 * std::size_t{partnerOf[side.isSecond()][p]}), x);
@@ -491,7 +511,8 @@ inline void sumLeversWide(const PairList& pairs, std::uint32_t begin, std::uint3
     const __m256d crossRotated = _mm256_fmsub_pd(toPartner, bRotated, _mm256_mul_pd(aRotated, onThis));
     const __m256d cross = _mm256_permute4x64_pd(crossRotated, _MM_SHUFFLE(3, 0, 2, 1));
     // the side's share of the lever arm: (1 ± s)/2, ± s in lane 3 of onThis
-    const __m256d share = _mm256_fmadd_pd(half, _mm256_permute4x64_pd(onThis, _MM_SHUFFLE(3, 3, 3, 3)), half);
+    const __m256d share =
+        forceAlone ? half : _mm256_fmadd_pd(half, _mm256_permute4x64_pd(onThis, _MM_SHUFFLE(3, 3, 3, 3)), half);
     t = _mm256_fmadd_pd(share, cross, t);
   }
   alignas(32) double out[8];
@@ -521,6 +542,7 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
   const std::size_t count = s.owned;  // ghosts' forces are their owners' business
   const std::uint32_t* const partnerOf[2] = {pairs.b.data(), pairs.a.data()};  // by side: the first's is b
   auto inFlight = [&](std::size_t k) { return pairs.start[k] == pairs.start[k + 1] && walls.start[k] == walls.start[k + 1]; };
+  const bool leversKept = pairs.leversKept();
   for (std::size_t i = 0; i < count; ++i) {
     if (inFlight(i)) {
       // A run of grains without candidates (in flight: a stream's grains lie side by side in cell order):
@@ -538,8 +560,12 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
     const Vec3& x = s.position[i];
 #if defined(SILODEM_WIDE)
     if constexpr (keepsLever<Law>) {
-      sumLeversWide<Law::Rolling::onOwnSpin>(pairs, pairs.start[i], pairs.start[i + 1], x, partnerOf,
-                                             s.position.data()->data(), f, torque, rollingCapacity);
+      if (leversKept)
+        sumLeversWide<Law::Rolling::onOwnSpin, false>(pairs, pairs.start[i], pairs.start[i + 1], x, partnerOf,
+                                                      s.position.data()->data(), f, torque, rollingCapacity);
+      else
+        sumLeversWide<Law::Rolling::onOwnSpin, true>(pairs, pairs.start[i], pairs.start[i + 1], x, partnerOf,
+                                                     s.position.data()->data(), f, torque, rollingCapacity);
     } else  // the loop below
 #endif
     for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1]; ++k) {
@@ -547,11 +573,11 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
       const std::uint32_t p = side.pair();
       if constexpr (Law::Rolling::onOwnSpin) rollingCapacity += pairs.rollingLimit[p];
       if constexpr (keepsLever<Law>) {
-        const auto& lever = pairs.lever[p];
         const double sign = side.sign();  // ± exactly, without a branch the sides would mispredict
-        const Vec3 onThis = sign * lever.force;
+        const Vec3 onThis = sign * (leversKept ? pairs.lever[p].force : pairs.force[p]);
         f += onThis;
-        torque += pairTorque(s.position[partnerOf[side.isSecond()][p]] - x, onThis, sign, lever.lopsided);
+        torque += pairTorque(s.position[partnerOf[side.isSecond()][p]] - x, onThis, sign,
+                             leversKept ? pairs.lever[p].lopsided : 0.0);
       } else if constexpr (keepsBothTorques<Law>) {
         const auto& action = pairs.action[p];
         if (side.isSecond()) {

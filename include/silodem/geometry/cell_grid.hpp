@@ -52,14 +52,17 @@ class CellGrid {
   // Once the particles binned have been put in order() (ParticleStore::permute), what bin() of them
   // would give, without binning: the cells as they are, order() the identity.
   void renumberInOrder() { std::iota(order_.begin(), order_.end(), 0u); }
+  // Frees what binning keeps per particle once the lists are built (only building reads it), so that it
+  // is not resident beside them; the grid is then as if it had binned none, ready for the next bin.
+  void releaseParticles();
   struct Occupied {
     std::uint32_t cell, begin, end;
   };
   std::size_t occupiedCount() const { return occupiedCell_.size(); }
   Occupied occupied(std::size_t k) const { return {occupiedCell_[k], occupiedBegin_[k], occupiedBegin_[k + 1]}; }
-  // What binning keeps: per particle its slot in order() and at most one occupied cell (its index and
-  // where its part of order() begins); per cell its slot and a bit (silodem check's memory estimate).
-  static constexpr std::size_t bytesPerParticle = 3 * sizeof(std::uint32_t);
+  // What the grid keeps between rebuilds: per cell its slot and a bit (silodem check's memory estimate).
+  // Per particle, binning's slot in order() and at most one occupied cell, released before the springs
+  // come back (releaseParticles), so they are never resident with the whole lists.
   static constexpr double bytesPerCell = sizeof(std::uint32_t) + 1.0 / 8;
   struct Range {
     std::uint32_t begin = 0, end = 0;

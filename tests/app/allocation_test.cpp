@@ -1,7 +1,9 @@
-// The silodem program's large arrays on transparent huge pages (src/app/huge_pages.cpp): a vector of
-// 64 MiB, once written, lies on huge pages (AnonHugePages in /proc/self/smaps), where the kernel offers
-// them; a small one does not.
+// How the silodem program takes memory for large arrays (src/app/allocation.cpp): a block of 2 MiB or
+// more has a mapping of its own, given back when freed, even after a larger block was freed; a vector
+// of 64 MiB, once written, lies on huge pages (AnonHugePages in /proc/self/smaps), where the kernel
+// offers them; a small one does not.
 #include <gtest/gtest.h>
+#include <malloc.h>
 
 #include <cstdint>
 #include <fstream>
@@ -36,7 +38,19 @@ std::string transparentHugePages() {
   return value;
 }
 
-TEST(HugePages, LargeArraysLieOnThem) {
+TEST(Allocation, LargeBlocksAreGivenBackWhenFreed) {
+  // glibc by itself would now keep blocks up to 16 MiB in its heap, resident once freed.
+  { std::vector<char> freed(16u << 20, 1); }
+  const struct mallinfo2 before = mallinfo2();
+  {
+    std::vector<char> block(3u << 20, 1);
+    EXPECT_EQ(mallinfo2().hblks, before.hblks + 1) << "3 MiB in a mapping of its own";
+    EXPECT_GE(mallinfo2().hblkhd, before.hblkhd + block.size());
+  }
+  EXPECT_EQ(mallinfo2().hblkhd, before.hblkhd) << "the mapping given back";
+}
+
+TEST(Allocation, LargeArraysLieOnHugePages) {
   const std::string setting = transparentHugePages();
   if (setting.empty() || setting.find("[never]") != std::string::npos)
     GTEST_SKIP() << "this kernel offers no transparent huge pages (" << setting << ")";
