@@ -23,6 +23,15 @@ std::map<std::uint32_t, std::vector<std::uint32_t>> expectedCells(const CellGrid
   return cells;
 }
 
+// n points in and a little around the grids below (a few in the margin cells and beyond).
+std::vector<Vec3> scatteredPositions(std::size_t n, unsigned seed) {
+  std::mt19937_64 random(seed);
+  std::uniform_real_distribution<double> u(-0.05, 1.05);
+  std::vector<Vec3> positions(n);
+  for (auto& x : positions) x = Vec3(u(random), 0.5 * u(random), 0.3 * u(random));
+  return positions;
+}
+
 void expectBinned(const CellGrid& grid, const std::vector<Vec3>& positions) {
   const auto cells = expectedCells(grid, positions);
   ASSERT_EQ(grid.order().size(), positions.size());
@@ -60,10 +69,7 @@ void expectBinned(const CellGrid& grid, const std::vector<Vec3>& positions) {
 
 TEST(CellGrid, BinListsEachParticleOnceCellByCellAndIndexWithinACell) {
   CellGrid grid(Vec3(0, 0, 0), Vec3(1, 0.5, 0.3), 0.1);
-  std::mt19937_64 random(7);
-  std::uniform_real_distribution<double> u(-0.05, 1.05);  // a few in the margin cells and beyond
-  std::vector<Vec3> positions(2000);
-  for (auto& x : positions) x = Vec3(u(random), 0.5 * u(random), 0.3 * u(random));
+  std::vector<Vec3> positions = scatteredPositions(2000, 7);
   grid.bin(positions);
   expectBinned(grid, positions);
 
@@ -86,10 +92,7 @@ TEST(CellGrid, BinListsEachParticleOnceCellByCellAndIndexWithinACell) {
 // and the next binning as on a grid that never binned.
 TEST(CellGrid, ReleasedHoldsNoParticlesAndBinsAfresh) {
   CellGrid grid(Vec3(0, 0, 0), Vec3(1, 0.5, 0.3), 0.1);
-  std::mt19937_64 random(3);
-  std::uniform_real_distribution<double> u(-0.05, 1.05);
-  std::vector<Vec3> positions(2000);
-  for (auto& x : positions) x = Vec3(u(random), 0.5 * u(random), 0.3 * u(random));
+  std::vector<Vec3> positions = scatteredPositions(2000, 3);
   grid.bin(positions);
   grid.releaseParticles();
   EXPECT_EQ(grid.order().capacity(), 0u);
@@ -103,10 +106,7 @@ TEST(CellGrid, ReleasedHoldsNoParticlesAndBinsAfresh) {
 // Binned, the positions put in order(), then renumbered: as if they had been binned in that order.
 TEST(CellGrid, RenumberedInOrderIsBinningTheSortedPositions) {
   CellGrid grid(Vec3(0, 0, 0), Vec3(1, 0.5, 0.3), 0.1);
-  std::mt19937_64 random(5);
-  std::uniform_real_distribution<double> u(-0.05, 1.05);
-  std::vector<Vec3> positions(2000);
-  for (auto& x : positions) x = Vec3(u(random), 0.5 * u(random), 0.3 * u(random));
+  std::vector<Vec3> positions = scatteredPositions(2000, 5);
   grid.bin(positions);
   std::vector<Vec3> sorted;
   for (std::uint32_t i : grid.order()) sorted.push_back(positions[i]);
