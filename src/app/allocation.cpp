@@ -4,7 +4,8 @@
 //   largest block freed (up to 32 MiB), after which such lists come from the heap, and the freed ones
 //   stay resident between the blocks around them: at 1,000,000 grains collapsing, 49 MiB of a peak of
 //   502 (docs/benchmarks.md, "Blocks given back"). Smaller blocks stay in the heap, reused without
-//   the kernel zeroing them again: at 20,000 grains a threshold of 1 MiB made each rebuild a fifth slower.
+//   the kernel zeroing them again: at 20,000 grains a threshold of 1 MiB made each rebuild about a fifth
+//   slower.
 // - Blocks of 8 MiB or more on transparent huge pages, marked before they are touched: the kernel fills
 //   a fresh mapping a page at a time, one fault each, which in a pour of 270,000 grains added half again
 //   to every rebuild ("Rebuilds on huge pages"); on huge pages it faults once every 2 MiB. The kernel

@@ -99,7 +99,8 @@ MemoryEstimate estimateMemory(const silodem::scene::Scene& scene, std::int64_t p
     largest = std::max(largest, kind.radiusMax);
   });
   using contact::PairList;
-  const bool forceAlone = smallest == largest && denseBedPairsPerParticle * n >= static_cast<double>(PairList::forceAloneByDefaultFrom);
+  const bool forceAlone =
+      smallest == largest && denseBedPairsPerParticle * n >= static_cast<double>(PairList::forceAloneByDefaultFrom);
   const auto pairBytes =
       static_cast<double>(PairList::bytesPerPair(law.friction, law.friction, rollingHistory, rollingLimit, forceAlone));
   const auto actionBytes =

@@ -50,8 +50,8 @@ struct PairList {
   double oneRadius = 0.0;
   // Whether a law with levers keeps them (`lever`) or the force alone (`force`): one radius, and at least
   // forceAloneFrom pairs. Smaller lists keep levers: with the force alone (the same bits) box-settle's
-  // force passes ran 4-7 % slower at 20,000 beads and 18 % at 100,000 (docs/benchmarks.md, "The force
-  // alone in large lists"); at a million the bytes decide the peak memory.
+  // force passes ran 4-7 % slower at 20,000 beads and 18 % at 100,000 (docs/benchmarks.md, "Blocks given
+  // back"); at a million the bytes decide the peak memory.
   static constexpr std::size_t forceAloneByDefaultFrom = std::size_t{1} << 21;
   std::size_t forceAloneFrom = forceAloneByDefaultFrom;
   bool leversKept() const { return oneRadius == 0.0 || size() < forceAloneFrom; }
