@@ -23,8 +23,12 @@ constexpr std::uintptr_t hugePage = std::uintptr_t{2} << 20;
 constexpr std::size_t mappedFrom = hugePage;
 constexpr std::size_t onHugePagesFrom = 4 * hugePage;  // below, a block wastes too much of its pages
 
-// Set before main, so that every list the program builds is mapped by the same rule.
-[[maybe_unused]] const bool mappingThresholdFixed = mallopt(M_MMAP_THRESHOLD, static_cast<int>(mappedFrom)) == 1;
+// Set before main, so that every list the program builds is mapped by the same rule. Fixing the mapping
+// threshold also stops glibc moving its trim threshold with it (kept at 128 KiB, the heap's top was
+// given back and faulted in again at every rebuild: box-settle 150,000 minor faults against 41,000):
+// twice the mapping threshold, glibc's own rule.
+[[maybe_unused]] const bool mappingThresholdFixed = mallopt(M_MMAP_THRESHOLD, static_cast<int>(mappedFrom)) == 1 &&
+                                                     mallopt(M_TRIM_THRESHOLD, static_cast<int>(2 * mappedFrom)) == 1;
 
 void* allocate(std::size_t bytes) {
   void* block = std::malloc(bytes > 0 ? bytes : 1);
