@@ -3,9 +3,9 @@
 //   frees its lists and allocates them afresh; glibc's default raises its mapping threshold to the
 //   largest block freed (up to 32 MiB), after which such lists come from the heap, and the freed ones
 //   stay resident between the blocks around them: at 1,000,000 grains collapsing, 49 MiB of a peak of
-//   502 (docs/benchmarks.md, "Blocks given back"). Smaller blocks stay in the heap, reused without
-//   the kernel zeroing them again: at 20,000 grains a threshold of 1 MiB made each rebuild about a fifth
-//   slower.
+//   502 (docs/benchmarks.md, "Blocks given back"). Smaller blocks stay in the heap, reused without the
+//   kernel zeroing them again (a choice made before the trim threshold below was found, not measured
+//   apart from it).
 // - Blocks of 8 MiB or more on transparent huge pages, marked before they are touched: the kernel fills
 //   a fresh mapping a page at a time, one fault each, which in a pour of 270,000 grains added half again
 //   to every rebuild ("Rebuilds on huge pages"); on huge pages it faults once every 2 MiB. The kernel
@@ -27,8 +27,8 @@ constexpr std::size_t onHugePagesFrom = 4 * hugePage;  // below, a block wastes 
 // threshold also stops glibc moving its trim threshold with it (kept at 128 KiB, the heap's top was
 // given back and faulted in again at every rebuild: box-settle 150,000 minor faults against 41,000):
 // twice the mapping threshold, glibc's own rule.
-[[maybe_unused]] const bool mappingThresholdFixed = mallopt(M_MMAP_THRESHOLD, static_cast<int>(mappedFrom)) == 1 &&
-                                                     mallopt(M_TRIM_THRESHOLD, static_cast<int>(2 * mappedFrom)) == 1;
+[[maybe_unused]] const bool thresholdsFixed = mallopt(M_MMAP_THRESHOLD, static_cast<int>(mappedFrom)) == 1 &&
+                                               mallopt(M_TRIM_THRESHOLD, static_cast<int>(2 * mappedFrom)) == 1;
 
 void* allocate(std::size_t bytes) {
   void* block = std::malloc(bytes > 0 ? bytes : 1);
