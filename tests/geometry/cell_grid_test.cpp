@@ -1,7 +1,7 @@
 // CellGrid::bin: each particle listed once, cell by cell in increasing cell index and by increasing
 // index within a cell, every cell's range exactly its particles, the grid reused from one binning to
 // the next (cells emptied, cells newly filled, particles out of cell order, points outside clamped), and
-// every run of consecutive cells one part of the order.
+// every run of consecutive cells one part of the order; the cells' numbering.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -130,6 +130,29 @@ TEST(CellGrid, BinsASparseGridOutOfOrder) {
   for (auto& x : positions) x = Vec3(u(random), u(random), u(random));
   grid.bin(positions);
   expectBinned(grid, positions);
+}
+
+// The cell numbering (bands of rows along y, see cellIndex): every cell of the grid one index of
+// [0, cellCount), coordinatesOfCell its inverse, the next cell along x the next index, and the cell one
+// layer up at most a band's rows away, in grids whose rows do and do not fill the last band.
+TEST(CellGrid, NumbersEachCellOnceWithLayersABandApart) {
+  for (const double depth : {0.55, 0.65, 0.75}) {
+    const CellGrid grid(Vec3(0, 0, 0), Vec3(1, depth, 0.3), 0.1);
+    const auto& dims = grid.dims();
+    std::vector<int> seen(grid.cellCount(), 0);
+    const std::uint32_t bandCells = CellGrid::rowsPerBand * dims[0];
+    for (int z = 0; z < dims[2]; ++z)
+      for (int y = 0; y < dims[1]; ++y)
+        for (int x = 0; x < dims[0]; ++x) {
+          const std::uint32_t cell = grid.cellIndex({x, y, z});
+          ASSERT_LT(cell, grid.cellCount()) << x << " " << y << " " << z;
+          ++seen[cell];
+          EXPECT_EQ(grid.coordinatesOfCell(cell), (std::array<int, 3>{x, y, z}));
+          if (x + 1 < dims[0]) EXPECT_EQ(grid.cellIndex({x + 1, y, z}), cell + 1);
+          if (z + 1 < dims[2]) EXPECT_LE(grid.cellIndex({x, y, z + 1}) - cell, bandCells) << x << " " << y << " " << z;
+        }
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<std::ptrdiff_t>(grid.cellCount())) << depth;
+  }
 }
 
 }  // namespace

@@ -33,13 +33,22 @@ class CellGrid {
     }
     return c;
   }
+  // Cells are numbered along x, then in bands of rowsPerBand rows along y: within a band by z, then by
+  // its rows (the last band may have fewer). The sorted store follows this order, so a particle's
+  // partners one layer up or down lie a few rows away in memory, not a whole x-y layer (in a silo's
+  // bed a layer outgrows the core's cache); a run along x stays consecutive cells (range(first, last)).
+  static constexpr int rowsPerBand = 4;
   std::uint32_t cellIndex(const std::array<int, 3>& c) const {
-    return static_cast<std::uint32_t>((c[2] * dims_[1] + c[1]) * dims_[0] + c[0]);
+    const int band = c[1] / rowsPerBand, first = band * rowsPerBand;
+    const int rows = std::min(rowsPerBand, dims_[1] - first);
+    return static_cast<std::uint32_t>((first * dims_[2] + c[2] * rows + (c[1] - first)) * dims_[0] + c[0]);
   }
   std::uint32_t cellOf(const Vec3& p) const { return cellIndex(cellCoordinates(p)); }
   std::array<int, 3> coordinatesOfCell(std::uint32_t cell) const {
-    return {static_cast<int>(cell % dims_[0]), static_cast<int>(cell / dims_[0] % dims_[1]),
-            static_cast<int>(cell / dims_[0] / dims_[1])};
+    const int row = static_cast<int>(cell / dims_[0]);
+    const int band = row / (rowsPerBand * dims_[2]), first = band * rowsPerBand;
+    const int inBand = row - first * dims_[2], rows = std::min(rowsPerBand, dims_[1] - first);
+    return {static_cast<int>(cell % dims_[0]), first + inBand % rows, inBand / rows};
   }
 
   // Sorts the positions by cell (by index within a cell): afterwards order() lists particle indices
