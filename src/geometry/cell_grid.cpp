@@ -18,6 +18,9 @@ CellGrid::CellGrid(const Vec3& domainMin, const Vec3& domainMax, double minimumE
     origin_[k] = domainMin[k] - edge_[k];
     inverseEdge_[k] = 1.0 / edge_[k];
   }
+  bandShift_ = bandShift;
+  if (std::int64_t{dims_[0]} * dims_[1] <= bandedFromLayerCells)  // one band of all the rows
+    while ((1 << bandShift_) < dims_[1]) ++bandShift_;
   if (cellCount() > (std::size_t{1} << 31))
     throw std::runtime_error("link-cell grid would have " + std::to_string(cellCount()) +
                              " cells: the domain is too large for the particle size");

@@ -134,24 +134,41 @@ TEST(CellGrid, BinsASparseGridOutOfOrder) {
 
 // The cell numbering (bands of rows along y, see cellIndex): every cell of the grid one index of
 // [0, cellCount), coordinatesOfCell its inverse, the next cell along x the next index, and the cell one
-// layer up at most a band's rows away, in grids whose rows do and do not fill the last band.
+// layer up a band's rows away: four rows where a layer has more than bandedFromLayerCells cells (with
+// rows that do and do not fill the last band), all of them (x, y, z) where it has fewer.
 TEST(CellGrid, NumbersEachCellOnceWithLayersABandApart) {
-  for (const double depth : {0.55, 0.65, 0.75}) {
-    const CellGrid grid(Vec3(0, 0, 0), Vec3(1, depth, 0.3), 0.1);
+  struct Case {
+    double depth, edge;
+    int rowsAbove;  // between a cell and the one above it, 0: all the layer's
+  };
+  for (const Case c : {Case{0.555, 0.01, 4}, Case{0.625, 0.01, 4}, Case{0.655, 0.01, 4}, Case{0.55, 0.1, 0}}) {
+    const CellGrid grid(Vec3(0, 0, 0), Vec3(1, c.depth, 0.05), c.edge);
     const auto& dims = grid.dims();
+    ASSERT_EQ(dims[0] * dims[1] > CellGrid::bandedFromLayerCells, c.rowsAbove > 0) << c.depth << " " << c.edge;
+    if (c.rowsAbove > 0) {
+      EXPECT_EQ(grid.rowsPerBand(), c.rowsAbove);
+    }
     std::vector<int> seen(grid.cellCount(), 0);
-    const std::uint32_t bandCells = CellGrid::rowsPerBand * dims[0];
+    const std::uint32_t layerApart = static_cast<std::uint32_t>(c.rowsAbove > 0 ? c.rowsAbove : dims[1]) * dims[0];
     for (int z = 0; z < dims[2]; ++z)
       for (int y = 0; y < dims[1]; ++y)
         for (int x = 0; x < dims[0]; ++x) {
           const std::uint32_t cell = grid.cellIndex({x, y, z});
           ASSERT_LT(cell, grid.cellCount()) << x << " " << y << " " << z;
           ++seen[cell];
-          EXPECT_EQ(grid.coordinatesOfCell(cell), (std::array<int, 3>{x, y, z}));
-          if (x + 1 < dims[0]) EXPECT_EQ(grid.cellIndex({x + 1, y, z}), cell + 1);
-          if (z + 1 < dims[2]) EXPECT_LE(grid.cellIndex({x, y, z + 1}) - cell, bandCells) << x << " " << y << " " << z;
+          ASSERT_EQ(grid.coordinatesOfCell(cell), (std::array<int, 3>{x, y, z}));
+          if (x + 1 < dims[0]) {
+            ASSERT_EQ(grid.cellIndex({x + 1, y, z}), cell + 1);
+          }
+          if (z + 1 < dims[2]) {
+            const std::uint32_t apart = grid.cellIndex({x, y, z + 1}) - cell;
+            // the last band's rows, fewer when they do not fill it
+            const int rows = c.rowsAbove > 0 ? std::min(c.rowsAbove, dims[1] - y / c.rowsAbove * c.rowsAbove) : dims[1];
+            ASSERT_EQ(apart, static_cast<std::uint32_t>(rows * dims[0])) << x << " " << y << " " << z;
+            ASSERT_LE(apart, layerApart);
+          }
         }
-    EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<std::ptrdiff_t>(grid.cellCount())) << depth;
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<std::ptrdiff_t>(grid.cellCount())) << c.depth;
   }
 }
 

@@ -33,21 +33,24 @@ class CellGrid {
     }
     return c;
   }
-  // Cells are numbered along x, then in bands of rowsPerBand rows along y: within a band by z, then by
-  // its rows (the last band may have fewer). The sorted store follows this order, so a particle's
-  // partners one layer up or down lie a few rows away in memory, not a whole x-y layer (in a silo's
-  // bed a layer outgrows the core's cache); a run along x stays consecutive cells (range(first, last)).
-  static constexpr int rowsPerBand = 4;
+  // Cells are numbered along x, then in bands of rowsPerBand() rows along y: within a band by z, then by
+  // its rows (the last band may have fewer). The sorted store follows this order, so where an x-y layer
+  // of cells outgrows a core's cache (a silo's bed), a particle's partners one layer up or down lie a few
+  // rows away in memory, not a layer; a smaller layer is one band (x, y, z: the partners across a band's
+  // edge would be the farther ones). A run along x stays consecutive cells (range(first, last)).
+  static constexpr int bandShift = 2;  // bands of four rows
+  static constexpr int bandedFromLayerCells = 2048;
+  int rowsPerBand() const { return 1 << bandShift_; }  // a power of two (shifts, not divisions, per particle)
   std::uint32_t cellIndex(const std::array<int, 3>& c) const {
-    const int band = c[1] / rowsPerBand, first = band * rowsPerBand;
-    const int rows = std::min(rowsPerBand, dims_[1] - first);
+    const int first = (c[1] >> bandShift_) << bandShift_;
+    const int rows = std::min(1 << bandShift_, dims_[1] - first);
     return static_cast<std::uint32_t>((first * dims_[2] + c[2] * rows + (c[1] - first)) * dims_[0] + c[0]);
   }
   std::uint32_t cellOf(const Vec3& p) const { return cellIndex(cellCoordinates(p)); }
   std::array<int, 3> coordinatesOfCell(std::uint32_t cell) const {
     const int row = static_cast<int>(cell / dims_[0]);
-    const int band = row / (rowsPerBand * dims_[2]), first = band * rowsPerBand;
-    const int inBand = row - first * dims_[2], rows = std::min(rowsPerBand, dims_[1] - first);
+    const int first = (row / (dims_[2] << bandShift_)) << bandShift_;
+    const int inBand = row - first * dims_[2], rows = std::min(1 << bandShift_, dims_[1] - first);
     return {static_cast<int>(cell % dims_[0]), first + inBand % rows, inBand / rows};
   }
 
@@ -98,6 +101,7 @@ class CellGrid {
 
  private:
   std::array<int, 3> dims_{1, 1, 1};
+  int bandShift_ = 0;
   Vec3 origin_ = Vec3::Zero();
   Vec3 edge_ = Vec3::Ones();
   Vec3 inverseEdge_ = Vec3::Ones();
