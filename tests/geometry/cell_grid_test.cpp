@@ -149,7 +149,6 @@ TEST(CellGrid, NumbersEachCellOnceWithLayersABandApart) {
       EXPECT_EQ(grid.rowsPerBand(), c.rowsAbove);
     }
     std::vector<int> seen(grid.cellCount(), 0);
-    const std::uint32_t layerApart = static_cast<std::uint32_t>(c.rowsAbove > 0 ? c.rowsAbove : dims[1]) * dims[0];
     for (int z = 0; z < dims[2]; ++z)
       for (int y = 0; y < dims[1]; ++y)
         for (int x = 0; x < dims[0]; ++x) {
@@ -165,7 +164,6 @@ TEST(CellGrid, NumbersEachCellOnceWithLayersABandApart) {
             // the last band's rows, fewer when they do not fill it
             const int rows = c.rowsAbove > 0 ? std::min(c.rowsAbove, dims[1] - y / c.rowsAbove * c.rowsAbove) : dims[1];
             ASSERT_EQ(apart, static_cast<std::uint32_t>(rows * dims[0])) << x << " " << y << " " << z;
-            ASSERT_LE(apart, layerApart);
           }
         }
     EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<std::ptrdiff_t>(grid.cellCount())) << c.depth;
