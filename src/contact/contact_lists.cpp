@@ -285,27 +285,29 @@ void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& 
       consider(r.begin, r.end, w);
     };
     constexpr double infinity = std::numeric_limits<double>::infinity();
-    for (int z = lo[2]; z <= hi[2]; ++z)
-      for (int y = lo[1]; y <= hi[1]; ++y) {
-        int first = lo[0], last = hi[0];
-        if (y != 0 && y != dims[1] - 1 && z != 0 && z != dims[2] - 1) {
-          const double h0 = heightOfCentre(wall, 0, y, z), step = wall.normal().x() * edge.x();  // h0 + step x
-          double from = -infinity, to = infinity;
-          if (step != 0.0) {
-            from = std::floor(std::min((-slab - h0) / step, (slab - h0) / step));
-            to = std::ceil(std::max((-slab - h0) / step, (slab - h0) / step));
-          } else if (!(std::abs(h0) < slab)) {
-            from = infinity, to = -infinity;
+    const int band = grid.rowsPerBand();
+    for (int firstRow = lo[1] / band * band; firstRow <= hi[1]; firstRow += band)  // the cells' order
+      for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = std::max(firstRow, lo[1]); y <= std::min(firstRow + band - 1, hi[1]); ++y) {
+          int first = lo[0], last = hi[0];
+          if (y != 0 && y != dims[1] - 1 && z != 0 && z != dims[2] - 1) {
+            const double h0 = heightOfCentre(wall, 0, y, z), step = wall.normal().x() * edge.x();  // h0 + step x
+            double from = -infinity, to = infinity;
+            if (step != 0.0) {
+              from = std::floor(std::min((-slab - h0) / step, (slab - h0) / step));
+              to = std::ceil(std::max((-slab - h0) / step, (slab - h0) / step));
+            } else if (!(std::abs(h0) < slab)) {
+              from = infinity, to = -infinity;
+            }
+            const int inFirst = static_cast<int>(std::clamp(from, double(first), last + 1.0));
+            const int inLast = static_cast<int>(std::clamp(to, first - 1.0, double(last)));
+            if (first == 0 && inFirst > 0) visit(0, y, z);
+            if (last == dims[0] - 1 && inLast < last) visit(last, y, z);
+            first = inFirst;
+            last = inLast;
           }
-          const int inFirst = static_cast<int>(std::clamp(from, double(first), last + 1.0));
-          const int inLast = static_cast<int>(std::clamp(to, first - 1.0, double(last)));
-          if (first == 0 && inFirst > 0) visit(0, y, z);
-          if (last == dims[0] - 1 && inLast < last) visit(last, y, z);
-          first = inFirst;
-          last = inLast;
+          for (int x = first; x <= last; ++x) visit(x, y, z);
         }
-        for (int x = first; x <= last; ++x) visit(x, y, z);
-      }
   }
   if (!overOccupied.empty())  // the occupied cells, once for all those walls
     for (std::size_t k = 0; k < grid.occupiedCount(); ++k) {
