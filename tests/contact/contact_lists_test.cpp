@@ -15,17 +15,25 @@ namespace {
 using scene::NormalLaw;
 
 // Random polydisperse packings (radii 1:5 and 1:1.2, some overlapping): the touching pairs the kernel
-// counts and the candidate list must equal a brute-force O(N²) search, pair for pair.
+// counts and the candidate list must equal a brute-force O(N²) search, pair for pair; the link cells of
+// 1:1.2 also in a wide flat box, whose x-y layers are numbered in bands (CellGrid::cellIndex).
 TEST(ContactSearch, MatchesBruteForceOnPolydispersePackings) {
+  struct Box {
+    Vec3 size;
+    std::uint64_t count;
+    bool banded;
+  };
+  for (const Box box : {Box{Vec3(0.03, 0.02, 0.025), 1500, false}, Box{Vec3(0.2, 0.06, 0.004), 4800, true}})
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     for (double smallest : {0.2e-3, 0.83e-3}) {
-      auto s = testing::emptyScene(1e-6, Vec3(0, 0, 0), Vec3(0.03, 0.02, 0.025));
+      if (box.banded && smallest < 0.5e-3) continue;  // levels of cells, numbered on their own
+      auto s = testing::emptyScene(1e-6, Vec3(0, 0, 0), box.size);
       const int m = testing::addMaterial(s, "m", 2500, 1e7, 0.3);
       testing::addContact(s, m, m, NormalLaw::Hertz);
       std::vector<scene::ParticleInit> ps;
-      for (std::uint64_t k = 0; k < 1500; ++k) {
+      for (std::uint64_t k = 0; k < box.count; ++k) {
         auto u = [&](std::uint64_t d) { return randomUniform(seed, RandomPurpose::RandomFill, k, d); };
-        const Vec3 x(0.03 * u(0), 0.02 * u(1), 0.025 * u(2));
+        const Vec3 x(box.size.x() * u(0), box.size.y() * u(1), box.size.z() * u(2));
         ps.push_back(testing::particle(x, Vec3::Zero(), smallest + (1e-3 - smallest) * u(3), m));
       }
       testing::addParticles(s, ps);
@@ -35,6 +43,7 @@ TEST(ContactSearch, MatchesBruteForceOnPolydispersePackings) {
       sim.world().rebuild();
       const auto& w = sim.world();
       const auto& st = w.store;
+      ASSERT_EQ(w.grid.rowsPerBand() < w.grid.dims()[1], box.banded) << w.grid.dims()[0] << " x " << w.grid.dims()[1];
       std::set<std::pair<ParticleId, ParticleId>> touching, candidates;
       for (std::size_t i = 0; i < st.size(); ++i)
         for (std::size_t j = i + 1; j < st.size(); ++j) {
@@ -259,7 +268,8 @@ TEST(OnlyWhatTheSceneCallsFor, FrictionlessSceneAllocatesNoHistoryOrRotation) {
 // The wall candidates against every particle and wall tested alike (centre less than r + skin from the
 // wall, not farther behind its plane than the skin): tilted walls (the cells visited are a slab across
 // each wall's box), walls along the axes, particles beyond the grid (in its border cells), and both
-// ways of visiting a wall's cells (its box's cells, or the occupied cells when there are fewer).
+// ways of visiting a wall's cells (its box's cells, or the occupied cells when there are fewer), on a
+// grid numbered x, y, z and on one numbered in bands.
 TEST(WallContacts, CandidatesMatchBruteForce) {
   const Vec3 low(0, 0, 0), high(0.1, 0.08, 0.12);
   const double skin = 0.4e-3;
@@ -284,7 +294,9 @@ TEST(WallContacts, CandidatesMatchBruteForce) {
       }
       st.add(k, x, Vec3::Zero(), Vec3::Zero(), 1e-3 + 1e-3 * u(3), 2500.0, 0);
     }
-    geometry::CellGrid grid(low, high, 4e-3 + skin);
+    for (const double edge : {4e-3 + skin, 1.5e-3}) {  // the finer grid's x-y layers numbered in bands
+    geometry::CellGrid grid(low, high, edge);
+    ASSERT_EQ(grid.rowsPerBand() < grid.dims()[1], edge < 4e-3) << edge;
     grid.bin(st.position);
     // As buildWallList chooses: a wall's box of cells, or the occupied cells when fewer.
     std::size_t byBox = 0;
@@ -312,6 +324,7 @@ TEST(WallContacts, CandidatesMatchBruteForce) {
     EXPECT_EQ(found, expected) << count << " particles";
     EXPECT_EQ(found.size(), list.wall.size()) << "no candidate twice";
     EXPECT_GT(expected.size(), count / 20) << "walls within reach of some particles";
+    }
   }
 }
 
