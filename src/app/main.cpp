@@ -92,7 +92,8 @@ MemoryEstimate estimateMemory(const silodem::scene::Scene& scene, std::int64_t p
   const double n = static_cast<double>(particles);
   MemoryEstimate m;
   // The store, and per particle the starts of its pair and wall lists.
-  m.state = n * static_cast<double>(particles::bytesPerParticle(law.friction) + 2 * sizeof(std::uint32_t));
+  m.state = n * static_cast<double>(particles::bytesPerParticle(law.friction) + contact::PairList::bytesPerParticle +
+                                    sizeof(std::uint32_t));
   double smallest = std::numeric_limits<double>::infinity(), largest = 0.0;
   scene::forEachParticleKind(scene, [&](const scene::ParticleKind& kind) {
     smallest = std::min(smallest, kind.radiusMin);

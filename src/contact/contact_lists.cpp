@@ -231,7 +231,53 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
     std::sort(pairs.entries.begin() + pairs.start[i], pairs.entries.begin() + pairs.start[i + 1],
               [&](PairSide l, PairSide r) { return partner(l) < partner(r); });
 
-  refill(pairs.touching, pairs.size(), 1);  // restored springs of pairs apart are cleared at the first pass
+  // Restored springs of pairs apart are cleared at the first pass; every entry active until the sum after it.
+  refill(pairs.touching, pairs.size(), PairList::touchingNow | PairList::inActiveParts);
+  refill(pairs.activeEnd, n, 0);
+  std::copy(pairs.start.begin() + 1, pairs.start.end(), pairs.activeEnd.begin());
+  pairs.activePartsSettled = false;
+  pairs.begunOutside.clear();
+  pairs.begunOutside.reserve(pairs.size() / 64 + 64);  // what the steps until the next build may note
+}
+
+void settleActiveParts(const particles::ParticleStore& s, PairList& pairs) {
+  auto partnerId = [&](PairSide side) { return s.id[side.isSecond() ? pairs.a[side.pair()] : pairs.b[side.pair()]]; };
+  if (!pairs.activePartsSettled) {
+    std::vector<PairSide> apart;
+    for (std::size_t i = 0; i + 1 < pairs.start.size(); ++i) {
+      std::uint32_t kept = pairs.start[i];
+      apart.clear();
+      for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1]; ++k) {
+        const PairSide side = pairs.entries[k];
+        if (pairs.touches(side.pair()))
+          pairs.entries[kept++] = side;
+        else
+          apart.push_back(side);
+      }
+      std::copy(apart.begin(), apart.end(), pairs.entries.begin() + kept);
+      pairs.activeEnd[i] = kept;
+    }
+    for (auto& t : pairs.touching) t = (t & PairList::touchingNow) ? PairList::touchingNow | PairList::inActiveParts : 0;
+    pairs.activePartsSettled = true;
+    pairs.begunOutside.clear();
+    return;
+  }
+  for (const std::uint32_t p : pairs.begunOutside) {
+    if (pairs.touching[p] & PairList::inActiveParts) continue;  // noted by two passes before one sum
+    pairs.touching[p] |= PairList::inActiveParts;
+    for (const bool second : {false, true}) {
+      const std::uint32_t x = second ? pairs.b[p] : pairs.a[p];
+      const PairSide entry(p, second);
+      std::uint32_t from = pairs.activeEnd[x];
+      while (!(pairs.entries[from] == entry)) ++from;
+      const ParticleId id = partnerId(entry);
+      std::uint32_t to = pairs.activeEnd[x];
+      while (to > pairs.start[x] && partnerId(pairs.entries[to - 1]) > id) --to;
+      std::rotate(pairs.entries.begin() + to, pairs.entries.begin() + from, pairs.entries.begin() + from + 1);
+      ++pairs.activeEnd[x];
+    }
+  }
+  pairs.begunOutside.clear();
 }
 
 void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& grid,
@@ -426,8 +472,8 @@ SavedSprings saveSprings(const particles::ParticleStore& s, const PairList& pair
   }
   for (const std::uint32_t i : withSprings) {
     const ParticleId id = s.id[i];
-    if (i < pairParticles)
-      for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1]; ++k)
+    if (i < pairParticles)  // pairs with springs lie in the active parts (apart since the build: none)
+      for (std::uint32_t k = pairs.start[i]; k < pairs.activeEnd[i]; ++k)
         if (const PairSide side = pairs.entries[k]; !side.isSecond() && pairKept(side.pair())) {
           const std::uint32_t p = side.pair();
           saved.pairs.push_back({id, s.id[pairs.b[p]], pairs.spring[p]});

@@ -99,6 +99,71 @@ TEST(ContactSearch, PartnersAreSortedById) {
   }
 }
 
+// The per-particle sum reads only the active parts of the entries (PairList::activeEnd). A gas of
+// spheres (a lattice 2.2 radii apart, velocities up to 0.5 m/s each way) collides for 4,000 steps, so
+// that pairs begin and stop touching between rebuilds; every 100 steps: each active part in partner-id
+// order, every touching pair's two entries in active parts, each particle's entries its own, some
+// entries left out (what the sum saves) and, at some check, more active than at the last (pairs moved
+// in); and each particle's force the same bits as the sum over all its entries in partner-id order.
+TEST(ContactSearch, ActivePartsHoldEveryTouchingPairInPartnerOrder) {
+  const double R = 1e-3;
+  auto s = testing::emptyScene(2e-7, Vec3(-0.01, -0.01, -0.01), Vec3(0.03, 0.03, 0.03));
+  const int m = testing::addMaterial(s, "m", 2500, 1e7, 0.3);
+  testing::addContact(s, m, m, NormalLaw::Hertz);
+  std::vector<scene::ParticleInit> ps;
+  std::uint64_t k = 0;
+  for (int x = 0; x < 9; ++x)
+    for (int y = 0; y < 9; ++y)
+      for (int z = 0; z < 9; ++z, ++k) {
+        auto u = [&](std::uint64_t d) { return randomUniform(5, RandomPurpose::RandomFill, k, d) - 0.5; };
+        ps.push_back(testing::particle(Vec3(x, y, z) * 2.2 * R, Vec3(u(0), u(1), u(2)), R, m));
+      }
+  testing::addParticles(s, ps);
+  parallel::Context context;
+  run::Simulation sim(s, context);
+  sim.executeStage(0);
+  auto& w = sim.world();
+  std::size_t lastActive = 0, grewAt = 0, leftOut = 0;
+  const std::int64_t rebuildsBefore = w.rebuildCount;
+  for (int check = 1; check <= 40; ++check) {
+    sim.advanceSteps(100);
+    const auto& pairs = w.pairs;
+    const auto& st = w.store;
+    auto partnerOf = [&](contact::PairSide side) { return side.isSecond() ? pairs.a[side.pair()] : pairs.b[side.pair()]; };
+    std::vector<std::uint8_t> sidesActive(pairs.size(), 0);
+    std::size_t active = 0;
+    for (std::uint32_t x = 0; x < st.size(); ++x) {
+      ASSERT_LE(pairs.activeEnd[x], pairs.start[x + 1]);
+      for (std::uint32_t e = pairs.start[x]; e < pairs.start[x + 1]; ++e) {
+        const contact::PairSide side = pairs.entries[e];
+        ASSERT_EQ(side.isSecond() ? pairs.b[side.pair()] : pairs.a[side.pair()], x) << "an entry of another particle";
+        if (e < pairs.activeEnd[x]) {
+          ++sidesActive[side.pair()];
+          ++active;
+          if (e > pairs.start[x])
+            EXPECT_LT(st.id[partnerOf(pairs.entries[e - 1])], st.id[partnerOf(side)]) << "out of partner order";
+        }
+      }
+    }
+    for (std::size_t p = 0; p < pairs.size(); ++p)
+      if (pairs.touches(p)) EXPECT_EQ(sidesActive[p], 2) << "a touching pair outside an active part";
+    leftOut += pairs.entries.size() - active;
+    if (active > lastActive && lastActive > 0) grewAt = static_cast<std::size_t>(check);
+    lastActive = active;
+    // The force: the sum over all entries, in partner-id order, gives the same bits.
+    for (std::uint32_t i = 0; i < st.owned; ++i) {
+      std::vector<contact::PairSide> all(pairs.entries.begin() + pairs.start[i], pairs.entries.begin() + pairs.start[i + 1]);
+      std::sort(all.begin(), all.end(), [&](auto l, auto r) { return st.id[partnerOf(l)] < st.id[partnerOf(r)]; });
+      Vec3 f = Vec3::Zero();
+      for (const auto side : all) f += side.sign() * pairs.force[side.pair()];
+      ASSERT_EQ(f, st.force[i]) << "particle " << st.id[i];
+    }
+  }
+  EXPECT_GT(w.rebuildCount, rebuildsBefore + 2) << "the lists were rebuilt between checks";
+  EXPECT_GT(leftOut, 0u) << "no entry was ever left out";
+  EXPECT_GT(grewAt, 0u) << "no pair was ever moved into an active part";
+}
+
 // Springs saved by particle id come out sorted by (lower id, higher id) and (particle, wall), and are
 // restored onto the same contacts after the store is reordered and the lists rebuilt; contacts without
 // a spring get zero.

@@ -85,7 +85,7 @@ std::vector<double> results(const contact::PairList& pairs) {
     }
     if constexpr (Law::hasHistory) out.insert(out.end(), {pairs.spring[p].x(), pairs.spring[p].y(), pairs.spring[p].z()});
     if constexpr (Law::Rolling::onOwnSpin) out.push_back(pairs.rollingLimit[p]);
-    out.push_back(pairs.touching[p]);
+    out.push_back(pairs.touches(p) ? 1.0 : 0.0);
   }
   return out;
 }
@@ -113,7 +113,7 @@ void checkLaw(NormalLaw law) {
     // cap; a spring within 8° of the normal is turned by the square root, not the series.
     int capped = 0, nearlyNormal = 0;
     for (std::size_t p = 0; p < w.pairs.size(); ++p) {
-      if (!w.pairs.touching[p]) continue;
+      if (!w.pairs.touches(p)) continue;
       const Vec3& before = start.spring[p];
       capped += before.norm() > 2e-5 && w.pairs.spring[p].norm() < 0.8 * before.norm();
       const Vec3 d = w.store.position[w.pairs.b[p]] - w.store.position[w.pairs.a[p]];
@@ -177,7 +177,7 @@ TEST(PairForces, EachSidesTorqueIsItsLeverArmTimesTheFrictionForce) {
   std::vector<Vec3> expected(s.size(), Vec3::Zero());
   int lopsided = 0;
   for (std::size_t p = 0; p < w.pairs.size(); ++p) {
-    if (!w.pairs.touching[p]) continue;
+    if (!w.pairs.touches(p)) continue;
     const std::uint32_t a = w.pairs.a[p], b = w.pairs.b[p];
     const Vec3 d = s.position[b] - s.position[a];
     const Vec3 n = d.normalized();

@@ -18,9 +18,12 @@ struct PairList {
   // Each pair once, lower id first: a pair's force is a pure function of the two states, evaluated in
   // one order whatever rank or slot the particles are in.
   std::vector<std::uint32_t> a, b;
-  // Whether the pair touched at the last evaluation: a pair apart stays zeroed without being rewritten
-  // each step (memory traffic is what limits two ranks sharing a machine).
+  // Per pair, bit touchingNow: whether it touched at the last evaluation (a pair apart stays zeroed
+  // without being rewritten each step: memory traffic is what limits two ranks sharing a machine); bit
+  // inActiveParts: its entries lie in its particles' active parts (activeEnd).
   std::vector<std::uint8_t> touching;
+  static constexpr std::uint8_t touchingNow = 1, inActiveParts = 2;
+  bool touches(std::size_t p) const { return (touching[p] & touchingNow) != 0; }
   std::vector<Vec3> spring;         // tangential history, only for laws with history
   std::vector<Vec3> rollingSpring;  // N m, rolling history, only for laws with rolling between bodies
   std::vector<Vec3> force;   // on a, this step (b gets the opposite); laws without torque
@@ -42,6 +45,15 @@ struct PairList {
   // Per particle, its pairs in partner-id order (the canonical summation order, summation_order.hpp).
   std::vector<std::uint32_t> start;
   std::vector<PairSide> entries;
+  // Per particle, the end of the active part of its entries, [start[i], activeEnd[i]): the pairs that
+  // have touched since the lists' first evaluation, still in partner-id order; the rest, apart all that
+  // time, lie after it, and the per-particle sum does not read them (their forces are zero: a dense bed's
+  // candidates touch about two times in three). After a build every entry is active until the sum after
+  // the first evaluation leaves only those touching then (settleActiveParts); a pair that begins to touch
+  // outside the active parts is noted by the pair pass (`begunOutside`) and moved in before the sum.
+  std::vector<std::uint32_t> activeEnd;
+  bool activePartsSettled = false;
+  std::vector<std::uint32_t> begunOutside;
   std::size_t size() const { return a.size(); }
   // Pairs [0, interior) join two owned particles; the rest have a ghost, whose fresh state arrives
   // from its owner while the interior pairs are computed.
@@ -64,6 +76,8 @@ struct PairList {
     const std::size_t kept = rollingHistory ? sizeof(Action) : torque && !forceAlone ? sizeof(Lever) : sizeof(Vec3);
     return kept + (rollingLimit ? sizeof(double) : 0);
   }
+  // What one particle takes in these lists besides its pairs: its start and active end.
+  static constexpr std::size_t bytesPerParticle = 2 * sizeof(std::uint32_t);
   static std::size_t bytesPerPair(bool torque, bool history, bool rollingHistory, bool rollingLimit, bool forceAlone) {
     std::size_t bytes = 2 * sizeof(std::uint32_t) + sizeof(std::uint8_t) + 2 * sizeof(PairSide) +
                         actionBytesPerPair(torque, rollingHistory, rollingLimit, forceAlone);
@@ -72,6 +86,12 @@ struct PairList {
     return bytes;
   }
 };
+
+// Before a per-particle sum: after a build, each particle's entries touching at the first evaluation
+// first (in partner-id order), the rest after them; later, the pairs the pair passes found beginning to
+// touch outside the active parts moved into them, in partner-id order. The sum's bits do not change: the
+// entries it leaves out add zeros.
+void settleActiveParts(const particles::ParticleStore& store, PairList& pairs);
 
 struct WallList {
   // Per particle, candidate walls in wall-index order.

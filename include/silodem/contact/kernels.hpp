@@ -159,7 +159,7 @@ void computePairForcesOneByOne(const particles::ParticleStore& s, PairList& pair
     const double sumR = ri + rj;
     const double dist2 = d.squaredNorm();
     if (dist2 >= sumR * sumR) {
-      if (pairs.touching[p]) {
+      if (pairs.touches(p)) {
         if constexpr (keepsBothTorques<Law>)
           pairs.action[p] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
         else if constexpr (keepsLeverIn<Law, leversKept>)
@@ -169,11 +169,12 @@ void computePairForcesOneByOne(const particles::ParticleStore& s, PairList& pair
         if constexpr (Law::hasHistory) pairs.spring[p].setZero();  // the contact ended: drop its spring
         if constexpr (Law::hasRollingHistory) pairs.rollingSpring[p].setZero();
         if constexpr (Law::Rolling::onOwnSpin) pairs.rollingLimit[p] = 0.0;
-        pairs.touching[p] = 0;
+        pairs.touching[p] &= PairList::inActiveParts;
       }
       continue;
     }
-    pairs.touching[p] = 1;
+    if (pairs.touching[p] == 0) pairs.begunOutside.push_back(static_cast<std::uint32_t>(p));
+    pairs.touching[p] |= PairList::touchingNow;
     const PairContact c = pairContact(d, dist2, ri, rj);
     const PairParams& params = table.of(s.material[i], s.material[j]);
     const double reducedRadius = ri * rj / sumR;
@@ -273,10 +274,14 @@ void computePairForcesWide(const particles::ParticleStore& s, PairList& pairs, c
       const Wide sumR = ri + rj;
       const Wide dist2 = d.squaredNorm();
       const __m128i before = _mm_maskz_loadu_epi8(lanes, touching + p);
-      const __mmask8 wasTouching = static_cast<__mmask8>(_mm_test_epi8_mask(before, before));
+      const __m128i nowBit = _mm_set1_epi8(PairList::touchingNow), activeBit = _mm_set1_epi8(PairList::inActiveParts);
+      const __mmask8 wasTouching = static_cast<__mmask8>(_mm_test_epi8_mask(before, nowBit));
       const __mmask8 touch = (dist2 < sumR * sumR).bits & lanes;
       if ((touch | wasTouching) == 0) continue;  // a pair apart stays zeroed without being rewritten
-      _mm_mask_storeu_epi8(touching + p, lanes, _mm_maskz_mov_epi8(touch, _mm_set1_epi8(1)));
+      _mm_mask_storeu_epi8(touching + p, lanes, _mm_or_si128(_mm_and_si128(before, activeBit), _mm_maskz_mov_epi8(touch, nowBit)));
+      for (unsigned begun = touch & ~static_cast<unsigned>(_mm_test_epi8_mask(before, _mm_set1_epi8(3))) & 0xffu; begun != 0;
+           begun &= begun - 1)
+        pairs.begunOutside.push_back(static_cast<std::uint32_t>(p + std::countr_zero(begun)));
       for (unsigned ended = wasTouching & ~touch & 0xffu; ended != 0; ended &= ended - 1) {
         const std::size_t q = p + std::countr_zero(ended);  // the contact ended: zero it, drop its spring
         if constexpr (keepsLeverIn<Law, leversKept>)
@@ -523,15 +528,16 @@ inline void sumLeversWide(const PairList& pairs, std::uint32_t begin, std::uint3
 }
 #endif
 
-// Pass 2, per particle: the sum of its pair forces, then its wall contacts, in the canonical order
-// (summation_order.hpp), wall contacts as findWallTouches keeps them. With `sampleStress`, each wall
+// Pass 2, per particle: the sum of its pair forces (the active parts of its entries, settleActiveParts),
+// then its wall contacts, in the canonical order (summation_order.hpp), wall contacts as findWallTouches
+// keeps them. With `sampleStress`, each wall
 // contact's force is also binned by height (a step of the wall-stress average); with `movingWalls`, the
 // walls' velocities (by wall) enter the relative velocity. Each a separate instantiation, so the loop
 // without them stays as lean. `dt` bounds the rolling torque (what stops a spin within one step). With
 // `kickGravity` (a step, not a refresh of the forces) each particle then gets the leapfrog's closing
 // half-kick over dt/2.
 template <class Law, bool sampleStress = false, bool movingWalls = false>
-void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& walls,
+void gatherForces(particles::ParticleStore& s, PairList& pairs, WallList& walls,
                   const std::vector<geometry::Wall>& geometry, const ParamTable& table, double slipDuration, double dt,
                   std::vector<std::array<ExactSum, 3>>& wallForce, ForceReport& report,
                   WallStressSums* stress = nullptr, std::span<const geometry::WallVelocity> wallVelocity = {},
@@ -540,8 +546,10 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
   WallTouch touches[maxWallContacts];
   for (auto& w : wallForce) w = {};
   const std::size_t count = s.owned;  // ghosts' forces are their owners' business
+  settleActiveParts(s, pairs);
   const std::uint32_t* const partnerOf[2] = {pairs.b.data(), pairs.a.data()};  // by side: the first's is b
-  auto inFlight = [&](std::size_t k) { return pairs.start[k] == pairs.start[k + 1] && walls.start[k] == walls.start[k + 1]; };
+  // No pair touched since the lists' first evaluation and no wall candidate (grains in flight, rattlers).
+  auto inFlight = [&](std::size_t k) { return pairs.start[k] == pairs.activeEnd[k] && walls.start[k] == walls.start[k + 1]; };
   const bool leversKept = pairs.leversKept();
   for (std::size_t i = 0; i < count; ++i) {
     if (inFlight(i)) {
@@ -561,14 +569,14 @@ void gatherForces(particles::ParticleStore& s, const PairList& pairs, WallList& 
 #if defined(SILODEM_WIDE)
     if constexpr (keepsLever<Law>) {
       if (leversKept)
-        sumLeversWide<Law::Rolling::onOwnSpin, false>(pairs, pairs.start[i], pairs.start[i + 1], x, partnerOf,
+        sumLeversWide<Law::Rolling::onOwnSpin, false>(pairs, pairs.start[i], pairs.activeEnd[i], x, partnerOf,
                                                       s.position.data()->data(), f, torque, rollingCapacity);
       else
-        sumLeversWide<Law::Rolling::onOwnSpin, true>(pairs, pairs.start[i], pairs.start[i + 1], x, partnerOf,
+        sumLeversWide<Law::Rolling::onOwnSpin, true>(pairs, pairs.start[i], pairs.activeEnd[i], x, partnerOf,
                                                      s.position.data()->data(), f, torque, rollingCapacity);
     } else  // the loop below
 #endif
-    for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1]; ++k) {
+    for (std::uint32_t k = pairs.start[i]; k < pairs.activeEnd[i]; ++k) {
       const PairSide side = pairs.entries[k];
       const std::uint32_t p = side.pair();
       if constexpr (Law::Rolling::onOwnSpin) rollingCapacity += pairs.rollingLimit[p];
@@ -679,7 +687,7 @@ void recordContacts(const particles::ParticleStore& s, const PairList& pairs, co
   out.walls.clear();
   out.count.assign(s.owned, 0);
   for (std::size_t p = 0; p < pairs.size(); ++p) {
-    if (!pairs.touching[p]) continue;
+    if (!pairs.touches(p)) continue;
     const std::uint32_t i = pairs.a[p], j = pairs.b[p];
     if (j < s.owned) ++out.count[j];
     if (i >= s.owned) continue;

@@ -15,6 +15,7 @@ class PairSide {
   std::uint32_t pair() const { return bits_ >> 1; }
   bool isSecond() const { return (bits_ & 1u) != 0; }
   double sign() const { return 1.0 - 2.0 * static_cast<double>(bits_ & 1u); }  // +1 first, -1 second
+  bool operator==(const PairSide&) const = default;
 
  private:
   std::uint32_t bits_ = 0;  // 4 bytes per entry: the lists are read every step
