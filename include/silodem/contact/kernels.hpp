@@ -530,9 +530,8 @@ inline void sumLeversWide(const PairList& pairs, std::uint32_t begin, std::uint3
 
 // Pass 2, per particle: the sum of its pair forces (the active parts of its entries, settleActiveParts),
 // then its wall contacts, in the canonical order (summation_order.hpp), wall contacts as findWallTouches
-// keeps them. With `sampleStress`, each wall
-// contact's force is also binned by height (a step of the wall-stress average); with `movingWalls`, the
-// walls' velocities (by wall) enter the relative velocity. Each a separate instantiation, so the loop
+// keeps them. With `sampleStress`, each wall contact's force is also binned by height (a step of the
+// wall-stress average); with `movingWalls`, the walls' velocities (by wall) enter the relative velocity. Each a separate instantiation, so the loop
 // without them stays as lean. `dt` bounds the rolling torque (what stops a spin within one step). With
 // `kickGravity` (a step, not a refresh of the forces) each particle then gets the leapfrog's closing
 // half-kick over dt/2.
