@@ -226,7 +226,7 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
   }
   for (std::size_t i = n; i > 0; --i) pairs.start[i] = pairs.start[i - 1];
   pairs.start[0] = 0;
-  auto partner = [&](PairSide side) { return s.id[side.isSecond() ? pairs.a[side.pair()] : pairs.b[side.pair()]]; };
+  auto partner = [&](PairSide side) { return s.id[pairs.partnerOf(side)]; };
   for (std::size_t i = 0; i < n; ++i)
     std::sort(pairs.entries.begin() + pairs.start[i], pairs.entries.begin() + pairs.start[i + 1],
               [&](PairSide l, PairSide r) { return partner(l) < partner(r); });
@@ -241,7 +241,7 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
 }
 
 void settleActiveParts(const particles::ParticleStore& s, PairList& pairs) {
-  auto partnerId = [&](PairSide side) { return s.id[side.isSecond() ? pairs.a[side.pair()] : pairs.b[side.pair()]]; };
+  auto partnerId = [&](PairSide side) { return s.id[pairs.partnerOf(side)]; };
   if (!pairs.activePartsSettled) {
     std::vector<PairSide> apart;
     for (std::size_t i = 0; i + 1 < pairs.start.size(); ++i) {

@@ -92,7 +92,7 @@ TEST(ContactSearch, PartnersAreSortedById) {
     ParticleId previous = 0;
     for (std::uint32_t k = w.pairs.start[i]; k < w.pairs.start[i + 1]; ++k) {
       const contact::PairSide side = w.pairs.entries[k];
-      const ParticleId partner = w.store.id[side.isSecond() ? w.pairs.a[side.pair()] : w.pairs.b[side.pair()]];
+      const ParticleId partner = w.store.id[w.pairs.partnerOf(side)];
       EXPECT_TRUE(k == w.pairs.start[i] || partner > previous);
       previous = partner;
     }
@@ -129,7 +129,6 @@ TEST(ContactSearch, ActivePartsHoldEveryTouchingPairInPartnerOrder) {
     sim.advanceSteps(100);
     const auto& pairs = w.pairs;
     const auto& st = w.store;
-    auto partnerOf = [&](contact::PairSide side) { return side.isSecond() ? pairs.a[side.pair()] : pairs.b[side.pair()]; };
     std::vector<std::uint8_t> sidesActive(pairs.size(), 0);
     std::size_t active = 0;
     for (std::uint32_t x = 0; x < st.size(); ++x) {
@@ -141,7 +140,7 @@ TEST(ContactSearch, ActivePartsHoldEveryTouchingPairInPartnerOrder) {
           ++sidesActive[side.pair()];
           ++active;
           if (e > pairs.start[x])
-            EXPECT_LT(st.id[partnerOf(pairs.entries[e - 1])], st.id[partnerOf(side)]) << "out of partner order";
+            EXPECT_LT(st.id[pairs.partnerOf(pairs.entries[e - 1])], st.id[pairs.partnerOf(side)]) << "out of partner order";
         }
       }
     }
@@ -153,7 +152,7 @@ TEST(ContactSearch, ActivePartsHoldEveryTouchingPairInPartnerOrder) {
     // The force: the sum over all entries, in partner-id order, gives the same bits.
     for (std::uint32_t i = 0; i < st.owned; ++i) {
       std::vector<contact::PairSide> all(pairs.entries.begin() + pairs.start[i], pairs.entries.begin() + pairs.start[i + 1]);
-      std::sort(all.begin(), all.end(), [&](auto l, auto r) { return st.id[partnerOf(l)] < st.id[partnerOf(r)]; });
+      std::sort(all.begin(), all.end(), [&](auto l, auto r) { return st.id[pairs.partnerOf(l)] < st.id[pairs.partnerOf(r)]; });
       Vec3 f = Vec3::Zero();
       for (const auto side : all) f += side.sign() * pairs.force[side.pair()];
       ASSERT_EQ(f, st.force[i]) << "particle " << st.id[i];

@@ -45,6 +45,7 @@ struct PairList {
   // Per particle, its pairs in partner-id order (the canonical summation order, summation_order.hpp).
   std::vector<std::uint32_t> start;
   std::vector<PairSide> entries;
+  std::uint32_t partnerOf(PairSide side) const { return side.isSecond() ? a[side.pair()] : b[side.pair()]; }  // its slot
   // Per particle, the end of the active part of its entries, [start[i], activeEnd[i]): the pairs that
   // have touched since the lists' first evaluation, still in partner-id order; the rest, apart all that
   // time, lie after it, and the per-particle sum does not read them (their forces are zero: a dense bed's
