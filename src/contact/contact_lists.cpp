@@ -58,23 +58,19 @@ void addPairs(const particles::ParticleStore& s, std::uint32_t i, const std::uin
     for (std::uint32_t q = from; q < to; ++q) addPair(s, i, order[q], skin, pairs, boundary);
     return;
   }
-  const double* const position = s.position.data()->data();
   const Vec3& xi = s.position[i];
   const Wide x{xi.x()}, y{xi.y()}, z{xi.z()}, ri{s.radius[i]};
   const bool ghostI = i >= s.owned;
-  const __m256i owned = _mm256_set1_epi32(static_cast<std::int32_t>(s.owned)), three = _mm256_set1_epi32(3);
+  const __m256i owned = _mm256_set1_epi32(static_cast<std::int32_t>(s.owned));
   alignas(32) std::uint32_t near[8];
   for (std::uint32_t q = from; q < to; q += 8) {
     __mmask8 lanes = to - q >= 8 ? 0xff : static_cast<__mmask8>((1u << (to - q)) - 1);
     const __m256i j = _mm256_maskz_loadu_epi32(lanes, order + q);
     if (ghostI) lanes &= _mm256_cmplt_epu32_mask(j, owned);  // two ghosts: their owners see the pair
     pairs.distanceTests += static_cast<std::uint64_t>(std::popcount(static_cast<unsigned>(lanes)));
-    const __m256i j3 = _mm256_mullo_epi32(j, three);
-    auto gather = [&](const double* base, __m256i index) {
-      return Wide(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), lanes, index, base, 8));
-    };
-    const WideVec3 d{x - gather(position, j3), y - gather(position + 1, j3), z - gather(position + 2, j3)};
-    const Wide reach = ri + gather(s.radius.data(), j) + skin;
+    const WideVec3 xj = loadEach(s.position, j);
+    const WideVec3 d{x - xj.x, y - xj.y, z - xj.z};
+    const Wide reach = ri + Wide(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), lanes, j, s.radius.data(), 8)) + skin;
     const __mmask8 found = (d.squaredNorm() < reach * reach).bits & lanes;
     if (found == 0) continue;
     _mm256_store_si256(reinterpret_cast<__m256i*>(near), _mm256_maskz_compress_epi32(found, j));
@@ -170,6 +166,10 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
     largest = std::max(largest, r);
   }
   pairs.oneRadius = s.size() > 0 && smallest == largest ? largest : 0.0;
+  pairs.oneMaterial = s.size() > 0 && std::all_of(s.material.begin(), s.material.end(),
+                                                  [&](std::int32_t m) { return m == s.material[0]; })
+                          ? s.material[0]
+                          : -1;
   BoundaryPairs boundary;
   std::optional<LevelGrid> levels;
   if (s.size() > 0 && 2.0 * largest + skin > 2.0 * (2.0 * smallest + skin)) {

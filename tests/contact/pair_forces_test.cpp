@@ -255,6 +255,36 @@ TEST(PairForces, OneRadiusFormedOnceGivesEachPairsOwnBits) {
   checkOneRadius<contact::Law<contact::LinearNormal, contact::CundallTangential>>(NormalLaw::Linear);
 }
 
+// Particles of one material: the pair pass that reads no materials (PairList::oneMaterial) gives every
+// pair the bits of the pass that reads each pair's two.
+template <class Law>
+void checkOneMaterial(NormalLaw law) {
+  Packing packing(law, Law::hasHistory, Law::Rolling::active);
+  auto& w = packing.sim.world();
+  ASSERT_EQ(w.pairs.oneMaterial, -1) << "the packing mixes two materials";
+  const std::int32_t second = w.store.material[0] == 0 ? 1 : 0;
+  std::fill(w.store.material.begin(), w.store.material.end(), second);  // the second row and column
+  w.pairs.oneMaterial = second;
+  contact::clearPairActions<Law>(w.pairs);
+  const contact::PairList start = w.pairs;
+  const double dt = 1e-6;
+  contact::ForceReport read, notRead;
+  contact::computePairForces<Law>(w.store, w.pairs, w.params, dt, notRead);
+  const auto once = results<Law>(w.pairs);
+  w.pairs = start;
+  w.pairs.oneMaterial = -1;
+  contact::computePairForces<Law>(w.store, w.pairs, w.params, dt, read);
+  ASSERT_GT(read.pairContacts, 500);
+  EXPECT_EQ(read.pairContacts, notRead.pairContacts);
+  EXPECT_TRUE(once == results<Law>(w.pairs));
+}
+
+TEST(PairForces, OneMaterialReadsNoMaterialsWithTheSameBits) {
+  checkOneMaterial<contact::Law<contact::HkkNormal, contact::CundallTangential, contact::SpinFrictionRolling>>(
+      NormalLaw::Hkk);
+  checkOneMaterial<contact::Law<contact::LinearNormal, contact::NoTangential>>(NormalLaw::Linear);
+}
+
 TEST(PairForces, EightAtOnceMatchesOneByOneHkkFriction) {
   checkLaw<contact::Law<contact::HkkNormal, contact::CundallTangential>>(NormalLaw::Hkk);
 }

@@ -61,6 +61,9 @@ struct PairList {
   std::size_t interior = 0;
   // The radius of every particle at the last build when they all had one, else 0 (mixed sizes).
   double oneRadius = 0.0;
+  // The material of every particle at the last build when they all had one, else −1 (the pair pass then
+  // reads no materials).
+  std::int32_t oneMaterial = -1;
   // Whether a law with levers keeps them (`lever`) or the force alone (`force`): one radius, and at least
   // forceAloneFrom pairs. Smaller lists keep levers: with the force alone (the same bits) box-settle's
   // force passes ran 4-7 % slower at 20,000 beads and 18 % at 100,000 (docs/benchmarks.md, "Blocks given

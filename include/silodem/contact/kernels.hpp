@@ -218,12 +218,6 @@ struct Params {
 inline Wide gather(const double* base, __m256i index, __mmask8 lanes) {
   return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), lanes, index, base, 8);
 }
-// Vec3 of the slots `index3` (three times the slot; gathers take signed 32-bit indices, so a rank's
-// particles and pairs stay below 715 million).
-inline WideVec3 gather(const std::vector<Vec3>& field, __m256i index3, __mmask8 lanes) {
-  const double* base = field.data()->data();
-  return {gather(base, index3, lanes), gather(base + 1, index3, lanes), gather(base + 2, index3, lanes)};
-}
 
 }  // namespace wide
 
@@ -247,16 +241,18 @@ void computePairForcesWide(const particles::ParticleStore& s, PairList& pairs, c
   alignas(64) std::uint32_t touchingPair[block + 8], slotA[block + 8], slotB[block + 8];
   alignas(64) double dx[block + 8], dy[block + 8], dz[block + 8], distance2[block + 8], radiusA[block + 8],
       radiusB[block + 8];
-  const __m256i three = _mm256_set1_epi32(3), columns = _mm256_set1_epi32(table.columns),
+  const __m256i columns = _mm256_set1_epi32(table.columns),
                 paramStride = _mm256_set1_epi32(sizeof(PairParams) / sizeof(double)),
                 owned = _mm256_set1_epi32(static_cast<std::int32_t>(s.owned)),
                 laneNumber = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   const PairParams* params0 = table.entries.data();
+  const bool oneMaterial = pairs.oneMaterial >= 0;
+  const std::int32_t oneMaterialEntry =
+      oneMaterial ? (pairs.oneMaterial * table.columns + pairs.oneMaterial) * static_cast<std::int32_t>(sizeof(PairParams) / sizeof(double)) : 0;
   // Plain pointers: the stores through `touching` (bytes) may alias anything, so the vectors' data
   // pointers would be loaded again after each.
   const std::uint32_t *const firstSlot = pairs.a.data(), *const secondSlot = pairs.b.data();
   std::uint8_t* const touching = pairs.touching.data();
-  const double* const position = s.position.data()->data();
   const double* const radius = s.radius.data();
   std::int64_t contacts = 0;
   for (std::size_t start = first; start < count; start += block) {
@@ -265,10 +261,7 @@ void computePairForcesWide(const particles::ParticleStore& s, PairList& pairs, c
     for (std::size_t p = start; p < end; p += 8) {
       const __mmask8 lanes = end - p >= 8 ? 0xff : static_cast<__mmask8>((1u << (end - p)) - 1);
       const __m256i i = _mm256_maskz_loadu_epi32(lanes, firstSlot + p), j = _mm256_maskz_loadu_epi32(lanes, secondSlot + p);
-      const __m256i i3 = _mm256_mullo_epi32(i, three), j3 = _mm256_mullo_epi32(j, three);
-      const WideVec3 d{gather(position, j3, lanes) - gather(position, i3, lanes),
-                       gather(position + 1, j3, lanes) - gather(position + 1, i3, lanes),
-                       gather(position + 2, j3, lanes) - gather(position + 2, i3, lanes)};
+      const WideVec3 d = loadEach(s.position, j) - loadEach(s.position, i);
       const Wide ri = oneRadius ? Wide(radius0) : gather(radius, i, lanes);
       const Wide rj = oneRadius ? Wide(radius0) : gather(radius, j, lanes);
       const Wide sumR = ri + rj;
@@ -310,22 +303,24 @@ void computePairForcesWide(const particles::ParticleStore& s, PairList& pairs, c
       const __mmask8 lanes = touchingCount - k >= 8 ? 0xff : static_cast<__mmask8>((1u << (touchingCount - k)) - 1);
       const __m256i pair = _mm256_maskz_loadu_epi32(lanes, touchingPair + k);
       const __m256i i = _mm256_maskz_loadu_epi32(lanes, slotA + k), j = _mm256_maskz_loadu_epi32(lanes, slotB + k);
-      const __m256i i3 = _mm256_mullo_epi32(i, three), j3 = _mm256_mullo_epi32(j, three);
       const WideVec3 d{_mm512_maskz_loadu_pd(lanes, dx + k), _mm512_maskz_loadu_pd(lanes, dy + k),
                        _mm512_maskz_loadu_pd(lanes, dz + k)};
       const Wide ri = oneRadius ? Wide(radius0) : Wide(_mm512_maskz_loadu_pd(lanes, radiusA + k));
       const Wide rj = oneRadius ? Wide(radius0) : Wide(_mm512_maskz_loadu_pd(lanes, radiusB + k));
       const auto c = pairContact(d, Wide(_mm512_maskz_loadu_pd(lanes, distance2 + k)), ri, rj);
-      WideVec3 relative = gather(s.velocity, j3, lanes) - gather(s.velocity, i3, lanes);
+      WideVec3 relative = loadEach(s.velocity, j) - loadEach(s.velocity, i);
       if constexpr (Law::needsRotation)
-        relative -= spinAtContact(gather(s.angularVelocity, i3, lanes), gather(s.angularVelocity, j3, lanes), c);
-      const __m256i materialI = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), lanes, i, s.material.data(), 4);
-      const __m256i materialJ = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), lanes, j, s.material.data(), 4);
-      const __m256i entry =
-          _mm256_mullo_epi32(_mm256_add_epi32(_mm256_mullo_epi32(materialI, columns), materialJ), paramStride);
-      // One pair of materials in all lanes (a scene of one material: always) reads its parameters once.
+        relative -= spinAtContact(loadEach(s.angularVelocity, i), loadEach(s.angularVelocity, j), c);
+      // One pair of materials in all lanes (particles of one material: always) reads its parameters once.
+      __m256i entry = _mm256_set1_epi32(oneMaterialEntry);
+      if (!oneMaterial) {
+        const __m256i materialI = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), lanes, i, s.material.data(), 4);
+        const __m256i materialJ = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), lanes, j, s.material.data(), 4);
+        entry = _mm256_mullo_epi32(_mm256_add_epi32(_mm256_mullo_epi32(materialI, columns), materialJ), paramStride);
+      }
       const std::int32_t firstEntry = _mm_cvtsi128_si32(_mm256_castsi256_si128(entry));
-      const bool oneEntry = _mm256_mask_cmpeq_epi32_mask(lanes, entry, _mm256_set1_epi32(firstEntry)) == lanes;
+      const bool oneEntry =
+          oneMaterial || _mm256_mask_cmpeq_epi32_mask(lanes, entry, _mm256_set1_epi32(firstEntry)) == lanes;
       auto field = [&](const double& member) {
         return oneEntry ? Wide((&member)[firstEntry]) : gather(&member, entry, lanes);
       };
@@ -339,7 +334,7 @@ void computePairForcesWide(const particles::ParticleStore& s, PairList& pairs, c
       }
       if constexpr (Law::Rolling::onOwnSpin) params.rollingFriction = field(params0->rollingFriction);
       WideVec3 spring = WideVec3::Zero();
-      if constexpr (Law::hasHistory) spring = gather(pairs.spring, _mm256_mullo_epi32(pair, three), lanes);
+      if constexpr (Law::hasHistory) spring = loadEach(pairs.spring, pair);
       const Wide reducedRadius = oneRadius ? Wide(reducedRadius0) : ri * rj / (ri + rj);
       const Wide stiffness = oneRadius ? Law::Normal::stiffnessOfRoot(params, Wide(rootReducedRadius0))
                                        : Law::Normal::pairStiffness(params, reducedRadius);
