@@ -14,7 +14,7 @@ TEST(Wide, LoadEachGivesEachLaneItsSlotsVec3) {
 #if defined(SILODEM_WIDE)
   std::vector<Vec3> column(37);
   for (std::size_t k = 0; k < column.size(); ++k) column[k] = Vec3(1.0 + k, -0.5 * k, 1e-300 * k);
-  // Repeated, adjacent and far slots, the first and the last (whose next 8 bytes lie past the column).
+  // Repeated, adjacent and far slots, the first and the last (a full 256-bit load of it would read past the column).
   const std::uint32_t slots[3][8] = {{0, 36, 5, 5, 6, 35, 1, 17}, {36, 36, 36, 36, 0, 0, 0, 0}, {3, 2, 1, 0, 7, 6, 5, 4}};
   for (const auto& slot : slots) {
     const WideVec3 v = loadEach(column, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(slot)));

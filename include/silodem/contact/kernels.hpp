@@ -248,7 +248,8 @@ void computePairForcesWide(const particles::ParticleStore& s, PairList& pairs, c
   const PairParams* params0 = table.entries.data();
   const bool oneMaterial = pairs.oneMaterial >= 0;
   const std::int32_t oneMaterialEntry =
-      oneMaterial ? (pairs.oneMaterial * table.columns + pairs.oneMaterial) * static_cast<std::int32_t>(sizeof(PairParams) / sizeof(double)) : 0;
+      oneMaterial ? (pairs.oneMaterial * table.columns + pairs.oneMaterial) * std::int32_t{sizeof(PairParams) / sizeof(double)}
+                  : 0;
   // Plain pointers: the stores through `touching` (bytes) may alias anything, so the vectors' data
   // pointers would be loaded again after each.
   const std::uint32_t *const firstSlot = pairs.a.data(), *const secondSlot = pairs.b.data();

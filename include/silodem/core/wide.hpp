@@ -76,8 +76,9 @@ inline WideVec3 select(WideMask m, const WideVec3& yes, const WideVec3& no) {
 }
 
 // The Vec3s of eight slots of a column (one per lane), as three registers: each slot's Vec3 one masked
-// load, the eight turned into x, y and z (on this CPU some 30 % cheaper than three gathers). Every lane
-// reads its slot: a caller's unused lanes hold a valid one (0, from a masked load of the slots).
+// load, the eight turned into x, y and z (on this CPU 1.7 times faster than three gathers from L1, 2.6
+// times from L2 and L3: bench_loads). Every lane reads its slot: a caller's unused lanes hold a valid
+// one (0, from a masked load of the slots).
 inline WideVec3 loadEach(const std::vector<Vec3>& field, __m256i slot) {
   alignas(32) std::uint32_t slots[8];
   _mm256_store_si256(reinterpret_cast<__m256i*>(slots), slot);
