@@ -241,15 +241,14 @@ void computePairForcesWide(const particles::ParticleStore& s, PairList& pairs, c
   alignas(64) std::uint32_t touchingPair[block + 8], slotA[block + 8], slotB[block + 8];
   alignas(64) double dx[block + 8], dy[block + 8], dz[block + 8], distance2[block + 8], radiusA[block + 8],
       radiusB[block + 8];
-  const __m256i columns = _mm256_set1_epi32(table.columns),
-                paramStride = _mm256_set1_epi32(sizeof(PairParams) / sizeof(double)),
+  constexpr std::int32_t paramFields = sizeof(PairParams) / sizeof(double);  // an entry's doubles
+  const __m256i columns = _mm256_set1_epi32(table.columns), paramStride = _mm256_set1_epi32(paramFields),
                 owned = _mm256_set1_epi32(static_cast<std::int32_t>(s.owned)),
                 laneNumber = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   const PairParams* params0 = table.entries.data();
   const bool oneMaterial = pairs.oneMaterial >= 0;
   const std::int32_t oneMaterialEntry =
-      oneMaterial ? (pairs.oneMaterial * table.columns + pairs.oneMaterial) * std::int32_t{sizeof(PairParams) / sizeof(double)}
-                  : 0;
+      oneMaterial ? (pairs.oneMaterial * table.columns + pairs.oneMaterial) * paramFields : 0;
   // Plain pointers: the stores through `touching` (bytes) may alias anything, so the vectors' data
   // pointers would be loaded again after each.
   const std::uint32_t *const firstSlot = pairs.a.data(), *const secondSlot = pairs.b.data();
@@ -527,10 +526,10 @@ inline void sumLeversWide(const PairList& pairs, std::uint32_t begin, std::uint3
 // Pass 2, per particle: the sum of its pair forces (the active parts of its entries, settleActiveParts),
 // then its wall contacts, in the canonical order (summation_order.hpp), wall contacts as findWallTouches
 // keeps them. With `sampleStress`, each wall contact's force is also binned by height (a step of the
-// wall-stress average); with `movingWalls`, the walls' velocities (by wall) enter the relative velocity. Each a separate instantiation, so the loop
-// without them stays as lean. `dt` bounds the rolling torque (what stops a spin within one step). With
-// `kickGravity` (a step, not a refresh of the forces) each particle then gets the leapfrog's closing
-// half-kick over dt/2.
+// wall-stress average); with `movingWalls`, the walls' velocities (by wall) enter the relative velocity.
+// Each a separate instantiation, so the loop without them stays as lean. `dt` bounds the rolling torque
+// (what stops a spin within one step). With `kickGravity` (a step, not a refresh of the forces) each
+// particle then gets the leapfrog's closing half-kick over dt/2.
 template <class Law, bool sampleStress = false, bool movingWalls = false>
 void gatherForces(particles::ParticleStore& s, PairList& pairs, WallList& walls,
                   const std::vector<geometry::Wall>& geometry, const ParamTable& table, double slipDuration, double dt,
