@@ -42,7 +42,9 @@ class StepLoop final : public Stepper {
       const auto t0 = Clock::now();
       if (w.sensors.any()) w.sensors.beforeDrift(w.store);
       const Vec3 sharedMove = schedule_.sharedMove();
-      const auto drift = integrate::kickDrift<Law::needsRotation>(w.store, w.gravity, w.dt, sharedMove);
+      // From the second step on, the previous step's closing half-kick comes first (integrate::halfKick).
+      const auto drift = n == 0 ? integrate::kickDrift<Law::needsRotation>(w.store, w.gravity, w.dt, sharedMove)
+                                : integrate::kickDrift<Law::needsRotation, true>(w.store, w.gravity, w.dt, sharedMove);
       if (w.sensors.any()) w.sensors.afterDrift(w.store, w.dt);
       ++w.step;
       if (w.motions.any()) w.motions.advance(w.time(), w.dt, w.walls);
@@ -67,9 +69,14 @@ class StepLoop final : public Stepper {
       w.work.ghostSteps += static_cast<std::int64_t>(w.store.size() - w.store.owned);
       if (w.motions.steers()) w.motions.steer(w.time(), w.dt, w.globalWallForces(w.motions.servoWalls()));
       const auto t4 = Clock::now();
-      w.times.integrate += seconds(t0, t1);  // the closing half-kick is part of the force pass
+      w.times.integrate += seconds(t0, t1);
       w.times.communication += seconds(t1, t2);
       w.times.force += seconds(t3, t4);
+    }
+    if (steps > 0) {
+      const auto begin = Clock::now();
+      integrate::closingKicks<Law::needsRotation>(w.store, w.gravity, w.dt);
+      w.times.integrate += seconds(begin, Clock::now());
     }
     w.reportTrouble();
   }
@@ -106,7 +113,7 @@ class StepLoop final : public Stepper {
     auto gather = [&]<bool stress, bool moving>() {
       contact::gatherForces<Law, stress, moving>(w.store, w.pairs, w.wallContacts, w.walls, w.params, slipDuration,
                                                  w.dt, w.wallForceSums, report, stress ? &w.wallStress : nullptr,
-                                                 w.motions.velocities(), isStep ? &w.gravity : nullptr);
+                                                 w.motions.velocities());
     };
     if (w.motions.any())
       sampleStress ? gather.template operator()<true, true>() : gather.template operator()<false, true>();

@@ -95,33 +95,36 @@ TEST(KickDrift, ReportsTheFirstLargestStepAndTheFirstNan) {
   }
 }
 
-// Grains in flight get their zeros and half-kick eight at a time: bit for bit what halfKick gives each
-// with a zero force and torque, over runs of every length and offset, a spin of -0 included.
-TEST(KickInFlight, BitForBitAsHalfKickWithNothingActing) {
+// A step's closing half-kick, deferred to the next kick-drift pass, gives bit for bit what it gives as a
+// pass of its own before that step's kick-drift (closingKicks, as at the end of a run of steps): a run
+// split anywhere, or restarted, ends the same. And closingKicks is each particle's halfKick.
+TEST(KickDrift, DeferredClosingKickBitForBitAsAPassOfItsOwn) {
   const Vec3 gravity(0.3, -0.2, -9.81);
-  const double half = 0.5e-5;
-  for (std::size_t begin : {0u, 1u, 5u})
-    for (std::size_t length : {1u, 7u, 8u, 9u, 17u}) {
-      ParticleStore before = randomStore(begin + length + 3, 11 + static_cast<unsigned>(begin + length));
-      before.angularVelocity[begin][1] = -0.0;
-      // velocities as small as a half-kick, so that a kick rounded twice (not fused) would show
-      for (auto& v : before.velocity) v *= 1e-5;
-      ParticleStore expected = before, actual = before;
-      for (std::size_t k = begin; k < begin + length; ++k) {
-        expected.force[k].setZero();
-        expected.torque[k].setZero();
-        silodem::integrate::halfKick<true>(expected, k, gravity, half);
-      }
-      silodem::integrate::kickInFlight<true>(actual, begin, begin + length, &gravity, half);
-      for (std::size_t k = 0; k < before.size(); ++k)
-        for (int axis = 0; axis < 3; ++axis) {
-          auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
-          EXPECT_EQ(bits(actual.velocity[k][axis]), bits(expected.velocity[k][axis])) << "particle " << k;
-          EXPECT_EQ(bits(actual.angularVelocity[k][axis]), bits(expected.angularVelocity[k][axis])) << "particle " << k;
-          EXPECT_EQ(bits(actual.force[k][axis]), bits(expected.force[k][axis])) << "particle " << k;
-          EXPECT_EQ(bits(actual.torque[k][axis]), bits(expected.torque[k][axis])) << "particle " << k;
-        }
+  const double dt = 1e-5;
+  auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
+  for (std::size_t n : {1u, 7u, 8u, 9u, 19u}) {
+    const ParticleStore before = randomStore(n, 23 + static_cast<unsigned>(n));
+    ParticleStore fused = before, apart = before, kicked = before;
+    const Vec3 shared(1e-4, 2e-4, -3e-4);
+    const auto fusedReport = silodem::integrate::kickDrift<true, true>(fused, gravity, dt, shared);
+    silodem::integrate::closingKicks<true>(apart, gravity, dt);
+    for (std::size_t k = 0; k < n; ++k) {
+      silodem::integrate::halfKick<true>(kicked, k, gravity, 0.5 * dt);
+      expectNear(apart.velocity[k], kicked.velocity[k], "closing kick's velocity", k);
+      expectNear(apart.angularVelocity[k], kicked.angularVelocity[k], "closing kick's angular velocity", k);
+      EXPECT_NE(bits(apart.velocity[k][2]), bits(before.velocity[k][2])) << "particle " << k << " not kicked";
     }
+    const auto apartReport = silodem::integrate::kickDrift<true>(apart, gravity, dt, shared);
+    for (std::size_t k = 0; k < n; ++k)
+      for (int axis = 0; axis < 3; ++axis) {
+        EXPECT_EQ(bits(fused.velocity[k][axis]), bits(apart.velocity[k][axis])) << "particle " << k;
+        EXPECT_EQ(bits(fused.angularVelocity[k][axis]), bits(apart.angularVelocity[k][axis])) << "particle " << k;
+        EXPECT_EQ(bits(fused.position[k][axis]), bits(apart.position[k][axis])) << "particle " << k;
+      }
+    EXPECT_EQ(bits(fusedReport.largestStep2), bits(apartReport.largestStep2));
+    EXPECT_EQ(bits(fusedReport.largestRelativeMove2), bits(apartReport.largestRelativeMove2));
+    EXPECT_EQ(fusedReport.largestStepParticle, apartReport.largestStepParticle);
+  }
 }
 
 }  // namespace

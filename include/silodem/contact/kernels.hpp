@@ -528,14 +528,13 @@ inline void sumLeversWide(const PairList& pairs, std::uint32_t begin, std::uint3
 // keeps them. With `sampleStress`, each wall contact's force is also binned by height (a step of the
 // wall-stress average); with `movingWalls`, the walls' velocities (by wall) enter the relative velocity.
 // Each a separate instantiation, so the loop without them stays as lean. `dt` bounds the rolling torque
-// (what stops a spin within one step). With `kickGravity` (a step, not a refresh of the forces) each
-// particle then gets the leapfrog's closing half-kick over dt/2.
+// (what stops a spin within one step). The step's closing half-kick follows in the next kick-drift pass
+// (integrate::halfKick).
 template <class Law, bool sampleStress = false, bool movingWalls = false>
 void gatherForces(particles::ParticleStore& s, PairList& pairs, WallList& walls,
                   const std::vector<geometry::Wall>& geometry, const ParamTable& table, double slipDuration, double dt,
                   std::vector<std::array<ExactSum, 3>>& wallForce, ForceReport& report,
-                  WallStressSums* stress = nullptr, std::span<const geometry::WallVelocity> wallVelocity = {},
-                  const Vec3* kickGravity = nullptr) {
+                  WallStressSums* stress = nullptr, std::span<const geometry::WallVelocity> wallVelocity = {}) {
   using Normal = typename Law::Normal;
   WallTouch touches[maxWallContacts];
   for (auto& w : wallForce) w = {};
@@ -548,10 +547,10 @@ void gatherForces(particles::ParticleStore& s, PairList& pairs, WallList& walls,
   for (std::size_t i = 0; i < count; ++i) {
     if (inFlight(i)) {
       // A run of grains without candidates (in flight: a stream's grains lie side by side in cell order):
-      // the zeros the sums below would give, and the half-kick.
+      // the zeros the sums below would give.
       std::size_t end = i + 1;
       while (end < count && inFlight(end)) ++end;
-      integrate::kickInFlight<Law::needsRotation>(s, i, end, kickGravity, 0.5 * dt);
+      integrate::clearInFlight<Law::needsRotation>(s, i, end);
       i = end - 1;
       continue;
     }
@@ -648,7 +647,6 @@ void gatherForces(particles::ParticleStore& s, PairList& pairs, WallList& walls,
     if constexpr (Law::Rolling::onOwnSpin)
       torque += Law::Rolling::torque(s.angularVelocity[i], torque, rollingCapacity, dt * s.inverseInertia(i));
     if constexpr (Law::needsRotation) s.torque[i] = torque;
-    if (kickGravity) integrate::halfKick<Law::needsRotation>(s, i, *kickGravity, 0.5 * dt);
   }
 }
 

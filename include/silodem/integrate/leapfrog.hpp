@@ -30,8 +30,9 @@ struct DriftReport {
   Vec3 mostMove = Vec3::Constant(-std::numeric_limits<double>::infinity());
 };
 
-// Particle i's half-kick by its force and torque over `half` = dt/2. The step's closing one is given by
-// the force pass as each particle's sum is done (contact::gatherForces), while it is in cache.
+// Particle i's half-kick by its force and torque over `half` = dt/2. A step's closing one waits for the
+// next step's kick-drift pass (kickDrift's `closing`), or for closingKicks at the end of a run of steps:
+// the velocities are then read and written once a step, in one streaming pass.
 template <bool rotates>
 inline void halfKick(particles::ParticleStore& s, std::size_t i, const Vec3& gravity, double half) {
   const SphereInverses inverse = s.inverses(i);
@@ -39,36 +40,11 @@ inline void halfKick(particles::ParticleStore& s, std::size_t i, const Vec3& gra
   if constexpr (rotates) s.angularVelocity[i] += half * inverse.inertia * s.torque[i];
 }
 
-// Slots [begin, end) hold grains with no contact candidates (in flight): their forces and torques are
-// zero, and with `gravity` each gets the closing half-kick over `half`, bit for bit what halfKick gives
-// them (v + half g, fused, as halfKick's v + half (0 m + g); a spin plus nothing), eight at a time.
+// Slots [begin, end) hold grains with no contact candidates (in flight): their forces and torques are zero.
 template <bool rotates>
-inline void kickInFlight(particles::ParticleStore& s, std::size_t begin, std::size_t end, const Vec3* gravity,
-                         double half) {
+inline void clearInFlight(particles::ParticleStore& s, std::size_t begin, std::size_t end) {
   std::fill(s.force.begin() + begin, s.force.begin() + end, Vec3::Zero());
   if constexpr (rotates) std::fill(s.torque.begin() + begin, s.torque.begin() + end, Vec3::Zero());
-  if (!gravity) return;
-#if defined(SILODEM_WIDE)
-  double pattern[24];
-  for (int k = 0; k < 24; ++k) pattern[k] = (*gravity)[k % 3];
-  const __m512d g[3] = {_mm512_loadu_pd(pattern), _mm512_loadu_pd(pattern + 8), _mm512_loadu_pd(pattern + 16)};
-  const __m512d h = _mm512_set1_pd(half), zero = _mm512_setzero_pd();
-  double* const velocity = s.velocity.data()->data();
-  double* const spin = s.angularVelocity.data()->data();
-  for (std::size_t i = begin; i < end; i += 8) {
-    const std::size_t left = end - i;
-    const std::uint32_t components = left >= 8 ? 0xffffffu : (1u << (3 * left)) - 1;
-    for (int k = 0; k < 3; ++k) {
-      const __mmask8 part = static_cast<__mmask8>(components >> (8 * k));
-      const std::size_t c = 3 * i + 8 * k;
-      _mm512_mask_storeu_pd(velocity + c, part, _mm512_fmadd_pd(h, g[k], _mm512_maskz_loadu_pd(part, velocity + c)));
-      if constexpr (rotates)
-        _mm512_mask_storeu_pd(spin + c, part, _mm512_add_pd(_mm512_maskz_loadu_pd(part, spin + c), zero));
-    }
-  }
-#else
-  for (std::size_t i = begin; i < end; ++i) halfKick<rotates>(s, i, *gravity, half);
-#endif
 }
 
 #if defined(SILODEM_WIDE)
@@ -92,18 +68,80 @@ inline __m512d squaredNorms(const __m512d v[3]) {
   const __m512d x = component(v, 0), y = component(v, 1), z = component(v, 2);
   return _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(x, x), _mm512_mul_pd(y, y)), _mm512_mul_pd(z, z));
 }
+
+// The half-kicks of the eight particles from slot i (a masked pass: `lanes`, their components `part`),
+// each as halfKick gives it: `kicks` of them in a row by the same force and torque (2: a step's deferred
+// closing kick, then the next step's opening one). Returns the new velocities by component register.
+template <bool rotates, int kicks>
+struct EightKicks {
+  __m512d g[3], half;
+  const double* radius;
+  const std::int32_t* material;
+  const double* inverseDensity;
+  const double* force;
+  const double* torque;
+  double* velocity;
+  double* spin;
+
+  EightKicks(particles::ParticleStore& s, const Vec3& gravity, double dt)
+      : half(_mm512_set1_pd(0.5 * dt)),
+        radius(s.radius.data()),
+        material(s.material.data()),
+        inverseDensity(s.inverseDensity.data()),
+        force(s.force.data()->data()),
+        torque(s.torque.data()->data()),
+        velocity(s.velocity.data()->data()),
+        spin(s.angularVelocity.data()->data()) {
+    double pattern[24];  // eight particles' components, xyz xyz ...
+    for (int k = 0; k < 24; ++k) pattern[k] = gravity[k % 3];
+    for (int k = 0; k < 3; ++k) g[k] = _mm512_loadu_pd(pattern + 8 * k);
+  }
+
+  void operator()(std::size_t i, __mmask8 lanes, const __mmask8 part[3], __m512d v[3]) const {
+    const __m512d r = _mm512_mask_loadu_pd(_mm512_set1_pd(1.0), lanes, radius + i);
+    const __m256i m = _mm256_maskz_loadu_epi32(lanes, material + i);
+    // as sphereInverses
+    const __m512d perRadius = _mm512_div_pd(_mm512_set1_pd(1.0), r);
+    const __m512d perRadius2 = _mm512_mul_pd(perRadius, perRadius);
+    const __m512d mass = _mm512_mul_pd(
+        _mm512_mul_pd(_mm512_mul_pd(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), lanes, m, inverseDensity, 8),
+                                    _mm512_set1_pd(0.75 / std::numbers::pi)),
+                      perRadius2),
+        perRadius);
+    const __m512d turn = _mm512_mul_pd(half, _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(2.5), mass), perRadius2));
+    const std::size_t at = 3 * i;
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t c = at + 8 * k;
+      const __m512d acceleration = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(part[k], force + c), spread(mass, k), g[k]);
+      v[k] = _mm512_maskz_loadu_pd(part[k], velocity + c);
+      for (int n = 0; n < kicks; ++n) v[k] = _mm512_fmadd_pd(half, acceleration, v[k]);
+      _mm512_mask_storeu_pd(velocity + c, part[k], v[k]);
+      if constexpr (rotates) {
+        const __m512d t = _mm512_maskz_loadu_pd(part[k], torque + c);
+        __m512d w = _mm512_maskz_loadu_pd(part[k], spin + c);
+        for (int n = 0; n < kicks; ++n) w = _mm512_fmadd_pd(spread(turn, k), t, w);
+        _mm512_mask_storeu_pd(spin + c, part[k], w);
+      }
+    }
+  }
+};
+
+// The masks of the pass over the eight particles from slot i of `count`: its lanes and their components.
+inline __mmask8 passLanes(std::size_t i, std::size_t count, __mmask8 part[3]) {
+  const std::size_t left = count - i;
+  const std::uint32_t components = left >= 8 ? 0xffffffu : (1u << (3 * left)) - 1;
+  for (int k = 0; k < 3; ++k) part[k] = static_cast<__mmask8>(components >> (8 * k));
+  return left >= 8 ? 0xff : static_cast<__mmask8>((1u << left) - 1);
+}
 }  // namespace wide
 
 // Eight particles at a time, the last pass masked (no remainder one by one: the same bits in any lane).
-template <bool rotates>
+// With `closing`, each particle first gets the previous step's closing half-kick (halfKick's doc).
+template <bool rotates, bool closing = false>
 DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double dt, const Vec3& shared = Vec3::Zero()) {
-  const __m512d half = _mm512_set1_pd(0.5 * dt), step = _mm512_set1_pd(dt);
-  double pattern[24], sharedPattern[24];  // eight particles' components, xyz xyz ...
-  for (int k = 0; k < 24; ++k) {
-    pattern[k] = gravity[k % 3];
-    sharedPattern[k] = shared[k % 3];
-  }
-  const __m512d g[3] = {_mm512_loadu_pd(pattern), _mm512_loadu_pd(pattern + 8), _mm512_loadu_pd(pattern + 16)};
+  const __m512d step = _mm512_set1_pd(dt);
+  double sharedPattern[24];  // eight particles' components, xyz xyz ...
+  for (int k = 0; k < 24; ++k) sharedPattern[k] = shared[k % 3];
   const __m512d sharedMove[3] = {_mm512_loadu_pd(sharedPattern), _mm512_loadu_pd(sharedPattern + 8),
                                  _mm512_loadu_pd(sharedPattern + 16)};
   __m512d least[3], most[3];  // by component register
@@ -112,49 +150,23 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
     most[k] = _mm512_set1_pd(-std::numeric_limits<double>::infinity());
   }
   __m512d largestRelative2 = _mm512_setzero_pd();
-  const __m512d massFactor = _mm512_set1_pd(0.75 / std::numbers::pi);
-  double* const velocity = s.velocity.data()->data();
+  const wide::EightKicks<rotates, closing ? 2 : 1> kick(s, gravity, dt);
   double* const position = s.position.data()->data();
-  double* const spin = s.angularVelocity.data()->data();
-  const double* const force = s.force.data()->data();
-  const double* const torque = s.torque.data()->data();
   const float* const atRebuild = s.positionAtRebuild.data()->data();
-  const double* const radius = s.radius.data();
-  const std::int32_t* const material = s.material.data();
-  const double* const inverseDensity = s.inverseDensity.data();
   // Per lane: the largest step (the first NaN, else the first largest) and the particle taking it.
   __m512d largestStep2 = _mm512_setzero_pd();
   __m256i largestParticle = _mm256_setzero_si256();
   const std::size_t count = s.owned;
   for (std::size_t i = 0; i < count; i += 8) {
-    const std::size_t left = count - i;
-    const __mmask8 lanes = left >= 8 ? 0xff : static_cast<__mmask8>((1u << left) - 1);
-    const std::uint32_t components = left >= 8 ? 0xffffffu : (1u << (3 * left)) - 1;
-    const __mmask8 part[3] = {static_cast<__mmask8>(components), static_cast<__mmask8>(components >> 8),
-                              static_cast<__mmask8>(components >> 16)};
-    const __m512d r = _mm512_mask_loadu_pd(_mm512_set1_pd(1.0), lanes, radius + i);
-    const __m256i m = _mm256_maskz_loadu_epi32(lanes, material + i);
-    // as sphereInverses
-    const __m512d perRadius = _mm512_div_pd(_mm512_set1_pd(1.0), r);
-    const __m512d perRadius2 = _mm512_mul_pd(perRadius, perRadius);
-    const __m512d mass = _mm512_mul_pd(
-        _mm512_mul_pd(_mm512_mul_pd(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), lanes, m, inverseDensity, 8), massFactor),
-                      perRadius2),
-        perRadius);
-    const __m512d turn = _mm512_mul_pd(half, _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(2.5), mass), perRadius2));
+    __mmask8 part[3];
+    const __mmask8 lanes = wide::passLanes(i, count, part);
+    __m512d v[3];
+    kick(i, lanes, part, v);
     const std::size_t at = 3 * i;
     __m512d moved[3], stepped[3], relative[3];
     for (int k = 0; k < 3; ++k) {
       const std::size_t c = at + 8 * k;
-      const __m512d v = _mm512_fmadd_pd(
-          half, _mm512_fmadd_pd(_mm512_maskz_loadu_pd(part[k], force + c), wide::spread(mass, k), g[k]),
-          _mm512_maskz_loadu_pd(part[k], velocity + c));
-      _mm512_mask_storeu_pd(velocity + c, part[k], v);
-      if constexpr (rotates)
-        _mm512_mask_storeu_pd(spin + c, part[k],
-                              _mm512_fmadd_pd(wide::spread(turn, k), _mm512_maskz_loadu_pd(part[k], torque + c),
-                                              _mm512_maskz_loadu_pd(part[k], spin + c)));
-      stepped[k] = _mm512_mul_pd(step, v);
+      stepped[k] = _mm512_mul_pd(step, v[k]);
       const __m512d x = _mm512_add_pd(_mm512_maskz_loadu_pd(part[k], position + c), stepped[k]);
       _mm512_mask_storeu_pd(position + c, part[k], x);
       moved[k] = _mm512_sub_pd(x, _mm512_cvtps_pd(_mm256_maskz_loadu_ps(part[k], atRebuild + c)));
@@ -204,13 +216,26 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
   }
   return report;
 }
-#else
+
+// A step's deferred closing half-kick alone (the end of a run of steps: stored velocities are v(n)).
 template <bool rotates>
+void closingKicks(particles::ParticleStore& s, const Vec3& gravity, double dt) {
+  const wide::EightKicks<rotates, 1> kick(s, gravity, dt);
+  for (std::size_t i = 0; i < s.owned; i += 8) {
+    __mmask8 part[3];
+    const __mmask8 lanes = wide::passLanes(i, s.owned, part);
+    __m512d v[3];
+    kick(i, lanes, part, v);
+  }
+}
+#else
+template <bool rotates, bool closing = false>
 DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double dt, const Vec3& shared = Vec3::Zero()) {
   DriftReport report;
   const double half = 0.5 * dt;
   const std::size_t count = s.owned;
   for (std::size_t i = 0; i < count; ++i) {
+    if constexpr (closing) halfKick<rotates>(s, i, gravity, half);
     halfKick<rotates>(s, i, gravity, half);
     const Vec3 step = dt * s.velocity[i];
     s.position[i] += step;
@@ -226,6 +251,11 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
     report.mostMove = report.mostMove.cwiseMax(moved);
   }
   return report;
+}
+
+template <bool rotates>
+void closingKicks(particles::ParticleStore& s, const Vec3& gravity, double dt) {
+  for (std::size_t i = 0; i < s.owned; ++i) halfKick<rotates>(s, i, gravity, 0.5 * dt);
 }
 #endif
 
