@@ -71,7 +71,7 @@ inline __m512d squaredNorms(const __m512d v[3]) {
 
 // The half-kicks of the eight particles from slot i (a masked pass: `lanes`, their components `part`),
 // each as halfKick gives it: `kicks` of them in a row by the same force and torque (2: a step's deferred
-// closing kick, then the next step's opening one). Returns the new velocities by component register.
+// closing kick, then the next step's opening one); the new velocities in `v`, by component register.
 template <bool rotates, int kicks>
 struct EightKicks {
   __m512d g[3], half;
