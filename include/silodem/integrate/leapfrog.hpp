@@ -68,6 +68,12 @@ inline __m512d squaredNorms(const __m512d v[3]) {
   const __m512d x = component(v, 0), y = component(v, 1), z = component(v, 2);
   return _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(x, x), _mm512_mul_pd(y, y)), _mm512_mul_pd(z, z));
 }
+// One Vec3 for each of eight particles, as their three component registers.
+inline void repeated(const Vec3& value, __m512d out[3]) {
+  double pattern[24];
+  for (int k = 0; k < 24; ++k) pattern[k] = value[k % 3];
+  for (int k = 0; k < 3; ++k) out[k] = _mm512_loadu_pd(pattern + 8 * k);
+}
 
 // The half-kicks of the eight particles from slot i (a masked pass: `lanes`, their components `part`),
 // each as halfKick gives it: `kicks` of them in a row by the same force and torque (2: a step's deferred
@@ -92,9 +98,7 @@ struct EightKicks {
         torque(s.torque.data()->data()),
         velocity(s.velocity.data()->data()),
         spin(s.angularVelocity.data()->data()) {
-    double pattern[24];  // eight particles' components, xyz xyz ...
-    for (int k = 0; k < 24; ++k) pattern[k] = gravity[k % 3];
-    for (int k = 0; k < 3; ++k) g[k] = _mm512_loadu_pd(pattern + 8 * k);
+    repeated(gravity, g);
   }
 
   void operator()(std::size_t i, __mmask8 lanes, const __mmask8 part[3], __m512d v[3]) const {
@@ -140,10 +144,8 @@ inline __mmask8 passLanes(std::size_t i, std::size_t count, __mmask8 part[3]) {
 template <bool rotates, bool closing = false>
 DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double dt, const Vec3& shared = Vec3::Zero()) {
   const __m512d step = _mm512_set1_pd(dt);
-  double sharedPattern[24];  // eight particles' components, xyz xyz ...
-  for (int k = 0; k < 24; ++k) sharedPattern[k] = shared[k % 3];
-  const __m512d sharedMove[3] = {_mm512_loadu_pd(sharedPattern), _mm512_loadu_pd(sharedPattern + 8),
-                                 _mm512_loadu_pd(sharedPattern + 16)};
+  __m512d sharedMove[3];
+  wide::repeated(shared, sharedMove);
   __m512d least[3], most[3];  // by component register
   for (int k = 0; k < 3; ++k) {
     least[k] = _mm512_set1_pd(std::numeric_limits<double>::infinity());
