@@ -43,8 +43,9 @@ class StepLoop final : public Stepper {
       if (w.sensors.any()) w.sensors.beforeDrift(w.store);
       const Vec3 sharedMove = schedule_.sharedMove();
       // From the second step on, the previous step's closing half-kick comes first (integrate::halfKick).
-      const auto drift = n == 0 ? integrate::kickDrift<Law::needsRotation>(w.store, w.gravity, w.dt, sharedMove)
-                                : integrate::kickDrift<Law::needsRotation, true>(w.store, w.gravity, w.dt, sharedMove);
+      const auto drift =
+          n == 0 ? integrate::kickDrift<Law::needsRotation>(w.store, w.gravity, w.dt, sharedMove, sameSpheres(w))
+                 : integrate::kickDrift<Law::needsRotation, true>(w.store, w.gravity, w.dt, sharedMove, sameSpheres(w));
       if (w.sensors.any()) w.sensors.afterDrift(w.store, w.dt);
       ++w.step;
       if (w.motions.any()) w.motions.advance(w.time(), w.dt, w.walls);
@@ -75,7 +76,7 @@ class StepLoop final : public Stepper {
     }
     if (steps > 0) {
       const auto begin = Clock::now();
-      integrate::closingKicks<Law::needsRotation>(w.store, w.gravity, w.dt);
+      integrate::closingKicks<Law::needsRotation>(w.store, w.gravity, w.dt, sameSpheres(w));
       w.times.integrate += seconds(begin, Clock::now());
     }
     w.reportTrouble();
@@ -90,6 +91,8 @@ class StepLoop final : public Stepper {
 
  private:
   using Clock = std::chrono::steady_clock;
+  // Every particle of one radius and one material, as the lists found at their last build.
+  static bool sameSpheres(const World& w) { return w.pairs.oneRadius != 0.0 && w.pairs.oneMaterial >= 0; }
   static double seconds(Clock::time_point from, Clock::time_point to) {
     return std::chrono::duration<double>(to - from).count();
   }

@@ -127,4 +127,33 @@ TEST(KickDrift, DeferredClosingKickBitForBitAsAPassOfItsOwn) {
   }
 }
 
+// Spheres all of one radius and one material: the passes that form the inverse mass and inertia once
+// (sameSpheres) give bit for bit what they give forming them per particle, for every lane and remainder.
+TEST(KickDrift, OneSphereFormedOnceBitForBitAsPerParticle) {
+  const Vec3 gravity(0.3, -0.2, -9.81);
+  const double dt = 1e-5;
+  auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
+  for (std::size_t n : {1u, 7u, 8u, 9u, 19u}) {
+    ParticleStore before = randomStore(n, 41 + static_cast<unsigned>(n));
+    for (std::size_t k = 0; k < n; ++k) {
+      before.radius[k] = 1.37e-3;
+      before.material[k] = 1;
+    }
+    ParticleStore once = before, each = before;
+    const Vec3 shared(1e-4, 2e-4, -3e-4);
+    silodem::integrate::closingKicks<true>(once, gravity, dt, true);
+    silodem::integrate::closingKicks<true>(each, gravity, dt, false);
+    const auto onceReport = silodem::integrate::kickDrift<true, true>(once, gravity, dt, shared, true);
+    const auto eachReport = silodem::integrate::kickDrift<true, true>(each, gravity, dt, shared, false);
+    for (std::size_t k = 0; k < n; ++k)
+      for (int axis = 0; axis < 3; ++axis) {
+        EXPECT_EQ(bits(once.velocity[k][axis]), bits(each.velocity[k][axis])) << "particle " << k;
+        EXPECT_EQ(bits(once.angularVelocity[k][axis]), bits(each.angularVelocity[k][axis])) << "particle " << k;
+        EXPECT_EQ(bits(once.position[k][axis]), bits(each.position[k][axis])) << "particle " << k;
+      }
+    EXPECT_EQ(bits(onceReport.largestStep2), bits(eachReport.largestStep2));
+    EXPECT_EQ(onceReport.largestStepParticle, eachReport.largestStepParticle);
+  }
+}
+
 }  // namespace

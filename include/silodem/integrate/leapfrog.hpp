@@ -78,9 +78,13 @@ inline void repeated(const Vec3& value, __m512d out[3]) {
 // The half-kicks of the eight particles from slot i (a masked pass: `lanes`, their components `part`),
 // each as halfKick gives it: `kicks` of them in a row by the same force and torque (2: a step's deferred
 // closing kick, then the next step's opening one); the new velocities in `v`, by component register.
+// With `oneSphere` (every particle of one radius and one material: PairList::oneRadius, oneMaterial) the
+// inverse mass and inertia are formed once, by the same operations, for the same bits.
 template <bool rotates, int kicks>
 struct EightKicks {
   __m512d g[3], half;
+  bool oneSphere = false;
+  __m512d oneMass = _mm512_setzero_pd(), oneTurn = _mm512_setzero_pd();
   const double* radius;
   const std::int32_t* material;
   const double* inverseDensity;
@@ -89,7 +93,7 @@ struct EightKicks {
   double* velocity;
   double* spin;
 
-  EightKicks(particles::ParticleStore& s, const Vec3& gravity, double dt)
+  EightKicks(particles::ParticleStore& s, const Vec3& gravity, double dt, bool sameSpheres = false)
       : half(_mm512_set1_pd(0.5 * dt)),
         radius(s.radius.data()),
         material(s.material.data()),
@@ -99,31 +103,41 @@ struct EightKicks {
         velocity(s.velocity.data()->data()),
         spin(s.angularVelocity.data()->data()) {
     repeated(gravity, g);
+    if (sameSpheres && s.owned > 0) {
+      oneSphere = true;
+      inverses(_mm512_set1_pd(s.radius[0]), _mm512_set1_pd(inverseDensity[s.material[0]]), oneMass, oneTurn);
+    }
+  }
+
+  // as sphereInverses, the turn's over half a step
+  void inverses(__m512d r, __m512d perDensity, __m512d& mass, __m512d& turn) const {
+    const __m512d perRadius = _mm512_div_pd(_mm512_set1_pd(1.0), r);
+    const __m512d perRadius2 = _mm512_mul_pd(perRadius, perRadius);
+    mass = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(perDensity, _mm512_set1_pd(0.75 / std::numbers::pi)), perRadius2),
+                         perRadius);
+    turn = _mm512_mul_pd(half, _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(2.5), mass), perRadius2));
   }
 
   void operator()(std::size_t i, __mmask8 lanes, const __mmask8 part[3], __m512d v[3]) const {
-    const __m512d r = _mm512_mask_loadu_pd(_mm512_set1_pd(1.0), lanes, radius + i);
-    const __m256i m = _mm256_maskz_loadu_epi32(lanes, material + i);
-    // as sphereInverses
-    const __m512d perRadius = _mm512_div_pd(_mm512_set1_pd(1.0), r);
-    const __m512d perRadius2 = _mm512_mul_pd(perRadius, perRadius);
-    const __m512d mass = _mm512_mul_pd(
-        _mm512_mul_pd(_mm512_mul_pd(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), lanes, m, inverseDensity, 8),
-                                    _mm512_set1_pd(0.75 / std::numbers::pi)),
-                      perRadius2),
-        perRadius);
-    const __m512d turn = _mm512_mul_pd(half, _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(2.5), mass), perRadius2));
+    __m512d mass = oneMass, turn = oneTurn;
+    if (!oneSphere) {
+      const __m512d r = _mm512_mask_loadu_pd(_mm512_set1_pd(1.0), lanes, radius + i);
+      const __m256i m = _mm256_maskz_loadu_epi32(lanes, material + i);
+      inverses(r, _mm512_mask_i32gather_pd(_mm512_setzero_pd(), lanes, m, inverseDensity, 8), mass, turn);
+    }
     const std::size_t at = 3 * i;
     for (int k = 0; k < 3; ++k) {
       const std::size_t c = at + 8 * k;
-      const __m512d acceleration = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(part[k], force + c), spread(mass, k), g[k]);
+      // a value the same in every lane needs no spreading
+      const __m512d massOf = oneSphere ? mass : spread(mass, k), turnOf = oneSphere ? turn : spread(turn, k);
+      const __m512d acceleration = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(part[k], force + c), massOf, g[k]);
       v[k] = _mm512_maskz_loadu_pd(part[k], velocity + c);
       for (int n = 0; n < kicks; ++n) v[k] = _mm512_fmadd_pd(half, acceleration, v[k]);
       _mm512_mask_storeu_pd(velocity + c, part[k], v[k]);
       if constexpr (rotates) {
         const __m512d t = _mm512_maskz_loadu_pd(part[k], torque + c);
         __m512d w = _mm512_maskz_loadu_pd(part[k], spin + c);
-        for (int n = 0; n < kicks; ++n) w = _mm512_fmadd_pd(spread(turn, k), t, w);
+        for (int n = 0; n < kicks; ++n) w = _mm512_fmadd_pd(turnOf, t, w);
         _mm512_mask_storeu_pd(spin + c, part[k], w);
       }
     }
@@ -142,7 +156,8 @@ inline __mmask8 passLanes(std::size_t i, std::size_t count, __mmask8 part[3]) {
 // Eight particles at a time, the last pass masked (no remainder one by one: the same bits in any lane).
 // With `closing`, each particle first gets the previous step's closing half-kick (halfKick's doc).
 template <bool rotates, bool closing = false>
-DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double dt, const Vec3& shared = Vec3::Zero()) {
+DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double dt, const Vec3& shared = Vec3::Zero(),
+                      [[maybe_unused]] bool sameSpheres = false) {
   const __m512d step = _mm512_set1_pd(dt);
   __m512d sharedMove[3];
   wide::repeated(shared, sharedMove);
@@ -152,7 +167,7 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
     most[k] = _mm512_set1_pd(-std::numeric_limits<double>::infinity());
   }
   __m512d largestRelative2 = _mm512_setzero_pd();
-  const wide::EightKicks<rotates, closing ? 2 : 1> kick(s, gravity, dt);
+  const wide::EightKicks<rotates, closing ? 2 : 1> kick(s, gravity, dt, sameSpheres);
   double* const position = s.position.data()->data();
   const float* const atRebuild = s.positionAtRebuild.data()->data();
   // Per lane: the largest step (the first NaN, else the first largest) and the particle taking it.
@@ -221,8 +236,8 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
 
 // A step's deferred closing half-kick alone (the end of a run of steps: stored velocities are v(n)).
 template <bool rotates>
-void closingKicks(particles::ParticleStore& s, const Vec3& gravity, double dt) {
-  const wide::EightKicks<rotates, 1> kick(s, gravity, dt);
+void closingKicks(particles::ParticleStore& s, const Vec3& gravity, double dt, [[maybe_unused]] bool sameSpheres = false) {
+  const wide::EightKicks<rotates, 1> kick(s, gravity, dt, sameSpheres);
   for (std::size_t i = 0; i < s.owned; i += 8) {
     __mmask8 part[3];
     const __mmask8 lanes = wide::passLanes(i, s.owned, part);
@@ -232,7 +247,8 @@ void closingKicks(particles::ParticleStore& s, const Vec3& gravity, double dt) {
 }
 #else
 template <bool rotates, bool closing = false>
-DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double dt, const Vec3& shared = Vec3::Zero()) {
+DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double dt, const Vec3& shared = Vec3::Zero(),
+                      [[maybe_unused]] bool sameSpheres = false) {
   DriftReport report;
   const double half = 0.5 * dt;
   const std::size_t count = s.owned;
@@ -256,7 +272,7 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
 }
 
 template <bool rotates>
-void closingKicks(particles::ParticleStore& s, const Vec3& gravity, double dt) {
+void closingKicks(particles::ParticleStore& s, const Vec3& gravity, double dt, [[maybe_unused]] bool sameSpheres = false) {
   for (std::size_t i = 0; i < s.owned; ++i) halfKick<rotates>(s, i, gravity, 0.5 * dt);
 }
 #endif
