@@ -501,7 +501,8 @@ inline void sumLeversWide(const PairList& pairs, std::uint32_t begin, std::uint3
     if constexpr (rolling) rollingCapacity += pairs.rollingLimit[p];
     const __m256d kept = forceAlone ? _mm256_maskz_loadu_pd(0x7, pairs.force[p].data())
                                    : _mm256_loadu_pd(pairs.lever[p].force.data());
-    const __m256d onThis = _mm256_mul_pd(_mm256_set1_pd(side.sign()), kept);
+    // ± the kept force: its sign bits flipped for the second side (exactly sign() times it)
+    const __m256d onThis = _mm256_xor_pd(kept, _mm256_castsi256_pd(_mm256_set1_epi64x(static_cast<long long>(side.signBit()))));
     f = _mm256_add_pd(f, onThis);  // lane 3 gathers ± lopsidedness, unread
     const __m256d toPartner =
         _mm256_sub_pd(_mm256_maskz_loadu_pd(0x7, position + 3 * std::size_t{partnerOf[side.isSecond()][p]}), x);
