@@ -494,7 +494,7 @@ inline void sumLeversWide(const PairList& pairs, std::uint32_t begin, std::uint3
                           Vec3& torque, double& rollingCapacity) {
   const __m256d x = _mm256_maskz_loadu_pd(0x7, centre.data());
   const __m256d half = _mm256_set1_pd(0.5);
-  __m256d f = _mm256_setzero_pd(), t = _mm256_setzero_pd();
+  __m256d f = _mm256_setzero_pd(), tRotated = _mm256_setzero_pd();  // the torque's (y, z, x)
   for (std::uint32_t k = begin; k < end; ++k) {
     const PairSide side = pairs.entries[k];
     const std::uint32_t p = side.pair();
@@ -510,12 +510,12 @@ inline void sumLeversWide(const PairList& pairs, std::uint32_t begin, std::uint3
     const __m256d aRotated = _mm256_permute4x64_pd(toPartner, _MM_SHUFFLE(3, 0, 2, 1));
     const __m256d bRotated = _mm256_permute4x64_pd(onThis, _MM_SHUFFLE(3, 0, 2, 1));
     const __m256d crossRotated = _mm256_fmsub_pd(toPartner, bRotated, _mm256_mul_pd(aRotated, onThis));
-    const __m256d cross = _mm256_permute4x64_pd(crossRotated, _MM_SHUFFLE(3, 0, 2, 1));
     // the side's share of the lever arm: (1 ± s)/2, ± s in lane 3 of onThis
     const __m256d share =
         forceAlone ? half : _mm256_fmadd_pd(half, _mm256_permute4x64_pd(onThis, _MM_SHUFFLE(3, 3, 3, 3)), half);
-    t = _mm256_fmadd_pd(share, cross, t);
+    tRotated = _mm256_fmadd_pd(share, crossRotated, tRotated);  // the sum of the rotated is the rotated sum, lane by lane
   }
+  const __m256d t = _mm256_permute4x64_pd(tRotated, _MM_SHUFFLE(3, 0, 2, 1));
   alignas(32) double out[8];
   _mm256_store_pd(out, f);
   _mm256_store_pd(out + 4, t);
