@@ -39,6 +39,21 @@ void expectNear(const Vec3& actual, const Vec3& expected, const char* what, std:
         << what << " of particle " << k << ", axis " << axis;
 }
 
+// Two passes' velocities, spins, centres and reports, bit for bit.
+void expectSameBits(const ParticleStore& a, const silodem::integrate::DriftReport& aReport, const ParticleStore& b,
+                    const silodem::integrate::DriftReport& bReport) {
+  auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
+  for (std::size_t k = 0; k < a.owned; ++k)
+    for (int axis = 0; axis < 3; ++axis) {
+      EXPECT_EQ(bits(a.velocity[k][axis]), bits(b.velocity[k][axis])) << "particle " << k;
+      EXPECT_EQ(bits(a.angularVelocity[k][axis]), bits(b.angularVelocity[k][axis])) << "particle " << k;
+      EXPECT_EQ(bits(a.position[k][axis]), bits(b.position[k][axis])) << "particle " << k;
+    }
+  EXPECT_EQ(bits(aReport.largestStep2), bits(bReport.largestStep2));
+  EXPECT_EQ(bits(aReport.largestRelativeMove2), bits(bReport.largestRelativeMove2));
+  EXPECT_EQ(aReport.largestStepParticle, bReport.largestStepParticle);
+}
+
 TEST(KickDrift, EachParticleAsTheLeapfrogGivesItInEveryLaneAndRemainder) {
   const Vec3 gravity(0.0, 0.0, -9.81);
   const double dt = 1e-5;
@@ -115,15 +130,7 @@ TEST(KickDrift, DeferredClosingKickBitForBitAsAPassOfItsOwn) {
       EXPECT_NE(bits(apart.velocity[k][2]), bits(before.velocity[k][2])) << "particle " << k << " not kicked";
     }
     const auto apartReport = silodem::integrate::kickDrift<true>(apart, gravity, dt, shared);
-    for (std::size_t k = 0; k < n; ++k)
-      for (int axis = 0; axis < 3; ++axis) {
-        EXPECT_EQ(bits(fused.velocity[k][axis]), bits(apart.velocity[k][axis])) << "particle " << k;
-        EXPECT_EQ(bits(fused.angularVelocity[k][axis]), bits(apart.angularVelocity[k][axis])) << "particle " << k;
-        EXPECT_EQ(bits(fused.position[k][axis]), bits(apart.position[k][axis])) << "particle " << k;
-      }
-    EXPECT_EQ(bits(fusedReport.largestStep2), bits(apartReport.largestStep2));
-    EXPECT_EQ(bits(fusedReport.largestRelativeMove2), bits(apartReport.largestRelativeMove2));
-    EXPECT_EQ(fusedReport.largestStepParticle, apartReport.largestStepParticle);
+    expectSameBits(fused, fusedReport, apart, apartReport);
   }
 }
 
@@ -132,7 +139,6 @@ TEST(KickDrift, DeferredClosingKickBitForBitAsAPassOfItsOwn) {
 TEST(KickDrift, OneSphereFormedOnceBitForBitAsPerParticle) {
   const Vec3 gravity(0.3, -0.2, -9.81);
   const double dt = 1e-5;
-  auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
   for (std::size_t n : {1u, 7u, 8u, 9u, 19u}) {
     ParticleStore before = randomStore(n, 41 + static_cast<unsigned>(n));
     for (std::size_t k = 0; k < n; ++k) {
@@ -145,14 +151,7 @@ TEST(KickDrift, OneSphereFormedOnceBitForBitAsPerParticle) {
     silodem::integrate::closingKicks<true>(each, gravity, dt, false);
     const auto onceReport = silodem::integrate::kickDrift<true, true>(once, gravity, dt, shared, true);
     const auto eachReport = silodem::integrate::kickDrift<true, true>(each, gravity, dt, shared, false);
-    for (std::size_t k = 0; k < n; ++k)
-      for (int axis = 0; axis < 3; ++axis) {
-        EXPECT_EQ(bits(once.velocity[k][axis]), bits(each.velocity[k][axis])) << "particle " << k;
-        EXPECT_EQ(bits(once.angularVelocity[k][axis]), bits(each.angularVelocity[k][axis])) << "particle " << k;
-        EXPECT_EQ(bits(once.position[k][axis]), bits(each.position[k][axis])) << "particle " << k;
-      }
-    EXPECT_EQ(bits(onceReport.largestStep2), bits(eachReport.largestStep2));
-    EXPECT_EQ(onceReport.largestStepParticle, eachReport.largestStepParticle);
+    expectSameBits(once, onceReport, each, eachReport);
   }
 }
 
