@@ -78,13 +78,13 @@ inline void repeated(const Vec3& value, __m512d out[3]) {
 // The half-kicks of the eight particles from slot i (a masked pass: `lanes`, their components `part`),
 // each as halfKick gives it: `kicks` of them in a row by the same force and torque (2: a step's deferred
 // closing kick, then the next step's opening one); the new velocities in `v`, by component register.
-// With `oneSphere` (every particle of one radius and one material: PairList::oneRadius, oneMaterial) the
-// inverse mass and inertia are formed once, by the same operations, for the same bits.
+// With `sameSpheres` (every particle of one radius and one material: PairList::oneRadius, oneMaterial)
+// the inverse mass and inertia are formed once (formedOnce), by the same operations, for the same bits.
 template <bool rotates, int kicks>
 struct EightKicks {
   __m512d g[3], half;
-  bool oneSphere = false;
-  __m512d oneMass = _mm512_setzero_pd(), oneTurn = _mm512_setzero_pd();
+  bool formedOnce = false;
+  __m512d onceMass = _mm512_setzero_pd(), onceTurn = _mm512_setzero_pd();
   const double* radius;
   const std::int32_t* material;
   const double* inverseDensity;
@@ -104,8 +104,8 @@ struct EightKicks {
         spin(s.angularVelocity.data()->data()) {
     repeated(gravity, g);
     if (sameSpheres && s.owned > 0) {
-      oneSphere = true;
-      inverses(_mm512_set1_pd(s.radius[0]), _mm512_set1_pd(inverseDensity[s.material[0]]), oneMass, oneTurn);
+      formedOnce = true;
+      inverses(_mm512_set1_pd(s.radius[0]), _mm512_set1_pd(inverseDensity[s.material[0]]), onceMass, onceTurn);
     }
   }
 
@@ -119,8 +119,8 @@ struct EightKicks {
   }
 
   void operator()(std::size_t i, __mmask8 lanes, const __mmask8 part[3], __m512d v[3]) const {
-    __m512d mass = oneMass, turn = oneTurn;
-    if (!oneSphere) {
+    __m512d mass = onceMass, turn = onceTurn;
+    if (!formedOnce) {
       const __m512d r = _mm512_mask_loadu_pd(_mm512_set1_pd(1.0), lanes, radius + i);
       const __m256i m = _mm256_maskz_loadu_epi32(lanes, material + i);
       inverses(r, _mm512_mask_i32gather_pd(_mm512_setzero_pd(), lanes, m, inverseDensity, 8), mass, turn);
@@ -129,7 +129,7 @@ struct EightKicks {
     for (int k = 0; k < 3; ++k) {
       const std::size_t c = at + 8 * k;
       // a value the same in every lane needs no spreading
-      const __m512d massOf = oneSphere ? mass : spread(mass, k), turnOf = oneSphere ? turn : spread(turn, k);
+      const __m512d massOf = formedOnce ? mass : spread(mass, k), turnOf = formedOnce ? turn : spread(turn, k);
       const __m512d acceleration = _mm512_fmadd_pd(_mm512_maskz_loadu_pd(part[k], force + c), massOf, g[k]);
       v[k] = _mm512_maskz_loadu_pd(part[k], velocity + c);
       for (int n = 0; n < kicks; ++n) v[k] = _mm512_fmadd_pd(half, acceleration, v[k]);
@@ -155,6 +155,7 @@ inline __mmask8 passLanes(std::size_t i, std::size_t count, __mmask8 part[3]) {
 
 // Eight particles at a time, the last pass masked (no remainder one by one: the same bits in any lane).
 // With `closing`, each particle first gets the previous step's closing half-kick (halfKick's doc).
+// `sameSpheres`: every particle has one radius and one material (EightKicks).
 template <bool rotates, bool closing = false>
 DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double dt, const Vec3& shared = Vec3::Zero(),
                       [[maybe_unused]] bool sameSpheres = false) {
