@@ -123,7 +123,7 @@ void FlowSensors::row(const parallel::Context& context, io::SeriesRow& row) {
 void FlowSensors::describe(io::FileHeader& header) const {
   for (const auto& s : sensors_) {
     header.sensorNames.push_back(s.name);
-    std::vector<Vec3> vertices = s.polygon.vertices();
+    std::vector<Vec3> vertices(s.polygon.vertices().begin(), s.polygon.vertices().end());
     vertices.resize(4, Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
     header.sensorVertices.insert(header.sensorVertices.end(), vertices.begin(), vertices.end());
     header.sensorAcross.push_back(s.across);
