@@ -156,6 +156,42 @@ class LevelGrid {
 
 }  // namespace
 
+namespace {
+
+// Each particle's entries sorted by partner id. Comparisons of ids in no order would mispredict about
+// every other time; on AVX-512 a particle of at most 16 entries (all but the largest of a wide size
+// range) gets each entry's place as the count of smaller ids, sixteen compared at once (ids are distinct).
+void sortEntriesByPartner(const particles::ParticleStore& s, PairList& pairs) {
+  const std::uint32_t* const partnerOf[2] = {pairs.b.data(), pairs.a.data()};  // by side: the first's is b
+  auto partner = [&](PairSide side) { return s.id[partnerOf[side.isSecond()][side.pair()]]; };
+  for (std::size_t i = 0; i + 1 < pairs.start.size(); ++i) {
+    const auto first = pairs.entries.begin() + pairs.start[i], last = pairs.entries.begin() + pairs.start[i + 1];
+#if defined(SILODEM_WIDE)
+    constexpr std::size_t few = 16;
+    const std::size_t count = static_cast<std::size_t>(last - first);
+    if (count <= few) {
+      alignas(64) ParticleId ids[few];
+      PairSide sides[few];
+      for (std::size_t k = 0; k < count; ++k) {
+        sides[k] = first[k];
+        ids[k] = partner(sides[k]);
+      }
+      std::fill(ids + count, ids + few, std::numeric_limits<ParticleId>::max());  // below no id
+      const __m512i low = _mm512_load_si512(ids), high = _mm512_load_si512(ids + 8);
+      for (std::size_t k = 0; k < count; ++k) {
+        const __m512i id = _mm512_set1_epi64(static_cast<long long>(ids[k]));
+        first[std::popcount(static_cast<unsigned>(_mm512_cmplt_epu64_mask(low, id))) +
+              std::popcount(static_cast<unsigned>(_mm512_cmplt_epu64_mask(high, id)))] = sides[k];
+      }
+      continue;
+    }
+#endif
+    std::sort(first, last, [&](PairSide l, PairSide r) { return partner(l) < partner(r); });
+  }
+}
+
+}  // namespace
+
 void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& grid, double skin, PairList& pairs) {
   pairs.a.clear();
   pairs.b.clear();
@@ -226,10 +262,7 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
   }
   for (std::size_t i = n; i > 0; --i) pairs.start[i] = pairs.start[i - 1];
   pairs.start[0] = 0;
-  auto partner = [&](PairSide side) { return s.id[pairs.partnerOf(side)]; };
-  for (std::size_t i = 0; i < n; ++i)
-    std::sort(pairs.entries.begin() + pairs.start[i], pairs.entries.begin() + pairs.start[i + 1],
-              [&](PairSide l, PairSide r) { return partner(l) < partner(r); });
+  sortEntriesByPartner(s, pairs);
 
   // Restored springs of pairs apart are cleared at the first pass; every entry active until the sum after it.
   refill(pairs.touching, pairs.size(), PairList::touchingNow | PairList::inActiveParts);

@@ -72,7 +72,8 @@ TEST(ContactSearch, MatchesBruteForceOnPolydispersePackings) {
   }
 }
 
-// The per-particle partner lists are in partner-id order: the canonical summation order.
+// The per-particle partner lists are in partner-id order: the canonical summation order. Among 800
+// spheres a few of 2.5 times the radius have more partners than the few sorted by counting (16).
 TEST(ContactSearch, PartnersAreSortedById) {
   auto s = testing::emptyScene(1e-6, Vec3(0, 0, 0), Vec3(0.02, 0.02, 0.02));
   const int m = testing::addMaterial(s, "m", 2500, 1e7, 0.3);
@@ -80,7 +81,7 @@ TEST(ContactSearch, PartnersAreSortedById) {
   std::vector<scene::ParticleInit> ps;
   for (std::uint64_t k = 0; k < 800; ++k) {
     auto u = [&](std::uint64_t d) { return randomUniform(7, RandomPurpose::RandomFill, k, d); };
-    ps.push_back(testing::particle(Vec3(0.02 * u(0), 0.02 * u(1), 0.02 * u(2)), Vec3::Zero(), 1e-3, m));
+    ps.push_back(testing::particle(Vec3(0.02 * u(0), 0.02 * u(1), 0.02 * u(2)), Vec3::Zero(), k % 80 == 0 ? 2.5e-3 : 1e-3, m));
   }
   testing::addParticles(s, ps);
   parallel::Context context;
@@ -88,7 +89,9 @@ TEST(ContactSearch, PartnersAreSortedById) {
   sim.executeStage(0);
   sim.world().rebuild();
   const auto& w = sim.world();
+  std::size_t many = 0, few = 0;
   for (std::size_t i = 0; i < w.store.size(); ++i) {
+    ++(w.pairs.start[i + 1] - w.pairs.start[i] > 16 ? many : few);
     ParticleId previous = 0;
     for (std::uint32_t k = w.pairs.start[i]; k < w.pairs.start[i + 1]; ++k) {
       const contact::PairSide side = w.pairs.entries[k];
@@ -97,6 +100,8 @@ TEST(ContactSearch, PartnersAreSortedById) {
       previous = partner;
     }
   }
+  EXPECT_GT(many, 0u) << "no particle with more than 16 partners";
+  EXPECT_GT(few, 0u);
 }
 
 // The per-particle sum reads only the active parts of the entries (PairList::activeEnd). A gas of
