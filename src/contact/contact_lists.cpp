@@ -276,18 +276,21 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
 void settleActiveParts(const particles::ParticleStore& s, PairList& pairs) {
   auto partnerId = [&](PairSide side) { return s.id[pairs.partnerOf(side)]; };
   if (!pairs.activePartsSettled) {
+    // Each entry written to both lists and counted in one, without a branch: which pairs touch is
+    // not to be predicted.
     std::vector<PairSide> apart;
     for (std::size_t i = 0; i + 1 < pairs.start.size(); ++i) {
-      std::uint32_t kept = pairs.start[i];
-      apart.clear();
+      std::uint32_t kept = pairs.start[i], left = 0;
+      if (apart.size() < pairs.start[i + 1] - pairs.start[i]) apart.resize(pairs.start[i + 1] - pairs.start[i]);
       for (std::uint32_t k = pairs.start[i]; k < pairs.start[i + 1]; ++k) {
         const PairSide side = pairs.entries[k];
-        if (pairs.touches(side.pair()))
-          pairs.entries[kept++] = side;
-        else
-          apart.push_back(side);
+        const bool touches = pairs.touches(side.pair());
+        pairs.entries[kept] = side;
+        apart[left] = side;
+        kept += touches;
+        left += !touches;
       }
-      std::copy(apart.begin(), apart.end(), pairs.entries.begin() + kept);
+      std::copy(apart.begin(), apart.begin() + left, pairs.entries.begin() + kept);
       pairs.activeEnd[i] = kept;
     }
     for (auto& t : pairs.touching) t = (t & PairList::touchingNow) ? PairList::touchingNow | PairList::inActiveParts : 0;
