@@ -32,7 +32,7 @@ class StepLoop final : public Stepper {
 
   void refreshForces(World& w) override {
     if (w.needsRebuild) rebuild(w, World::Rebuild::Now);
-    forces(w, 0.0, false, false);
+    forces(w, 0.0, false, false, true);
   }
 
   void advance(World& w, std::int64_t steps) override {
@@ -65,7 +65,9 @@ class StepLoop final : public Stepper {
       const auto t2 = Clock::now();
       if (decision.rebuild) rebuild(w, World::Rebuild::Now);
       const auto t3 = Clock::now();
-      forces(w, w.dt, !decision.rebuild, true);
+      // The wall forces are read between advances (output, the settling test, the digest) and by servo
+      // walls at every step: summed at the last step, and at each with servos.
+      forces(w, w.dt, !decision.rebuild, true, n + 1 == steps || w.motions.steers());
       w.work.pairEvaluations += static_cast<std::int64_t>(w.pairs.size());
       w.work.ghostSteps += static_cast<std::int64_t>(w.store.size() - w.store.owned);
       if (w.motions.steers()) w.motions.steer(w.time(), w.dt, w.globalWallForces(w.motions.servoWalls()));
@@ -99,8 +101,9 @@ class StepLoop final : public Stepper {
 
   // The force passes, the springs advanced over slipDuration. With `overlapHalo` the ghosts' new states
   // are sent for while the interior pairs (two owned particles) are computed, and the pairs with a ghost
-  // follow once they have arrived. A step (not a refresh of the forces) adds to the wall-stress average.
-  static void forces(World& w, double slipDuration, bool overlapHalo, bool isStep) {
+  // follow once they have arrived. A step (not a refresh of the forces) adds to the wall-stress average;
+  // with `sumWallForces` the forces on the walls are summed (World::wallForceSums).
+  static void forces(World& w, double slipDuration, bool overlapHalo, bool isStep, bool sumWallForces) {
     contact::ForceReport report;
     if (overlapHalo) {
       w.halo.start(w.store);
@@ -115,7 +118,7 @@ class StepLoop final : public Stepper {
     const bool sampleStress = isStep && w.wallStress.bins > 0;
     auto gather = [&]<bool stress, bool moving>() {
       contact::gatherForces<Law, stress, moving>(w.store, w.pairs, w.wallContacts, w.walls, w.params, slipDuration,
-                                                 w.dt, w.wallForceSums, report, stress ? &w.wallStress : nullptr,
+                                                 w.dt, sumWallForces ? &w.wallForceSums : nullptr, report, stress ? &w.wallStress : nullptr,
                                                  w.motions.velocities());
     };
     if (w.motions.any())

@@ -173,7 +173,7 @@ TEST(PairForces, EachSidesTorqueIsItsLeverArmTimesTheFrictionForce) {
   contact::clearPairActions<Law>(w.pairs);
   contact::ForceReport report;
   contact::computePairForces<Law>(w.store, w.pairs, w.params, dt, report);
-  contact::gatherForces<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.params, dt, dt, w.wallForceSums, report);
+  contact::gatherForces<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.params, dt, dt, &w.wallForceSums, report);
   std::vector<Vec3> expected(s.size(), Vec3::Zero());
   int lopsided = 0;
   for (std::size_t p = 0; p < w.pairs.size(); ++p) {
@@ -205,7 +205,7 @@ TEST(PairForces, EachSidesTorqueIsItsLeverArmTimesTheFrictionForce) {
 template <class Law>
 std::vector<double> sums(run::World& w, double dt) {
   contact::ForceReport report;
-  contact::gatherForces<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.params, dt, dt, w.wallForceSums, report);
+  contact::gatherForces<Law>(w.store, w.pairs, w.wallContacts, w.walls, w.params, dt, dt, &w.wallForceSums, report);
   std::vector<double> out;
   for (std::size_t i = 0; i < w.store.owned; ++i) {
     out.insert(out.end(), w.store.force[i].data(), w.store.force[i].data() + 3);

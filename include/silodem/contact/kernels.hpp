@@ -530,15 +530,17 @@ inline void sumLeversWide(const PairList& pairs, std::uint32_t begin, std::uint3
 // wall-stress average); with `movingWalls`, the walls' velocities (by wall) enter the relative velocity.
 // Each a separate instantiation, so the loop without them stays as lean. `dt` bounds the rolling torque
 // (what stops a spin within one step). The step's closing half-kick follows in the next kick-drift pass
-// (integrate::halfKick).
+// (integrate::halfKick). The force on each wall is summed into `wallForce` (exactly: three exact sums a
+// contact) only when it is given: at the steps whose wall forces someone reads, not at every step.
 template <class Law, bool sampleStress = false, bool movingWalls = false>
 void gatherForces(particles::ParticleStore& s, PairList& pairs, WallList& walls,
                   const std::vector<geometry::Wall>& geometry, const ParamTable& table, double slipDuration, double dt,
-                  std::vector<std::array<ExactSum, 3>>& wallForce, ForceReport& report,
+                  std::vector<std::array<ExactSum, 3>>* wallForce, ForceReport& report,
                   WallStressSums* stress = nullptr, std::span<const geometry::WallVelocity> wallVelocity = {}) {
   using Normal = typename Law::Normal;
   WallTouch touches[maxWallContacts];
-  for (auto& w : wallForce) w = {};
+  if (wallForce)
+    for (auto& w : *wallForce) w = {};
   const std::size_t count = s.owned;  // ghosts' forces are their owners' business
   settleActiveParts(s, pairs);
   const std::uint32_t* const partnerOf[2] = {pairs.b.data(), pairs.a.data()};  // by side: the first's is b
@@ -633,7 +635,8 @@ void gatherForces(particles::ParticleStore& s, PairList& pairs, WallList& walls,
                                          walls.rollingSpring[c.slot]);
         if constexpr (Law::Rolling::onOwnSpin) rollingCapacity += Law::Rolling::capacity(params, r, fw.normal);
         f += fw.onA;
-        for (int axis = 0; axis < 3; ++axis) wallForce[w][axis].add(-fw.onA[axis]);
+        if (wallForce)
+          for (int axis = 0; axis < 3; ++axis) (*wallForce)[w][axis].add(-fw.onA[axis]);
         if constexpr (sampleStress) stress->add(w, geometry[w], c.closest.point, -fw.onA, params.friction);
         ++report.wallContacts;
         // A wall contact ends once the centre is behind the wall, at an overlap of one radius, so a sphere

@@ -61,8 +61,9 @@ struct World {
   bool hasHistory = false;
   bool hasRollingHistory = false;  // rolling springs between bodies (epsd)
 
-  // N, on each wall by this rank's particles at the last force evaluation: exact sums (the same bits in
-  // any order); wallForces() gives their values.
+  // N, on each wall by this rank's particles at the last step of the last advance (and at every step
+  // with servo walls) or refresh of the forces: exact sums (the same bits in any order); wallForces()
+  // gives their values.
   std::vector<std::array<ExactSum, 3>> wallForceSums;
   contact::WallStressSums wallStress;  // only when the scene asks for wall stress
   std::int64_t contactCount = 0;       // pair + wall contacts at the last force evaluation (this rank's)
