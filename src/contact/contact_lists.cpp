@@ -154,10 +154,6 @@ class LevelGrid {
   std::vector<std::uint8_t> levelOf_;
 };
 
-}  // namespace
-
-namespace {
-
 // Each particle's entries sorted by partner id. Comparisons of ids in no order would mispredict about
 // every other time; on AVX-512 a particle of at most 16 entries (all but the largest of a wide size
 // range) gets each entry's place as the count of smaller ids, sixteen compared at once (ids are distinct).

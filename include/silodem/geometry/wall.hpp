@@ -5,8 +5,8 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <span>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
