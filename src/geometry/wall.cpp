@@ -9,7 +9,8 @@
 
 namespace silodem::geometry {
 
-Wall::Wall(const std::vector<Vec3>& vertices, std::int32_t material, bool active) : material_(material), active_(active) {
+Wall::Wall(const std::vector<Vec3>& vertices, std::int32_t material, bool active)
+    : material_(material), active_(active) {
   moveTo(vertices);
 }
 

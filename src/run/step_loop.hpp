@@ -118,8 +118,8 @@ class StepLoop final : public Stepper {
     const bool sampleStress = isStep && w.wallStress.bins > 0;
     auto gather = [&]<bool stress, bool moving>() {
       contact::gatherForces<Law, stress, moving>(w.store, w.pairs, w.wallContacts, w.walls, w.params, slipDuration,
-                                                 w.dt, sumWallForces ? &w.wallForceSums : nullptr, report, stress ? &w.wallStress : nullptr,
-                                                 w.motions.velocities());
+                                                 w.dt, sumWallForces ? &w.wallForceSums : nullptr, report,
+                                                 stress ? &w.wallStress : nullptr, w.motions.velocities());
     };
     if (w.motions.any())
       sampleStress ? gather.template operator()<true, true>() : gather.template operator()<false, true>();

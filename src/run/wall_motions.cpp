@@ -170,7 +170,8 @@ double WallMotions::largestMoveSinceRebuild2(const std::vector<geometry::Wall>& 
 
 void WallMotions::noteRebuild(const std::vector<geometry::Wall>& walls) {
   for (std::size_t w = 0; w < walls.size(); ++w)
-    if (!motionsOfWall_[w].empty()) verticesAtRebuild_[w].assign(walls[w].vertices().begin(), walls[w].vertices().end());
+    if (!motionsOfWall_[w].empty())
+      verticesAtRebuild_[w].assign(walls[w].vertices().begin(), walls[w].vertices().end());
 }
 
 void WallMotions::placeAsAtRebuild(std::vector<geometry::Wall>& walls) const {

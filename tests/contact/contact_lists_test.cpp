@@ -81,7 +81,8 @@ TEST(ContactSearch, PartnersAreSortedById) {
   std::vector<scene::ParticleInit> ps;
   for (std::uint64_t k = 0; k < 800; ++k) {
     auto u = [&](std::uint64_t d) { return randomUniform(7, RandomPurpose::RandomFill, k, d); };
-    ps.push_back(testing::particle(Vec3(0.02 * u(0), 0.02 * u(1), 0.02 * u(2)), Vec3::Zero(), k % 80 == 0 ? 2.5e-3 : 1e-3, m));
+    ps.push_back(
+        testing::particle(Vec3(0.02 * u(0), 0.02 * u(1), 0.02 * u(2)), Vec3::Zero(), k % 80 == 0 ? 2.5e-3 : 1e-3, m));
   }
   testing::addParticles(s, ps);
   parallel::Context context;

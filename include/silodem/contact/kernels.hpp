@@ -502,7 +502,8 @@ inline void sumLeversWide(const PairList& pairs, std::uint32_t begin, std::uint3
     const __m256d kept = forceAlone ? _mm256_maskz_loadu_pd(0x7, pairs.force[p].data())
                                    : _mm256_loadu_pd(pairs.lever[p].force.data());
     // ± the kept force: its sign bits flipped for the second side (exactly sign() times it)
-    const __m256d onThis = _mm256_xor_pd(kept, _mm256_castsi256_pd(_mm256_set1_epi64x(static_cast<long long>(side.signBit()))));
+    const __m256d onThis =
+        _mm256_xor_pd(kept, _mm256_castsi256_pd(_mm256_set1_epi64x(static_cast<long long>(side.signBit()))));
     f = _mm256_add_pd(f, onThis);  // lane 3 gathers ± lopsidedness, unread
     const __m256d toPartner =
         _mm256_sub_pd(_mm256_maskz_loadu_pd(0x7, position + 3 * std::size_t{partnerOf[side.isSecond()][p]}), x);
@@ -513,7 +514,8 @@ inline void sumLeversWide(const PairList& pairs, std::uint32_t begin, std::uint3
     // the side's share of the lever arm: (1 ± s)/2, ± s in lane 3 of onThis
     const __m256d share =
         forceAlone ? half : _mm256_fmadd_pd(half, _mm256_permute4x64_pd(onThis, _MM_SHUFFLE(3, 3, 3, 3)), half);
-    tRotated = _mm256_fmadd_pd(share, crossRotated, tRotated);  // the sum of the rotated is the rotated sum, lane by lane
+    // the sum of the rotated is the rotated sum, lane by lane
+    tRotated = _mm256_fmadd_pd(share, crossRotated, tRotated);
   }
   const __m256d t = _mm256_permute4x64_pd(tRotated, _MM_SHUFFLE(3, 0, 2, 1));
   alignas(32) double out[8];

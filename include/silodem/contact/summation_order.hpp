@@ -15,7 +15,7 @@ class PairSide {
   std::uint32_t pair() const { return bits_ >> 1; }
   bool isSecond() const { return (bits_ & 1u) != 0; }
   double sign() const { return 1.0 - 2.0 * static_cast<double>(bits_ & 1u); }  // +1 first, -1 second
-  std::uint64_t signBit() const { return std::uint64_t{bits_ & 1u} << 63; }  // sign()'s, to flip a double by
+  std::uint64_t signBit() const { return std::uint64_t{bits_ & 1u} << 63; }    // sign()'s, to flip a double by
   bool operator==(const PairSide&) const = default;
 
  private:

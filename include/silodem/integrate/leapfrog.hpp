@@ -237,7 +237,8 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
 
 // A step's deferred closing half-kick alone (the end of a run of steps: stored velocities are v(n)).
 template <bool rotates>
-void closingKicks(particles::ParticleStore& s, const Vec3& gravity, double dt, [[maybe_unused]] bool sameSpheres = false) {
+void closingKicks(particles::ParticleStore& s, const Vec3& gravity, double dt,
+                  [[maybe_unused]] bool sameSpheres = false) {
   const wide::EightKicks<rotates, 1> kick(s, gravity, dt, sameSpheres);
   for (std::size_t i = 0; i < s.owned; i += 8) {
     __mmask8 part[3];
@@ -273,7 +274,8 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
 }
 
 template <bool rotates>
-void closingKicks(particles::ParticleStore& s, const Vec3& gravity, double dt, [[maybe_unused]] bool sameSpheres = false) {
+void closingKicks(particles::ParticleStore& s, const Vec3& gravity, double dt,
+                  [[maybe_unused]] bool sameSpheres = false) {
   for (std::size_t i = 0; i < s.owned; ++i) halfKick<rotates>(s, i, gravity, 0.5 * dt);
 }
 #endif
