@@ -1,5 +1,5 @@
 // How the silodem program takes memory for large arrays; linked into the program only.
-// - Each block of 2 MiB or more in a mapping of its own, given back to the kernel when freed. A rebuild
+// - Each block of 2 MiB or more in a mapping of its own, given back to the kernel (below: when). A rebuild
 //   frees its lists and allocates them afresh; glibc's default raises its mapping threshold to the
 //   largest block freed (up to 32 MiB), after which such lists come from the heap, and the freed ones
 //   stay resident between the blocks around them: at 1,000,000 grains collapsing, 49 MiB of a peak of
@@ -10,11 +10,22 @@
 //   a fresh mapping a page at a time, one fault each, which in a pour of 270,000 grains added half again
 //   to every rebuild ("Rebuilds on huge pages"); on huge pages it faults once every 2 MiB. The kernel
 //   decides (/sys/kernel/mm/transparent_hugepage: "always" or "madvise").
+// - A freed block of 2 MiB or more is kept, resident, for the next request of 2 MiB or more that it can
+//   hold (the smallest such kept block), and its pages past the request go back at once: a rebuild frees
+//   its pair actions and springs and moments later asks for blocks of about their sizes, which the
+//   kernel would otherwise zero again a page at a time (silo-1m's pour, its first second on one rank:
+//   1,150,000 faults, 6 % of the run in the kernel). Any large request gives back every kept block it
+//   does not take, so kept blocks never sit beside fresh ones: the peak stays. A fresh large block is
+//   mapped an eighth longer than asked, so that a list grown a little fits in it next time; the kernel
+//   gives pages only as they are touched, so the margin takes no memory.
 #include <malloc.h>
 #include <sys/mman.h>
+#include <unistd.h>
 
+#include <array>
 #include <cstdint>
 #include <cstdlib>
+#include <mutex>
 #include <new>
 
 namespace {
@@ -30,8 +41,56 @@ constexpr std::size_t onHugePagesFrom = 4 * hugePage;  // below, a block wastes 
 [[maybe_unused]] const bool thresholdsFixed = mallopt(M_MMAP_THRESHOLD, static_cast<int>(mappedFrom)) == 1 &&
                                                mallopt(M_TRIM_THRESHOLD, static_cast<int>(2 * mappedFrom)) == 1;
 
+// Freed large blocks waiting for a request they can hold (a rebuild frees two or three at a time).
+class KeptBlocks {
+ public:
+  // A kept block for `bytes` (its pages past them given back), or nullptr; every other kept block is
+  // given back either way.
+  void* take(std::size_t bytes) {
+    const std::lock_guard hold(lock_);
+    Block found;
+    for (Block& kept : kept_) {
+      const bool fits = kept.start != nullptr && kept.size >= bytes;
+      if (fits && (found.start == nullptr || kept.size < found.size)) std::swap(found, kept);
+      if (kept.start != nullptr) std::free(kept.start);
+      kept = Block{};
+    }
+    if (found.start != nullptr) {
+      const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+      const auto at = reinterpret_cast<std::uintptr_t>(found.start);
+      const auto from = (at + bytes + page - 1) & ~(page - 1);
+      const auto to = (at + found.size) & ~(page - 1);
+      if (to > from) madvise(reinterpret_cast<void*>(from), to - from, MADV_DONTNEED);
+    }
+    return found.start;
+  }
+  // Whether `block` (of `size` usable bytes) is kept; if not, the caller frees it.
+  bool keep(void* block, std::size_t size) {
+    const std::lock_guard hold(lock_);
+    for (Block& kept : kept_)
+      if (kept.start == nullptr) {
+        kept = Block{block, size};
+        return true;
+      }
+    return false;
+  }
+
+ private:
+  struct Block {
+    void* start = nullptr;
+    std::size_t size = 0;
+  };
+  std::mutex lock_;
+  std::array<Block, 4> kept_{};
+};
+
+KeptBlocks keptBlocks;
+
 void* allocate(std::size_t bytes) {
-  void* block = std::malloc(bytes > 0 ? bytes : 1);
+  if (bytes >= mappedFrom)
+    if (void* kept = keptBlocks.take(bytes)) return kept;
+  const bool large = bytes >= mappedFrom && bytes <= SIZE_MAX / 2;  // a larger request fails as asked
+  void* block = std::malloc(large ? bytes + bytes / 8 : bytes > 0 ? bytes : 1);
   if (block == nullptr) throw std::bad_alloc();
   if (bytes >= onHugePagesFrom) {  // the whole huge pages inside the block
     const auto begin = (reinterpret_cast<std::uintptr_t>(block) + hugePage - 1) & ~(hugePage - 1);
@@ -41,11 +100,18 @@ void* allocate(std::size_t bytes) {
   return block;
 }
 
+void release(void* block) noexcept {
+  if (block == nullptr) return;
+  const std::size_t size = malloc_usable_size(block);
+  if (size >= mappedFrom && keptBlocks.keep(block, size)) return;
+  std::free(block);
+}
+
 }  // namespace
 
 void* operator new(std::size_t bytes) { return allocate(bytes); }
 void* operator new[](std::size_t bytes) { return allocate(bytes); }
-void operator delete(void* block) noexcept { std::free(block); }
-void operator delete[](void* block) noexcept { std::free(block); }
-void operator delete(void* block, std::size_t) noexcept { std::free(block); }
-void operator delete[](void* block, std::size_t) noexcept { std::free(block); }
+void operator delete(void* block) noexcept { release(block); }
+void operator delete[](void* block) noexcept { release(block); }
+void operator delete(void* block, std::size_t) noexcept { release(block); }
+void operator delete[](void* block, std::size_t) noexcept { release(block); }

@@ -1,20 +1,23 @@
 // How the silodem program takes memory for large arrays (src/app/allocation.cpp): a block of 2 MiB or
-// more has a mapping of its own, given back when freed, even after a larger block was freed; a vector
-// of 64 MiB, once written, lies on huge pages (AnonHugePages in /proc/self/smaps), where the kernel
-// offers them; a small one does not.
+// more has a mapping of its own, even after a larger block was freed; a freed one is kept for the next
+// large request it can hold, with its pages past that request given back, and given back itself at a
+// request it cannot hold; a vector of 64 MiB, once written, lies on huge pages (AnonHugePages in
+// /proc/self/smaps), where the kernel offers them; a small one does not.
 #include <gtest/gtest.h>
 #include <malloc.h>
 
 #include <cstdint>
+#include <cstdlib>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
 namespace {
 
-// kB on huge pages in the mapping that holds `address`.
-long hugePagesAround(const void* address) {
+// A field of /proc/self/smaps ("AnonHugePages:", "Rss:"), in kB, for the mapping that holds `address`.
+long mappingField(const void* address, const std::string& field) {
   std::ifstream smaps("/proc/self/smaps");
   const auto at = reinterpret_cast<std::uintptr_t>(address);
   bool inside = false;
@@ -26,7 +29,7 @@ long hugePagesAround(const void* address) {
       inside = from <= at && at < to;
       continue;
     }
-    if (inside && line.rfind("AnonHugePages:", 0) == 0) return std::stol(line.substr(14));
+    if (inside && line.rfind(field, 0) == 0) return std::stol(line.substr(field.size()));
   }
   return -1;
 }
@@ -38,16 +41,33 @@ std::string transparentHugePages() {
   return value;
 }
 
-TEST(Allocation, LargeBlocksAreGivenBackWhenFreed) {
+TEST(Allocation, LargeBlocksAreMappedApartAndGivenBack) {
   // glibc by itself would now keep blocks up to 16 MiB in its heap, resident once freed.
   { std::vector<char> freed(16u << 20, 1); }
+  { std::vector<char> larger(24u << 20, 1); }  // the 16 MiB given back to glibc
   const struct mallinfo2 before = mallinfo2();
-  {
-    std::vector<char> block(3u << 20, 1);
-    EXPECT_EQ(mallinfo2().hblks, before.hblks + 1) << "3 MiB in a mapping of its own";
-    EXPECT_GE(mallinfo2().hblkhd, before.hblkhd + block.size());
-  }
+  void* block = std::malloc(3u << 20);
+  ASSERT_NE(block, nullptr);
+  EXPECT_EQ(mallinfo2().hblks, before.hblks + 1) << "3 MiB in a mapping of its own";
+  std::free(block);
   EXPECT_EQ(mallinfo2().hblkhd, before.hblkhd) << "the mapping given back";
+}
+
+TEST(Allocation, AFreedLargeBlockServesTheNextLargeRequest) {
+  { std::vector<unsigned char> list(12u << 20, 7); }
+  // Not written: a fresh mapping would read zeros, the kept block what the list left in it.
+  const std::unique_ptr<unsigned char[]> next(new unsigned char[5u << 20]);
+  EXPECT_EQ(next[0], 7) << "the freed block again, its pages resident";
+  // Its pages past the 5 MiB asked for went back: at most a page more (the block's header).
+  EXPECT_LE(mappingField(next.get(), "Rss:"), 5 * 1024 + 4) << "kB resident in the block";
+}
+
+TEST(Allocation, KeptBlocksAreGivenBackAtARequestTheyCannotHold) {
+  { std::vector<char> freed(16u << 20, 1); }
+  const struct mallinfo2 kept = mallinfo2();
+  std::vector<char> larger(24u << 20, 1);
+  EXPECT_EQ(mallinfo2().hblks, kept.hblks) << "the kept block given back as the larger one is mapped";
+  EXPECT_LT(mallinfo2().hblkhd, kept.hblkhd + larger.size()) << "bytes mapped: not both blocks";
 }
 
 TEST(Allocation, LargeArraysLieOnHugePages) {
@@ -55,9 +75,9 @@ TEST(Allocation, LargeArraysLieOnHugePages) {
   if (setting.empty() || setting.find("[never]") != std::string::npos)
     GTEST_SKIP() << "this kernel offers no transparent huge pages (" << setting << ")";
   std::vector<double> large(8u << 20, 1.0);  // 64 MiB, written
-  EXPECT_GE(hugePagesAround(large.data() + large.size() / 2), 32 * 1024) << "kB on huge pages, of 65536";
+  EXPECT_GE(mappingField(large.data() + large.size() / 2, "AnonHugePages:"), 32 * 1024) << "kB on huge pages, of 65536";
   std::vector<double> small(1u << 16, 1.0);  // 512 KiB: left to the usual pages
-  EXPECT_EQ(hugePagesAround(small.data()), 0);
+  EXPECT_EQ(mappingField(small.data(), "AnonHugePages:"), 0);
 }
 
 }  // namespace
