@@ -15,7 +15,8 @@
 //   its pair actions and springs and moments later asks for blocks of about their sizes, which the
 //   kernel would otherwise zero again a page at a time (silo-1m's pour, its first second on one rank:
 //   1,150,000 faults, 6 % of the run in the kernel). Any large request gives back every kept block it
-//   does not take, so kept blocks never sit beside fresh ones: the peak stays. A fresh large block is
+//   does not take, so kept blocks never sit beside fresh ones, and blocks are kept only while the steps
+//   run (core/kept_blocks.hpp: HDF5 and MPI allocate past this): the peak stays. A fresh large block is
 //   mapped an eighth longer than asked, so that a list grown a little fits in it next time; the kernel
 //   gives pages only as they are touched, so the margin takes no memory.
 #include <malloc.h>
@@ -27,6 +28,8 @@
 #include <cstdlib>
 #include <mutex>
 #include <new>
+
+#include "silodem/core/kept_blocks.hpp"
 
 namespace {
 
@@ -64,9 +67,20 @@ class KeptBlocks {
     }
     return found.start;
   }
+  // Nested: blocks are kept while any keeper lives; the last to go gives them back.
+  void setKeeping(bool keep) {
+    const std::lock_guard hold(lock_);
+    keepers_ += keep ? 1 : -1;
+    if (keepers_ > 0) return;
+    for (Block& kept : kept_) {
+      if (kept.start != nullptr) std::free(kept.start);
+      kept = Block{};
+    }
+  }
   // Whether `block` (of `size` usable bytes) is kept; if not, the caller frees it.
   bool keep(void* block, std::size_t size) {
     const std::lock_guard hold(lock_);
+    if (keepers_ <= 0) return false;
     for (Block& kept : kept_)
       if (kept.start == nullptr) {
         kept = Block{block, size};
@@ -81,10 +95,13 @@ class KeptBlocks {
     std::size_t size = 0;
   };
   std::mutex lock_;
+  int keepers_ = 0;
   std::array<Block, 4> kept_{};
 };
 
 KeptBlocks keptBlocks;
+[[maybe_unused]] const bool keptBlocksHooked =
+    (silodem::keepFreedBlocksHook = [](bool keep) { keptBlocks.setKeeping(keep); }, true);
 
 void* allocate(std::size_t bytes) {
   if (bytes >= mappedFrom)

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "silodem/contact/kernels.hpp"
+#include "silodem/core/kept_blocks.hpp"
 #include "silodem/integrate/leapfrog.hpp"
 #include "silodem/run/stepper.hpp"
 
@@ -36,6 +37,7 @@ class StepLoop final : public Stepper {
   }
 
   void advance(World& w, std::int64_t steps) override {
+    const KeepingFreedBlocks keeping;  // for the lists a rebuild frees and takes again
     if (w.forcesStale || w.needsRebuild) refreshForces(w);
     w.reportTrouble();
     for (std::int64_t n = 0; n < steps; ++n) {

@@ -1,18 +1,20 @@
 // How the silodem program takes memory for large arrays (src/app/allocation.cpp): a block of 2 MiB or
-// more has a mapping of its own, even after a larger block was freed; a freed one is kept for the next
-// large request it can hold, with its pages past that request given back, and given back itself at a
-// request it cannot hold; a vector of 64 MiB, once written, lies on huge pages (AnonHugePages in
-// /proc/self/smaps), where the kernel offers them; a small one does not.
+// more has a mapping of its own, given back when freed, even after a larger block was freed; while the
+// steps run, a freed one is kept for the next large request it can hold, with its pages past that
+// request given back, and given back itself at a request it cannot hold and when the steps end; a
+// vector of 64 MiB, once written, lies on huge pages (AnonHugePages in /proc/self/smaps), where the
+// kernel offers them; a small one does not.
 #include <gtest/gtest.h>
 #include <malloc.h>
 
 #include <cstdint>
-#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "silodem/core/kept_blocks.hpp"
 
 namespace {
 
@@ -41,19 +43,20 @@ std::string transparentHugePages() {
   return value;
 }
 
-TEST(Allocation, LargeBlocksAreMappedApartAndGivenBack) {
+TEST(Allocation, LargeBlocksAreGivenBackWhenFreed) {
   // glibc by itself would now keep blocks up to 16 MiB in its heap, resident once freed.
   { std::vector<char> freed(16u << 20, 1); }
-  { std::vector<char> larger(24u << 20, 1); }  // the 16 MiB given back to glibc
   const struct mallinfo2 before = mallinfo2();
-  void* block = std::malloc(3u << 20);
-  ASSERT_NE(block, nullptr);
-  EXPECT_EQ(mallinfo2().hblks, before.hblks + 1) << "3 MiB in a mapping of its own";
-  std::free(block);
+  {
+    std::vector<char> block(3u << 20, 1);
+    EXPECT_EQ(mallinfo2().hblks, before.hblks + 1) << "3 MiB in a mapping of its own";
+    EXPECT_GE(mallinfo2().hblkhd, before.hblkhd + block.size());
+  }
   EXPECT_EQ(mallinfo2().hblkhd, before.hblkhd) << "the mapping given back";
 }
 
-TEST(Allocation, AFreedLargeBlockServesTheNextLargeRequest) {
+TEST(Allocation, WhileTheStepsRunAFreedLargeBlockServesTheNextLargeRequest) {
+  const silodem::KeepingFreedBlocks keeping;
   { std::vector<unsigned char> list(12u << 20, 7); }
   // Not written: a fresh mapping would read zeros, the kept block what the list left in it.
   const std::unique_ptr<unsigned char[]> next(new unsigned char[5u << 20]);
@@ -63,11 +66,23 @@ TEST(Allocation, AFreedLargeBlockServesTheNextLargeRequest) {
 }
 
 TEST(Allocation, KeptBlocksAreGivenBackAtARequestTheyCannotHold) {
+  const silodem::KeepingFreedBlocks keeping;
   { std::vector<char> freed(16u << 20, 1); }
   const struct mallinfo2 kept = mallinfo2();
   std::vector<char> larger(24u << 20, 1);
   EXPECT_EQ(mallinfo2().hblks, kept.hblks) << "the kept block given back as the larger one is mapped";
   EXPECT_LT(mallinfo2().hblkhd, kept.hblkhd + larger.size()) << "bytes mapped: not both blocks";
+}
+
+TEST(Allocation, KeptBlocksAreGivenBackWhenTheStepsEnd) {
+  struct mallinfo2 kept{};
+  {
+    const silodem::KeepingFreedBlocks keeping;
+    { std::vector<char> freed(16u << 20, 1); }
+    kept = mallinfo2();
+  }
+  EXPECT_EQ(mallinfo2().hblks, kept.hblks - 1);
+  EXPECT_LE(mallinfo2().hblkhd + (16u << 20), kept.hblkhd) << "bytes mapped";
 }
 
 TEST(Allocation, LargeArraysLieOnHugePages) {

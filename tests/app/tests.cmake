@@ -5,4 +5,4 @@ target_compile_definitions(test_cli PRIVATE SILODEM_BINARY="$<TARGET_FILE:silode
 add_dependencies(test_cli silodem)
 # The program's allocation of large arrays (src/app/allocation.cpp, linked into silodem alone).
 silodem_test(test_allocation LABEL unit SOURCES ${CMAKE_CURRENT_LIST_DIR}/allocation_test.cpp
-             ${CMAKE_SOURCE_DIR}/src/app/allocation.cpp)
+             ${CMAKE_SOURCE_DIR}/src/app/allocation.cpp DEPS silodem_core)
