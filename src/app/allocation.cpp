@@ -1,5 +1,6 @@
 // How the silodem program takes memory for large arrays; linked into the program only.
-// - Each block of 2 MiB or more in a mapping of its own, given back to the kernel (below: when). A rebuild
+// - Each block of 2 MiB or more in a mapping of its own, given back to the kernel when freed (while the
+//   steps run, when the next large request does not take it: the last point below). A rebuild
 //   frees its lists and allocates them afresh; glibc's default raises its mapping threshold to the
 //   largest block freed (up to 32 MiB), after which such lists come from the heap, and the freed ones
 //   stay resident between the blocks around them: at 1,000,000 grains collapsing, 49 MiB of a peak of
