@@ -29,6 +29,7 @@
 #include <cstdlib>
 #include <mutex>
 #include <new>
+#include <utility>
 
 #include "silodem/core/kept_blocks.hpp"
 
@@ -52,13 +53,13 @@ class KeptBlocks {
   // given back either way.
   void* take(std::size_t bytes) {
     const std::lock_guard hold(lock_);
+    Block* smallest = nullptr;
+    for (Block& kept : kept_)
+      if (kept.start != nullptr && kept.size >= bytes && (smallest == nullptr || kept.size < smallest->size))
+        smallest = &kept;
     Block found;
-    for (Block& kept : kept_) {
-      const bool fits = kept.start != nullptr && kept.size >= bytes;
-      if (fits && (found.start == nullptr || kept.size < found.size)) std::swap(found, kept);
-      if (kept.start != nullptr) std::free(kept.start);
-      kept = Block{};
-    }
+    if (smallest != nullptr) std::swap(found, *smallest);
+    giveBackAll();
     if (found.start != nullptr) {
       const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
       const auto at = reinterpret_cast<std::uintptr_t>(found.start);
@@ -72,11 +73,7 @@ class KeptBlocks {
   void setKeeping(bool keep) {
     const std::lock_guard hold(lock_);
     keepers_ += keep ? 1 : -1;
-    if (keepers_ > 0) return;
-    for (Block& kept : kept_) {
-      if (kept.start != nullptr) std::free(kept.start);
-      kept = Block{};
-    }
+    if (keepers_ <= 0) giveBackAll();
   }
   // Whether `block` (of `size` usable bytes) is kept; if not, the caller frees it.
   bool keep(void* block, std::size_t size) {
@@ -95,6 +92,12 @@ class KeptBlocks {
     void* start = nullptr;
     std::size_t size = 0;
   };
+  void giveBackAll() {  // with the lock held
+    for (Block& kept : kept_) {
+      if (kept.start != nullptr) std::free(kept.start);
+      kept = Block{};
+    }
+  }
   std::mutex lock_;
   int keepers_ = 0;
   std::array<Block, 4> kept_{};
