@@ -265,6 +265,7 @@ void buildPairList(const particles::ParticleStore& s, const geometry::CellGrid& 
   refill(pairs.activeEnd, n, 0);
   std::copy(pairs.start.begin() + 1, pairs.start.end(), pairs.activeEnd.begin());
   pairs.activePartsSettled = false;
+  pairs.inFlightBlocks.clear();
   pairs.begunOutside.clear();
   pairs.begunOutside.reserve(pairs.size() / 64 + 64);  // what the steps until the next build may note
 }

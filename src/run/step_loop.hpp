@@ -46,8 +46,10 @@ class StepLoop final : public Stepper {
       const Vec3 sharedMove = schedule_.sharedMove();
       // From the second step on, the previous step's closing half-kick comes first (integrate::halfKick).
       const auto drift =
-          n == 0 ? integrate::kickDrift<Law::needsRotation>(w.store, w.gravity, w.dt, sharedMove, sameSpheres(w))
-                 : integrate::kickDrift<Law::needsRotation, true>(w.store, w.gravity, w.dt, sharedMove, sameSpheres(w));
+          n == 0 ? integrate::kickDrift<Law::needsRotation>(w.store, w.gravity, w.dt, sharedMove, sameSpheres(w),
+                                                           w.pairs.inFlightBlocks)
+                 : integrate::kickDrift<Law::needsRotation, true>(w.store, w.gravity, w.dt, sharedMove, sameSpheres(w),
+                                                                  w.pairs.inFlightBlocks);
       if (w.sensors.any()) w.sensors.afterDrift(w.store, w.dt);
       ++w.step;
       if (w.motions.any()) w.motions.advance(w.time(), w.dt, w.walls);

@@ -155,4 +155,35 @@ TEST(KickDrift, OneSphereFormedOnceBitForBitAsPerParticle) {
   }
 }
 
+// Grains in flight (their blocks of eight flagged, forces and torques zero) are kicked without reading
+// those zeros or their spins, bit for bit as the whole kick gives them, closing kick included: with spins
+// and velocities of −0 components (a kick by zeros makes them +0: clearInFlight does it for the spins,
+// g + 0 for the velocities, here against a gravity with a −0 component) and with some blocks flagged,
+// others not, over two steps.
+TEST(KickDrift, GrainsInFlightBitForBitWithoutTheirForces) {
+  const Vec3 gravity(0.0, -0.0, -9.81);
+  const double dt = 1e-5;
+  for (std::size_t n : {8u, 19u, 40u}) {
+    ParticleStore before = randomStore(n, 61 + static_cast<unsigned>(n));
+    for (std::size_t k = 0; k < n; ++k) {
+      before.force[k].setZero();
+      before.torque[k].setZero();
+      if (k % 3 == 0) before.angularVelocity[k] = Vec3(-0.0, 0.5, -0.0);
+      if (k % 4 == 0) before.velocity[k].y() = -0.0;
+    }
+    const std::size_t blocks = (n + 7) / 8;
+    for (const std::uint64_t flagged : {(std::uint64_t{1} << blocks) - 1, std::uint64_t{0b101} & ((std::uint64_t{1} << blocks) - 1)}) {
+      ParticleStore light = before, whole = before;
+      for (std::size_t b = 0; b < blocks; ++b)
+        if (flagged >> b & 1) silodem::integrate::clearInFlight<true>(light, 8 * b, std::min(n, 8 * b + 8));
+      const std::uint64_t words[1] = {flagged};
+      for (int step = 0; step < 2; ++step) {
+        const auto lightReport = silodem::integrate::kickDrift<true, true>(light, gravity, dt, Vec3::Zero(), false, words);
+        const auto wholeReport = silodem::integrate::kickDrift<true, true>(whole, gravity, dt);
+        expectSameBits(light, lightReport, whole, wholeReport);
+      }
+    }
+  }
+}
+
 }  // namespace

@@ -202,6 +202,39 @@ TEST(SourcePour, TheSkinChangesNoBits) {
   }
 }
 
+// The blocks of eight the sum flags as in flight (kicked without reading their forces: PairList::
+// inFlightBlocks) hold only grains whose forces and torques are zero, through a pour into a box with
+// friction and rolling resistance: while the grains fall (many flagged) and once a bed has formed.
+TEST(SourcePour, GrainsFlaggedInFlightHaveNoForce) {
+  auto s = testing::emptyScene(2e-5, Vec3(-0.01, -0.01, -0.01), Vec3(0.05, 0.05, 0.2), Vec3(0, 0, -9.81));
+  const int m = testing::addMaterial(s, "m", kDensity, 1e7, 0.3);
+  auto& c = testing::addContact(s, m, m, scene::NormalLaw::Hkk, 2.0);
+  testing::addFriction(c, 1000.0, 0.0, 0.4);
+  c.rollingFriction = 0.1;
+  testing::addBox(s, m, Vec3(0, 0, 0), Vec3(0.04, 0.04, 0.19));
+  addStage(s, source(Vec3(0.003, 0.003, 0.1), Vec3(0.037, 0.037, 0.15), 3000.0, 300, fixedRadius(0.002)));
+  for (int k = 0; k < 25; ++k) addStage(s, runFor(0.02));
+  parallel::Context context;
+  run::Simulation sim(s, context, {.quiet = true});
+  std::size_t mostFlagged = 0;
+  for (std::size_t k = 0; k < s.stages.size(); ++k) {
+    sim.executeStage(k);
+    const auto& w = sim.world();
+    std::size_t flagged = 0;
+    for (std::size_t b = 0; 8 * b < w.store.owned; ++b) {
+      if (b / 64 >= w.pairs.inFlightBlocks.size() || !(w.pairs.inFlightBlocks[b / 64] >> (b % 64) & 1)) continue;
+      ++flagged;
+      for (std::size_t i = 8 * b; i < std::min<std::size_t>(8 * b + 8, w.store.owned); ++i) {
+        EXPECT_EQ(w.store.force[i], Vec3::Zero()) << "stage " << k << ", slot " << i;
+        EXPECT_EQ(w.store.torque[i], Vec3::Zero()) << "stage " << k << ", slot " << i;
+      }
+    }
+    mostFlagged = std::max(mostFlagged, flagged);
+  }
+  EXPECT_GE(mostFlagged, 10u) << "grains in flight";
+  EXPECT_GT(sim.world().pairContactCount, 300) << "a bed";
+}
+
 // Round numbers, as scenes write them: 100/s with Δ = 0.01 s is one particle per insertion, exactly.
 // (rate × elapsed is not exact in binary: 100 × (3000 × 1e-5) = 3.0000000000000004, which must not
 // count as a fourth particle due.)

@@ -55,6 +55,11 @@ struct PairList {
   std::vector<std::uint32_t> activeEnd;
   bool activePartsSettled = false;
   std::vector<std::uint32_t> begunOutside;
+  // Bit b (word b / 64): the owned slots [8b, 8b + 8) were all in flight (no active pair, no wall
+  // candidate) at the last sum, their forces and torques zero. Such grains stay in flight until the next
+  // build, so the sum writes their zeros only after a build and the next kick-drift pass does not read
+  // them (integrate::kickDrift). Cleared at each build.
+  std::vector<std::uint64_t> inFlightBlocks;
   std::size_t size() const { return a.size(); }
   // Pairs [0, interior) join two owned particles; the rest have a ghost, whose fresh state arrives
   // from its owner while the interior pairs are computed.

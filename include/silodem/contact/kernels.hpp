@@ -544,7 +544,9 @@ void gatherForces(particles::ParticleStore& s, PairList& pairs, WallList& walls,
   if (wallForce)
     for (auto& w : *wallForce) w = {};
   const std::size_t count = s.owned;  // ghosts' forces are their owners' business
+  const bool firstSinceBuild = !pairs.activePartsSettled;
   settleActiveParts(s, pairs);
+  refill(pairs.inFlightBlocks, (count + 511) / 512, std::uint64_t{0});
   const std::uint32_t* const partnerOf[2] = {pairs.b.data(), pairs.a.data()};  // by side: the first's is b
   // No pair touched since the lists' first evaluation and no wall candidate (grains in flight, rattlers).
   auto inFlight = [&](std::size_t k) { return pairs.start[k] == pairs.activeEnd[k] && walls.start[k] == walls.start[k + 1]; };
@@ -555,7 +557,11 @@ void gatherForces(particles::ParticleStore& s, PairList& pairs, WallList& walls,
       // the zeros the sums below would give.
       std::size_t end = i + 1;
       while (end < count && inFlight(end)) ++end;
-      integrate::clearInFlight<Law::needsRotation>(s, i, end);
+      // in flight now, in flight since the build: their zeros stand
+      if (firstSinceBuild) integrate::clearInFlight<Law::needsRotation>(s, i, end);
+      // the blocks of eight the run covers (the last owned block counts whole: its other lanes are masked)
+      for (std::size_t b = (i + 7) / 8, last = (end == count ? end + 7 : end) / 8; b < last; ++b)
+        pairs.inFlightBlocks[b / 64] |= std::uint64_t{1} << (b % 64);
       i = end - 1;
       continue;
     }

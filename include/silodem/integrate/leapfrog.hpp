@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <span>
 
 #include "silodem/core/vec3.hpp"
 #include "silodem/core/wide.hpp"
@@ -40,11 +41,17 @@ inline void halfKick(particles::ParticleStore& s, std::size_t i, const Vec3& gra
   if constexpr (rotates) s.angularVelocity[i] += half * inverse.inertia * s.torque[i];
 }
 
-// Slots [begin, end) hold grains with no contact candidates (in flight): their forces and torques are zero.
+// Slots [begin, end) hold grains with no contact candidates (in flight): their forces and torques are zero,
+// and their spins as a kick by those zeros leaves them (ω + 0: a −0 component becomes +0), so that the
+// kicks until the next build need not read or write them (EightKicks::inFlight).
 template <bool rotates>
 inline void clearInFlight(particles::ParticleStore& s, std::size_t begin, std::size_t end) {
   std::fill(s.force.begin() + begin, s.force.begin() + end, Vec3::Zero());
-  if constexpr (rotates) std::fill(s.torque.begin() + begin, s.torque.begin() + end, Vec3::Zero());
+  if constexpr (rotates) {
+    std::fill(s.torque.begin() + begin, s.torque.begin() + end, Vec3::Zero());
+    for (std::size_t i = begin; i < end; ++i)
+      for (int k = 0; k < 3; ++k) s.angularVelocity[i][k] += 0.0;
+  }
 }
 
 #if defined(SILODEM_WIDE)
@@ -118,6 +125,20 @@ struct EightKicks {
     turn = _mm512_mul_pd(half, _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(2.5), mass), perRadius2));
   }
 
+  // As operator() for eight grains in flight (PairList::inFlightBlocks), without reading their forces and
+  // torques (zero), radii, materials or spins: the same operations on those zeros give the acceleration
+  // g + 0, and leave the spins as clearInFlight has made them.
+  void inFlight(std::size_t i, const __mmask8 part[3], __m512d v[3]) const {
+    const std::size_t at = 3 * i;
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t c = at + 8 * k;
+      const __m512d acceleration = _mm512_add_pd(g[k], _mm512_setzero_pd());
+      v[k] = _mm512_maskz_loadu_pd(part[k], velocity + c);
+      for (int n = 0; n < kicks; ++n) v[k] = _mm512_fmadd_pd(half, acceleration, v[k]);
+      _mm512_mask_storeu_pd(velocity + c, part[k], v[k]);
+    }
+  }
+
   void operator()(std::size_t i, __mmask8 lanes, const __mmask8 part[3], __m512d v[3]) const {
     __m512d mass = onceMass, turn = onceTurn;
     if (!formedOnce) {
@@ -155,10 +176,12 @@ inline __mmask8 passLanes(std::size_t i, std::size_t count, __mmask8 part[3]) {
 
 // Eight particles at a time, the last pass masked (no remainder one by one: the same bits in any lane).
 // With `closing`, each particle first gets the previous step's closing half-kick (halfKick's doc).
-// `sameSpheres`: every particle has one radius and one material (EightKicks).
+// `sameSpheres`: every particle has one radius and one material (EightKicks). `inFlightBlocks`: the
+// blocks of eight whose forces and torques are zero (PairList::inFlightBlocks), kicked without reading them.
 template <bool rotates, bool closing = false>
 DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double dt, const Vec3& shared = Vec3::Zero(),
-                      [[maybe_unused]] bool sameSpheres = false) {
+                      [[maybe_unused]] bool sameSpheres = false,
+                      [[maybe_unused]] std::span<const std::uint64_t> inFlightBlocks = {}) {
   const __m512d step = _mm512_set1_pd(dt);
   __m512d sharedMove[3];
   wide::repeated(shared, sharedMove);
@@ -179,7 +202,11 @@ DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double d
     __mmask8 part[3];
     const __mmask8 lanes = wide::passLanes(i, count, part);
     __m512d v[3];
-    kick(i, lanes, part, v);
+    const std::size_t block = i / 8;
+    if (block / 64 < inFlightBlocks.size() && (inFlightBlocks[block / 64] >> (block % 64) & 1))
+      kick.inFlight(i, part, v);
+    else
+      kick(i, lanes, part, v);
     const std::size_t at = 3 * i;
     __m512d moved[3], stepped[3], relative[3];
     for (int k = 0; k < 3; ++k) {
@@ -250,7 +277,8 @@ void closingKicks(particles::ParticleStore& s, const Vec3& gravity, double dt,
 #else
 template <bool rotates, bool closing = false>
 DriftReport kickDrift(particles::ParticleStore& s, const Vec3& gravity, double dt, const Vec3& shared = Vec3::Zero(),
-                      [[maybe_unused]] bool sameSpheres = false) {
+                      [[maybe_unused]] bool sameSpheres = false,
+                      [[maybe_unused]] std::span<const std::uint64_t> inFlightBlocks = {}) {
   DriftReport report;
   const double half = 0.5 * dt;
   const std::size_t count = s.owned;
