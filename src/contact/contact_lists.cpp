@@ -352,15 +352,17 @@ void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& 
     const auto lo = grid.cellCoordinates(wall.boundsMin() - reach);
     const auto hi = grid.cellCoordinates(wall.boundsMax() + reach);
     const double slab = maxRadius + skin + 0.5 * wall.normal().cwiseAbs().dot(edge);
-    const std::size_t boxCells =
-        static_cast<std::size_t>(hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1);
-    if (boxCells > grid.occupiedCount()) {
+    // A row of the box costs about what an occupied cell costs the pass over them.
+    const std::size_t boxRows = static_cast<std::size_t>(hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1);
+    if (boxRows > grid.occupiedCount()) {
       overOccupied.push_back({w, lo, hi, slab});
       continue;
     }
-    // The box's rows along x, each from the first to the last cell within the slab.
-    auto visit = [&](int x, int y, int z) {
-      const auto r = grid.range(grid.cellIndex({x, y, z}));
+    // The box's rows along x, each from the first to the last cell within the slab: consecutive cells, one
+    // part of the order (under a pouring stream most are empty).
+    auto visit = [&](int first, int last, int y, int z) {
+      if (first > last) return;
+      const auto r = grid.range(grid.cellIndex({first, y, z}), grid.cellIndex({last, y, z}));
       consider(r.begin, r.end, w);
     };
     constexpr double infinity = std::numeric_limits<double>::infinity();
@@ -380,12 +382,15 @@ void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& 
             }
             const int inFirst = static_cast<int>(std::clamp(from, double(first), last + 1.0));
             const int inLast = static_cast<int>(std::clamp(to, first - 1.0, double(last)));
-            if (first == 0 && inFirst > 0) visit(0, y, z);
-            if (last == dims[0] - 1 && inLast < last) visit(last, y, z);
+            // the border cells outside the run (the slab may lie wholly beyond one of them)
+            const bool firstOutside = first == 0 && !(inFirst <= 0 && inLast >= 0);
+            const bool lastOutside = last == dims[0] - 1 && !(inFirst <= last && inLast >= last) && !(last == 0 && firstOutside);
+            if (firstOutside) visit(0, 0, y, z);
+            if (lastOutside) visit(last, last, y, z);
             first = inFirst;
             last = inLast;
           }
-          for (int x = first; x <= last; ++x) visit(x, y, z);
+          visit(first, last, y, z);
         }
   }
   if (!overOccupied.empty())  // the occupied cells, once for all those walls

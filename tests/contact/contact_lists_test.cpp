@@ -338,7 +338,7 @@ TEST(OnlyWhatTheSceneCallsFor, FrictionlessSceneAllocatesNoHistoryOrRotation) {
 // The wall candidates against every particle and wall tested alike (centre less than r + skin from the
 // wall, not farther behind its plane than the skin): tilted walls (the cells visited are a slab across
 // each wall's box), walls along the axes, particles beyond the grid (in its border cells), and both
-// ways of visiting a wall's cells (its box's cells, or the occupied cells when there are fewer), on a
+// ways of visiting a wall's cells (its box's rows, or the occupied cells when there are fewer), on a
 // grid numbered x, y, z and on one numbered in bands.
 TEST(WallContacts, CandidatesMatchBruteForce) {
   const Vec3 low(0, 0, 0), high(0.1, 0.08, 0.12);
@@ -350,6 +350,7 @@ TEST(WallContacts, CandidatesMatchBruteForce) {
   walls.emplace_back(std::vector<Vec3>{{0.01, 0, 0.11}, {0.09, 0.08, 0.01}, {0.02, 0.07, 0.09}}, 0, true);
   walls.emplace_back(std::vector<Vec3>{{0.1, 0, 0}, {0, 0.08, 0.05}, {0.1, 0.08, 0.12}, {0.1, 0, 0.12}}, 0, true);
   walls.emplace_back(std::vector<Vec3>{{0.03, 0.03, 0.03}, {0.06, 0.03, 0.03}, {0.06, 0.06, 0.06}}, 0, true);
+  std::size_t byBoxes = 0, byOccupied = 0;  // walls visited each way, over the beds and grids
   for (const std::size_t count : {60u, 100000u}) {
     particles::ParticleStore st;
     st.setDensity(0, 2500.0);
@@ -368,17 +369,18 @@ TEST(WallContacts, CandidatesMatchBruteForce) {
     geometry::CellGrid grid(low, high, edge);
     ASSERT_EQ(grid.rowsPerBand() < grid.dims()[1], edge < 4e-3) << edge;
     grid.bin(st.position);
-    // As buildWallList chooses: a wall's box of cells, or the occupied cells when fewer.
+    // As buildWallList chooses: a wall's box of cells, or the occupied cells when fewer than its rows.
     std::size_t byBox = 0;
     for (const auto& wall : walls) {
       const Vec3 reach = Vec3::Constant(2e-3 + skin);
       const auto lo = grid.cellCoordinates(wall.boundsMin() - reach), hi = grid.cellCoordinates(wall.boundsMax() + reach);
-      byBox += std::size_t(hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1) <= grid.occupiedCount();
+      byBox += std::size_t(hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1) <= grid.occupiedCount();
     }
-    if (count > 1000)
-      EXPECT_TRUE(byBox > 0 && byBox < walls.size()) << byBox << " of the walls by their boxes";
-    else
-      EXPECT_EQ(byBox, 0u);
+    // the dense bed visits every wall by its box's rows (the particles beyond the grid in the border cells
+    // with them); the sparse one mostly by the occupied cells
+    if (count > 1000) EXPECT_EQ(byBox, walls.size());
+    byBoxes += byBox;
+    byOccupied += walls.size() - byBox;
     contact::WallList list;
     contact::buildWallList(st, grid, walls, skin, list);
     std::set<std::pair<std::uint32_t, std::uint32_t>> expected, found;
@@ -396,6 +398,8 @@ TEST(WallContacts, CandidatesMatchBruteForce) {
     EXPECT_GT(expected.size(), count / 20) << "walls within reach of some particles";
     }
   }
+  EXPECT_GT(byBoxes, walls.size());
+  EXPECT_GT(byOccupied, 0u);
 }
 
 TEST(WallContacts, SharedFeaturesGiveOneContactCornersTwo) {
