@@ -95,8 +95,9 @@ class CellGrid {
       least = std::min(least, k);
       greatest = std::max(greatest, static_cast<std::int32_t>(k));
     }
-    least = least == empty ? 0 : least;  // none: [begin of slot 0, begin of slot 0)
-    return {occupiedBegin_[least], occupiedBegin_[static_cast<std::uint32_t>(greatest + 1)]};
+    // none: [begin of slot 0, begin of slot 0), by a minimum (a test of least would mispredict)
+    const auto beyond = static_cast<std::uint32_t>(greatest + 1);
+    return {occupiedBegin_[std::min(least, beyond)], occupiedBegin_[beyond]};
   }
 
  private:
