@@ -203,8 +203,9 @@ TEST(SourcePour, TheSkinChangesNoBits) {
 }
 
 // The blocks of eight the sum flags as in flight (kicked without reading their forces: PairList::
-// inFlightBlocks) hold only grains whose forces and torques are zero, through a pour into a box with
-// friction and rolling resistance: while the grains fall (many flagged) and once a bed has formed.
+// inFlightBlocks) hold only grains in flight (no pair touched since the build, no wall candidate) whose
+// forces and torques are zero, through a pour into a box with friction and rolling resistance: while the
+// grains fall (many flagged) and once a bed has formed.
 TEST(SourcePour, GrainsFlaggedInFlightHaveNoForce) {
   auto s = testing::emptyScene(2e-5, Vec3(-0.01, -0.01, -0.01), Vec3(0.05, 0.05, 0.2), Vec3(0, 0, -9.81));
   const int m = testing::addMaterial(s, "m", kDensity, 1e7, 0.3);
@@ -225,6 +226,8 @@ TEST(SourcePour, GrainsFlaggedInFlightHaveNoForce) {
       if (b / 64 >= w.pairs.inFlightBlocks.size() || !(w.pairs.inFlightBlocks[b / 64] >> (b % 64) & 1)) continue;
       ++flagged;
       for (std::size_t i = 8 * b; i < std::min<std::size_t>(8 * b + 8, w.store.owned); ++i) {
+        EXPECT_EQ(w.pairs.start[i], w.pairs.activeEnd[i]) << "stage " << k << ", slot " << i;
+        EXPECT_EQ(w.wallContacts.start[i], w.wallContacts.start[i + 1]) << "stage " << k << ", slot " << i;
         EXPECT_EQ(w.store.force[i], Vec3::Zero()) << "stage " << k << ", slot " << i;
         EXPECT_EQ(w.store.torque[i], Vec3::Zero()) << "stage " << k << ", slot " << i;
       }

@@ -548,21 +548,42 @@ void gatherForces(particles::ParticleStore& s, PairList& pairs, WallList& walls,
   settleActiveParts(s, pairs);
   refill(pairs.inFlightBlocks, (count + 511) / 512, std::uint64_t{0});
   const std::uint32_t* const partnerOf[2] = {pairs.b.data(), pairs.a.data()};  // by side: the first's is b
-  // No pair touched since the lists' first evaluation and no wall candidate (grains in flight, rattlers).
+  // No pair touched since the lists' first evaluation and no wall candidate (grains in flight, rattlers):
+  // the zeros the sums below would give. In flight now, in flight since the build: their zeros stand.
   auto inFlight = [&](std::size_t k) { return pairs.start[k] == pairs.activeEnd[k] && walls.start[k] == walls.start[k + 1]; };
+  // Of the particles [from, from + 8) within `lanes`, those in flight, eight at once (a stream's grains lie
+  // side by side in cell order, and a test each would mispredict at the stream's edges).
+  auto inFlightLanes = [&](std::size_t from, unsigned lanes) {
+#if defined(SILODEM_WIDE)
+    const auto mask = static_cast<__mmask8>(lanes);
+    const __m256i start = _mm256_maskz_loadu_epi32(mask, pairs.start.data() + from);
+    const __m256i activeEnd = _mm256_maskz_loadu_epi32(mask, pairs.activeEnd.data() + from);
+    const __m256i wallsFrom = _mm256_maskz_loadu_epi32(mask, walls.start.data() + from);
+    const __m256i wallsTo = _mm256_maskz_loadu_epi32(mask, walls.start.data() + from + 1);
+    return static_cast<unsigned>(_mm256_mask_cmpeq_epu32_mask(_mm256_mask_cmpeq_epu32_mask(mask, start, activeEnd), wallsFrom, wallsTo));
+#else
+    unsigned found = 0;
+    for (unsigned lane = 0; lane < 8; ++lane)
+      if ((lanes >> lane & 1) && inFlight(from + lane)) found |= 1u << lane;
+    return found;
+#endif
+  };
   const bool leversKept = pairs.leversKept();
   for (std::size_t i = 0; i < count; ++i) {
+    if (i % 8 == 0) {
+      // a block of eight all in flight is flagged (the last owned block counts whole: its other lanes are
+      // masked in the kick)
+      const unsigned lanes = count - i >= 8 ? 0xffu : (1u << (count - i)) - 1;
+      if (inFlightLanes(i, lanes) == lanes) {
+        const std::size_t end = std::min(i + 8, count);
+        if (firstSinceBuild) integrate::clearInFlight<Law::needsRotation>(s, i, end);
+        pairs.inFlightBlocks[i / 512] |= std::uint64_t{1} << (i / 8 % 64);
+        i = end - 1;
+        continue;
+      }
+    }
     if (inFlight(i)) {
-      // A run of grains without candidates (in flight: a stream's grains lie side by side in cell order):
-      // the zeros the sums below would give.
-      std::size_t end = i + 1;
-      while (end < count && inFlight(end)) ++end;
-      // in flight now, in flight since the build: their zeros stand
-      if (firstSinceBuild) integrate::clearInFlight<Law::needsRotation>(s, i, end);
-      // the blocks of eight the run covers (the last owned block counts whole: its other lanes are masked)
-      for (std::size_t b = (i + 7) / 8, last = (end == count ? end + 7 : end) / 8; b < last; ++b)
-        pairs.inFlightBlocks[b / 64] |= std::uint64_t{1} << (b % 64);
-      i = end - 1;
+      if (firstSinceBuild) integrate::clearInFlight<Law::needsRotation>(s, i, i + 1);
       continue;
     }
     Vec3 f = Vec3::Zero();
