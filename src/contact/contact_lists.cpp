@@ -384,7 +384,8 @@ void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& 
             const int inLast = static_cast<int>(std::clamp(to, first - 1.0, double(last)));
             // the border cells outside the run (the slab may lie wholly beyond one of them)
             const bool firstOutside = first == 0 && !(inFirst <= 0 && inLast >= 0);
-            const bool lastOutside = last == dims[0] - 1 && !(inFirst <= last && inLast >= last) && !(last == 0 && firstOutside);
+            const bool lastOutside =
+                last == dims[0] - 1 && !(inFirst <= last && inLast >= last) && !(last == 0 && firstOutside);
             if (firstOutside) visit(0, 0, y, z);
             if (lastOutside) visit(last, last, y, z);
             first = inFirst;

@@ -45,11 +45,10 @@ class StepLoop final : public Stepper {
       if (w.sensors.any()) w.sensors.beforeDrift(w.store);
       const Vec3 sharedMove = schedule_.sharedMove();
       // From the second step on, the previous step's closing half-kick comes first (integrate::halfKick).
-      const auto drift =
-          n == 0 ? integrate::kickDrift<Law::needsRotation>(w.store, w.gravity, w.dt, sharedMove, sameSpheres(w),
-                                                           w.pairs.inFlightBlocks)
-                 : integrate::kickDrift<Law::needsRotation, true>(w.store, w.gravity, w.dt, sharedMove, sameSpheres(w),
-                                                                  w.pairs.inFlightBlocks);
+      const auto drift = n == 0 ? integrate::kickDrift<Law::needsRotation>(w.store, w.gravity, w.dt, sharedMove,
+                                                                           sameSpheres(w), w.pairs.inFlightBlocks)
+                                : integrate::kickDrift<Law::needsRotation, true>(
+                                      w.store, w.gravity, w.dt, sharedMove, sameSpheres(w), w.pairs.inFlightBlocks);
       if (w.sensors.any()) w.sensors.afterDrift(w.store, w.dt);
       ++w.step;
       if (w.motions.any()) w.motions.advance(w.time(), w.dt, w.walls);

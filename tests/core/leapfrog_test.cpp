@@ -172,13 +172,15 @@ TEST(KickDrift, GrainsInFlightBitForBitWithoutTheirForces) {
       if (k % 4 == 0) before.velocity[k].y() = -0.0;
     }
     const std::size_t blocks = (n + 7) / 8;
-    for (const std::uint64_t flagged : {(std::uint64_t{1} << blocks) - 1, std::uint64_t{0b101} & ((std::uint64_t{1} << blocks) - 1)}) {
+    for (const std::uint64_t flagged :
+         {(std::uint64_t{1} << blocks) - 1, std::uint64_t{0b101} & ((std::uint64_t{1} << blocks) - 1)}) {
       ParticleStore light = before, whole = before;
       for (std::size_t b = 0; b < blocks; ++b)
         if (flagged >> b & 1) silodem::integrate::clearInFlight<true>(light, 8 * b, std::min(n, 8 * b + 8));
       const std::uint64_t words[1] = {flagged};
       for (int step = 0; step < 2; ++step) {
-        const auto lightReport = silodem::integrate::kickDrift<true, true>(light, gravity, dt, Vec3::Zero(), false, words);
+        const auto lightReport =
+            silodem::integrate::kickDrift<true, true>(light, gravity, dt, Vec3::Zero(), false, words);
         const auto wholeReport = silodem::integrate::kickDrift<true, true>(whole, gravity, dt);
         expectSameBits(light, lightReport, whole, wholeReport);
       }

@@ -165,6 +165,18 @@ TEST(SourcePour, SameParticlesWhenRunAgain) {
   }
 }
 
+// 300 grains of 2 mm poured into a 4 cm box, with friction and rolling resistance; the source's stage only.
+scene::Scene frictionalPourIntoBox() {
+  auto s = testing::emptyScene(2e-5, Vec3(-0.01, -0.01, -0.01), Vec3(0.05, 0.05, 0.2), Vec3(0, 0, -9.81));
+  const int m = testing::addMaterial(s, "m", kDensity, 1e7, 0.3);
+  auto& c = testing::addContact(s, m, m, scene::NormalLaw::Hkk, 2.0);
+  testing::addFriction(c, 1000.0, 0.0, 0.4);
+  c.rollingFriction = 0.1;
+  testing::addBox(s, m, Vec3(0, 0, 0), Vec3(0.04, 0.04, 0.19));
+  addStage(s, source(Vec3(0.003, 0.003, 0.1), Vec3(0.037, 0.037, 0.15), 3000.0, 300, fixedRadius(0.002)));
+  return s;
+}
+
 // The skin decides only which pairs and walls are candidates, and when the lists are rebuilt, not the
 // forces: grains poured into a box with friction and rolling resistance end bit for bit the same with a
 // skin a tenth of the default, the default (0.4 mm) and five times it (more apart candidates, grains in
@@ -173,14 +185,8 @@ TEST(SourcePour, SameParticlesWhenRunAgain) {
 TEST(SourcePour, TheSkinChangesNoBits) {
   std::map<ParticleId, std::array<Vec3, 3>> first;
   for (const double skin : {0.04e-3, 0.4e-3, 2e-3}) {
-    auto s = testing::emptyScene(2e-5, Vec3(-0.01, -0.01, -0.01), Vec3(0.05, 0.05, 0.2), Vec3(0, 0, -9.81));
+    auto s = frictionalPourIntoBox();
     s.simulation.skin = skin;
-    const int m = testing::addMaterial(s, "m", kDensity, 1e7, 0.3);
-    auto& c = testing::addContact(s, m, m, scene::NormalLaw::Hkk, 2.0);
-    testing::addFriction(c, 1000.0, 0.0, 0.4);
-    c.rollingFriction = 0.1;
-    testing::addBox(s, m, Vec3(0, 0, 0), Vec3(0.04, 0.04, 0.19));
-    addStage(s, source(Vec3(0.003, 0.003, 0.1), Vec3(0.037, 0.037, 0.15), 3000.0, 300, fixedRadius(0.002)));
     addStage(s, runFor(0.5));
     parallel::Context context;
     run::Simulation sim(s, context, {.quiet = true});
@@ -207,13 +213,7 @@ TEST(SourcePour, TheSkinChangesNoBits) {
 // forces and torques are zero, through a pour into a box with friction and rolling resistance: while the
 // grains fall (many flagged) and once a bed has formed.
 TEST(SourcePour, GrainsFlaggedInFlightHaveNoForce) {
-  auto s = testing::emptyScene(2e-5, Vec3(-0.01, -0.01, -0.01), Vec3(0.05, 0.05, 0.2), Vec3(0, 0, -9.81));
-  const int m = testing::addMaterial(s, "m", kDensity, 1e7, 0.3);
-  auto& c = testing::addContact(s, m, m, scene::NormalLaw::Hkk, 2.0);
-  testing::addFriction(c, 1000.0, 0.0, 0.4);
-  c.rollingFriction = 0.1;
-  testing::addBox(s, m, Vec3(0, 0, 0), Vec3(0.04, 0.04, 0.19));
-  addStage(s, source(Vec3(0.003, 0.003, 0.1), Vec3(0.037, 0.037, 0.15), 3000.0, 300, fixedRadius(0.002)));
+  auto s = frictionalPourIntoBox();
   for (int k = 0; k < 25; ++k) addStage(s, runFor(0.02));
   parallel::Context context;
   run::Simulation sim(s, context, {.quiet = true});

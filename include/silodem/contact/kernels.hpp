@@ -560,7 +560,8 @@ void gatherForces(particles::ParticleStore& s, PairList& pairs, WallList& walls,
     const __m256i activeEnd = _mm256_maskz_loadu_epi32(mask, pairs.activeEnd.data() + from);
     const __m256i wallsFrom = _mm256_maskz_loadu_epi32(mask, walls.start.data() + from);
     const __m256i wallsTo = _mm256_maskz_loadu_epi32(mask, walls.start.data() + from + 1);
-    return static_cast<unsigned>(_mm256_mask_cmpeq_epu32_mask(_mm256_mask_cmpeq_epu32_mask(mask, start, activeEnd), wallsFrom, wallsTo));
+    return static_cast<unsigned>(
+        _mm256_mask_cmpeq_epu32_mask(_mm256_mask_cmpeq_epu32_mask(mask, start, activeEnd), wallsFrom, wallsTo));
 #else
     unsigned found = 0;
     for (unsigned lane = 0; lane < 8; ++lane)
