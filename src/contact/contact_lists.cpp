@@ -352,7 +352,8 @@ void buildWallList(const particles::ParticleStore& s, const geometry::CellGrid& 
     const auto lo = grid.cellCoordinates(wall.boundsMin() - reach);
     const auto hi = grid.cellCoordinates(wall.boundsMax() + reach);
     const double slab = maxRadius + skin + 0.5 * wall.normal().cwiseAbs().dot(edge);
-    // A row of the box costs about what an occupied cell costs the pass over them.
+    // The box's rows (each one look-up of a run of cells) against the pass over the occupied cells (each
+    // tested against every such wall): the fewer.
     const std::size_t boxRows = static_cast<std::size_t>(hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1);
     if (boxRows > grid.occupiedCount()) {
       overOccupied.push_back({w, lo, hi, slab});

@@ -546,7 +546,7 @@ void gatherForces(particles::ParticleStore& s, PairList& pairs, WallList& walls,
   const std::size_t count = s.owned;  // ghosts' forces are their owners' business
   const bool firstSinceBuild = !pairs.activePartsSettled;
   settleActiveParts(s, pairs);
-  refill(pairs.inFlightBlocks, (count + 511) / 512, std::uint64_t{0});
+  refill(pairs.inFlightBlocks, ((count + 7) / 8 + 63) / 64, std::uint64_t{0});  // a bit a block of eight
   const std::uint32_t* const partnerOf[2] = {pairs.b.data(), pairs.a.data()};  // by side: the first's is b
   // No pair touched since the lists' first evaluation and no wall candidate (grains in flight, rattlers):
   // the zeros the sums below would give. In flight now, in flight since the build: their zeros stand.
@@ -578,7 +578,8 @@ void gatherForces(particles::ParticleStore& s, PairList& pairs, WallList& walls,
       if (inFlightLanes(i, lanes) == lanes) {
         const std::size_t end = std::min(i + 8, count);
         if (firstSinceBuild) integrate::clearInFlight<Law::needsRotation>(s, i, end);
-        pairs.inFlightBlocks[i / 512] |= std::uint64_t{1} << (i / 8 % 64);
+        const std::size_t block = i / 8;
+        pairs.inFlightBlocks[block / 64] |= std::uint64_t{1} << (block % 64);
         i = end - 1;
         continue;
       }
