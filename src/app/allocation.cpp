@@ -32,6 +32,7 @@
 #include <utility>
 
 #include "silodem/core/kept_blocks.hpp"
+#include "silodem/core/refill.hpp"
 
 namespace {
 
@@ -104,8 +105,20 @@ class KeptBlocks {
 };
 
 KeptBlocks keptBlocks;
+
+// A fresh block about to be written whole (refill) mapped in one call: here a fault costs a trap into the
+// hypervisor, and a rebuild of 200,000 grains faulted some 1,500 pages (docs/benchmarks.md, "Pages mapped
+// before they are filled"). Only the pages written are mapped, so the peak stays.
+void mapBeforeWriting(void* start, std::size_t bytes) {
+  if (bytes < mappedFrom) return;  // in the heap, mostly resident already
+  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  const auto begin = reinterpret_cast<std::uintptr_t>(start) & ~(page - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(start) + bytes + page - 1) & ~(page - 1);
+  madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);  // older kernels: faults as before
+}
 [[maybe_unused]] const bool keptBlocksHooked =
     (silodem::keepFreedBlocksHook = [](bool keep) { keptBlocks.setKeeping(keep); }, true);
+[[maybe_unused]] const bool aboutToWriteHooked = (silodem::aboutToWriteHook = mapBeforeWriting, true);
 
 void* allocate(std::size_t bytes) {
   if (bytes >= mappedFrom)

@@ -3,9 +3,12 @@
 // steps run, a freed one is kept for the next large request it can hold, with its pages past that
 // request given back, and given back itself at a request it cannot hold and when the steps end; a
 // vector of 64 MiB, once written, lies on huge pages (AnonHugePages in /proc/self/smaps), where the
-// kernel offers them; a small one does not.
+// kernel offers them; a small one does not; a large list about to be refilled has the pages it will
+// write mapped at once, and no others.
 #include <gtest/gtest.h>
 #include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
 
 #include <cstdint>
 #include <fstream>
@@ -15,6 +18,7 @@
 #include <vector>
 
 #include "silodem/core/kept_blocks.hpp"
+#include "silodem/core/refill.hpp"
 
 namespace {
 
@@ -34,6 +38,18 @@ long mappingField(const void* address, const std::string& field) {
     if (inside && line.rfind(field, 0) == 0) return std::stol(line.substr(field.size()));
   }
   return -1;
+}
+
+// kB resident of the pages that hold [start, start + bytes) (mincore).
+long residentKb(const void* start, std::size_t bytes) {
+  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  const auto from = reinterpret_cast<std::uintptr_t>(start) & ~(page - 1);
+  const auto to = (reinterpret_cast<std::uintptr_t>(start) + bytes + page - 1) & ~(page - 1);
+  std::vector<unsigned char> resident((to - from) / page);
+  if (mincore(reinterpret_cast<void*>(from), to - from, resident.data()) != 0) return -1;
+  long pages = 0;
+  for (unsigned char r : resident) pages += r & 1;
+  return pages * static_cast<long>(page / 1024);
 }
 
 std::string transparentHugePages() {
@@ -93,6 +109,18 @@ TEST(Allocation, LargeArraysLieOnHugePages) {
   EXPECT_GE(mappingField(large.data() + large.size() / 2, "AnonHugePages:"), 32 * 1024) << "kB on huge pages, of 65536";
   std::vector<double> small(1u << 16, 1.0);  // 512 KiB: left to the usual pages
   EXPECT_EQ(mappingField(small.data(), "AnonHugePages:"), 0);
+}
+
+TEST(Allocation, PagesAboutToBeWrittenAreMappedAtOnce) {
+  ASSERT_NE(silodem::aboutToWriteHook, nullptr) << "set by the program's allocator";
+  constexpr std::size_t mib = 1u << 20;
+  const std::unique_ptr<unsigned char[]> block(new unsigned char[16 * mib]);  // fresh: nothing kept
+  EXPECT_LE(residentKb(block.get(), 16 * mib), 4) << "kB resident before: the header's page";
+  silodem::aboutToWriteHook(block.get(), 8 * mib);
+  // The pages written, as writing them would map them: whole huge pages where the block lies on them.
+  const long resident = residentKb(block.get(), 16 * mib);
+  EXPECT_GE(resident, 8 * 1024) << "kB resident after mapping 8 MiB";
+  EXPECT_LE(resident, 10 * 1024 + 4) << "kB: at most a huge page past the 8 MiB";
 }
 
 }  // namespace

@@ -14,9 +14,17 @@ void release(std::vector<T>& list) {
   std::vector<T>().swap(list);
 }
 
+// Set by the silodem program's allocator (src/app/allocation.cpp): maps the pages of fresh storage about
+// to be written whole in one call, not a fault a page. Code built without it (the tests) faults them in.
+inline void (*aboutToWriteHook)(void* start, std::size_t bytes) = nullptr;
+
 template <class T>
 void refill(std::vector<T>& list, std::size_t n, const std::type_identity_t<T>& value) {
-  if (n > list.capacity()) release(list);
+  if (n > list.capacity()) {
+    release(list);
+    list.reserve(n);
+    if (aboutToWriteHook != nullptr) aboutToWriteHook(list.data(), n * sizeof(T));
+  }
   list.assign(n, value);
 }
 
