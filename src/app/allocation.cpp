@@ -20,6 +20,9 @@
 //   run (core/kept_blocks.hpp: HDF5 and MPI allocate past this): the peak stays. A fresh large block is
 //   mapped an eighth longer than asked, so that a list grown a little fits in it next time; the kernel
 //   gives pages only as they are touched, so the margin takes no memory.
+// - A fresh large block that a list is about to fill whole (core/refill.hpp) has those pages mapped in one
+//   call: here each fault is a trap into the hypervisor, and a rebuild of 200,000 grains faulted some
+//   1,500 pages ("Pages mapped before they are filled"). Only the pages to be written: the peak stays.
 #include <malloc.h>
 #include <sys/mman.h>
 #include <unistd.h>
@@ -106,9 +109,6 @@ class KeptBlocks {
 
 KeptBlocks keptBlocks;
 
-// A fresh block about to be written whole (refill) mapped in one call: here a fault costs a trap into the
-// hypervisor, and a rebuild of 200,000 grains faulted some 1,500 pages (docs/benchmarks.md, "Pages mapped
-// before they are filled"). Only the pages written are mapped, so the peak stays.
 void mapBeforeWriting(void* start, std::size_t bytes) {
   if (bytes < mappedFrom) return;  // in the heap, mostly resident already
   const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));

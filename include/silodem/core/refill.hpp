@@ -15,7 +15,8 @@ void release(std::vector<T>& list) {
 }
 
 // Set by the silodem program's allocator (src/app/allocation.cpp): maps the pages of fresh storage about
-// to be written whole in one call, not a fault a page. Code built without it (the tests) faults them in.
+// to be written whole in one call, not a fault a page. Code built without that allocator (most tests)
+// faults them in as it writes.
 inline void (*aboutToWriteHook)(void* start, std::size_t bytes) = nullptr;
 
 template <class T>
