@@ -21,8 +21,9 @@
 //   mapped an eighth longer than asked, so that a list grown a little fits in it next time; the kernel
 //   gives pages only as they are touched, so the margin takes no memory.
 // - A fresh large block that a list is about to fill whole (core/refill.hpp) has those pages mapped in one
-//   call: here each fault is a trap into the hypervisor, and a rebuild of 200,000 grains faulted some
-//   1,500 pages ("Pages mapped before they are filled"). Only the pages to be written: the peak stays.
+//   call: in this virtual machine faults are dear (a pour onto 200,000 grains: some 1,500 a rebuild, the
+//   kernel 4.9 % of the run; "Pages mapped before they are filled"). Only the pages to be written: the
+//   peak stays.
 #include <malloc.h>
 #include <sys/mman.h>
 #include <unistd.h>
